@@ -1,0 +1,80 @@
+// Helpers shared by the message codecs: whole-payload encode/decode and DSDL dynamic arrays with
+// and without tail array optimisation (UAVCAN v0 spec section 3.5 "Data serialization";
+// FACTS.md "Tail array optimisation").
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "firmware/protocol/bit_codec.hpp"
+#include "firmware/protocol/bounded_array.hpp"
+
+namespace windhover::dronecan::detail {
+
+/// Whether a dynamic array is the last field of the top-level type (then, on classic CAN, it has
+/// no length prefix and its length is whatever payload is left).
+enum class ArrayLayout : std::uint8_t { kLengthPrefixed, kTailOptimized };
+
+/// Serialises `write_fields(writer)` into `payload`.
+template <typename WriteFields>
+[[nodiscard]] EncodeResult encode_payload(std::span<std::uint8_t> payload, WriteFields&& write_fields) noexcept {
+  BitWriter writer(payload);
+  write_fields(writer);
+  return finish(writer);
+}
+
+/// Deserialises a `Message` with `read_fields(reader, message)`. All or nothing: `out` is
+/// assigned only if every field was read (the price is one `Message` on the stack). Bytes after the last field are
+/// ignored (pydronecan does the same; the receiver already rejects payloads longer than the type's maximum).
+template <typename Message, typename ReadFields>
+[[nodiscard]] CodecError decode_payload(std::span<const std::uint8_t> payload, Message& out,
+                                        ReadFields&& read_fields) noexcept {
+  Message decoded{};
+  BitReader reader(payload);
+  read_fields(reader, decoded);
+  if (!reader.ok()) {
+    return reader.error();
+  }
+  out = decoded;
+  return CodecError::kNone;
+}
+
+/// Writes a DSDL dynamic array `T[<=N]`: a ceil(log2(N+1))-bit length prefix unless tail
+/// optimised, then each element through `write_element(writer, element)`.
+template <typename T, std::size_t N, typename WriteElement>
+void write_dynamic_array(BitWriter& writer, const BoundedArray<T, N>& array, ArrayLayout layout,
+                         WriteElement&& write_element) noexcept {
+  if (layout == ArrayLayout::kLengthPrefixed) {
+    writer.write_unsigned(array.size(), array_length_prefix_bits(N));
+  }
+  for (const T& element : array) {
+    write_element(writer, element);
+  }
+}
+
+/// Reads a DSDL dynamic array `T[<=N]` of `element_bits`-bit elements. Tail optimised: the count
+/// is remaining_bits / element_bits (FACTS.md: RawCommand count = payload_bits // 14); surplus
+/// bits below one element are padding. A count above N fails with kArrayTooLong.
+template <typename T, std::size_t N, typename ReadElement>
+void read_dynamic_array(BitReader& reader, BoundedArray<T, N>& array, ArrayLayout layout, unsigned element_bits,
+                        ReadElement&& read_element) noexcept {
+  std::size_t count = 0U;
+  if (layout == ArrayLayout::kTailOptimized) {
+    count = reader.remaining_bits() / element_bits;
+  } else {
+    count = static_cast<std::size_t>(reader.read_unsigned(array_length_prefix_bits(N)));
+  }
+  if (!reader.ok()) {
+    return;
+  }
+  if (!array.resize(count)) {
+    reader.fail(CodecError::kArrayTooLong);
+    return;
+  }
+  for (T& element : array) {
+    element = read_element(reader);
+  }
+}
+
+}  // namespace windhover::dronecan::detail

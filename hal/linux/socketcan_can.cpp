@@ -1,0 +1,414 @@
+#include "hal/linux/socketcan_can.hpp"
+
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <net/if_arp.h>
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <system_error>
+#include <utility>
+
+namespace windhover::hal::posix {
+namespace {
+
+constexpr std::int64_t kNsPerUs = 1000;
+constexpr std::int64_t kNsPerS = 1000 * 1000 * 1000;
+
+std::int64_t to_ns(const timespec& t) {
+  return static_cast<std::int64_t>(t.tv_sec) * kNsPerS + static_cast<std::int64_t>(t.tv_nsec);
+}
+
+timespec now(clockid_t clock) {
+  timespec t{};
+  clock_gettime(clock, &t);
+  return t;
+}
+
+std::uint64_t monotonic_now_us() { return static_cast<std::uint64_t>(to_ns(now(CLOCK_MONOTONIC)) / kNsPerUs); }
+
+bool set_option(int fd, int level, int name, int value) {
+  return setsockopt(fd, level, name, &value, sizeof value) == 0;
+}
+
+bool is_would_block(int error_number) {
+  // ENOBUFS is how SocketCAN reports a full device queue (qdisc); EAGAIN a full send buffer.
+  return error_number == EAGAIN || error_number == EWOULDBLOCK || error_number == ENOBUFS;
+}
+
+bool looks_virtual(std::string_view iface) { return iface.starts_with("vcan"); }
+
+}  // namespace
+
+CanOpenStatus classify_open_error(CanOpenStep step, int error_number) {
+  if (error_number == EPERM || error_number == EACCES) return CanOpenStatus::kPermissionDenied;
+  switch (step) {
+    case CanOpenStep::kSocket:
+      // EAFNOSUPPORT: no PF_CAN (can.ko); EPROTONOSUPPORT: PF_CAN without CAN_RAW (can-raw.ko).
+      if (error_number == EAFNOSUPPORT || error_number == EPROTONOSUPPORT || error_number == ESOCKTNOSUPPORT) {
+        return CanOpenStatus::kNoKernelCanSupport;
+      }
+      break;
+    case CanOpenStep::kInterfaceIndex:
+    case CanOpenStep::kInterfaceType:
+    case CanOpenStep::kInterfaceFlags:
+      if (error_number == ENODEV || error_number == ENXIO) return CanOpenStatus::kNoSuchInterface;
+      break;
+    case CanOpenStep::kBind:
+      // The index was found just before, so ENODEV here means the interface went away.
+      if (error_number == ENODEV || error_number == ENXIO) return CanOpenStatus::kNoSuchInterface;
+      if (error_number == ENETDOWN) return CanOpenStatus::kInterfaceDown;
+      break;
+    case CanOpenStep::kSocketOption:
+    case CanOpenStep::kNone:
+      break;
+  }
+  return CanOpenStatus::kSystemError;
+}
+
+const char* to_string(CanOpenStatus status) {
+  switch (status) {
+    case CanOpenStatus::kOk:
+      return "ok";
+    case CanOpenStatus::kInvalidInterfaceName:
+      return "invalid interface name";
+    case CanOpenStatus::kNoKernelCanSupport:
+      return "this kernel has no CAN support";
+    case CanOpenStatus::kNoSuchInterface:
+      return "interface does not exist";
+    case CanOpenStatus::kNotCanInterface:
+      return "not a CAN interface";
+    case CanOpenStatus::kInterfaceDown:
+      return "interface is down";
+    case CanOpenStatus::kPermissionDenied:
+      return "permission denied";
+    case CanOpenStatus::kAlreadyOpen:
+      return "already open";
+    case CanOpenStatus::kSystemError:
+      return "system error";
+  }
+  return "unknown status";
+}
+
+const char* to_string(CanOpenStep step) {
+  switch (step) {
+    case CanOpenStep::kNone:
+      return "open";
+    case CanOpenStep::kSocket:
+      return "socket(PF_CAN, SOCK_RAW, CAN_RAW)";
+    case CanOpenStep::kInterfaceIndex:
+      return "ioctl(SIOCGIFINDEX)";
+    case CanOpenStep::kInterfaceType:
+      return "ioctl(SIOCGIFHWADDR)";
+    case CanOpenStep::kInterfaceFlags:
+      return "ioctl(SIOCGIFFLAGS)";
+    case CanOpenStep::kSocketOption:
+      return "setsockopt";
+    case CanOpenStep::kBind:
+      return "bind";
+  }
+  return "unknown step";
+}
+
+std::string describe(const CanOpenResult& result, std::string_view iface) {
+  const std::string name = iface.empty() ? std::string("(none)") : std::string(iface);
+  const std::string create =
+      "sudo modprobe vcan && sudo ip link add dev " + name + " type vcan && sudo ip link set up " + name;
+  const std::string uml =
+      "run the program inside user-mode Linux, whose kernel has CAN: tools/vcan-run -- PROGRAM "
+      "[ARGS] (install it with: sudo apt-get install -y user-mode-linux kmod can-utils "
+      "iproute2)";
+
+  std::string text = "cannot open CAN interface " + name + ": " + to_string(result.status);
+  if (result.error_number != 0) {
+    text += " (";
+    text += to_string(result.step);
+    text += ": " + std::generic_category().message(result.error_number) + ")";
+  }
+  text += ". ";
+  switch (result.status) {
+    case CanOpenStatus::kOk:
+      return "CAN interface " + name + " is open";
+    case CanOpenStatus::kInvalidInterfaceName:
+      text +=
+          "Pass the name of a CAN interface as 'ip link' lists it (1 to 15 characters), "
+          "e.g. vcan0 or can0.";
+      break;
+    case CanOpenStatus::kNoKernelCanSupport:
+      text += "Load the kernel's CAN modules and create a virtual bus: sudo modprobe can-raw && " + create +
+              ". If this kernel has no CAN modules (common in containers and cloud "
+              "VMs), " +
+              uml + ".";
+      break;
+    case CanOpenStatus::kNoSuchInterface:
+      if (!looks_virtual(name)) {
+        text +=
+            "'ip link' lists the interfaces; for a CAN adapter check that it is plugged in "
+            "and its driver is loaded. For a virtual bus instead: ";
+      } else {
+        text += "Create it: ";
+      }
+      text += create + ". If this kernel has no vcan, " + uml + ".";
+      break;
+    case CanOpenStatus::kNotCanInterface:
+      text += "'ip -details link show " + name + "' shows its type; pass a CAN interface instead, e.g. vcan0 (" +
+              create + ").";
+      break;
+    case CanOpenStatus::kInterfaceDown:
+      if (looks_virtual(name)) {
+        text += "Bring it up: sudo ip link set up " + name + ".";
+      } else {
+        text += "Bring it up with its bit rate, e.g.: sudo ip link set " + name + " up type can bitrate 1000000.";
+      }
+      break;
+    case CanOpenStatus::kPermissionDenied:
+      text +=
+          "Raw CAN sockets need no privilege, so a security policy is in the way (seccomp, "
+          "AppArmor/SELinux, or a container without network rights): run the program "
+          "outside it or as root, or " +
+          uml + ".";
+      break;
+    case CanOpenStatus::kAlreadyOpen:
+      text += "close() this SocketCan before opening it again.";
+      break;
+    case CanOpenStatus::kSystemError:
+      text += "Check the interface with 'ip -details -statistics link show " + name +
+              "' and the kernel log with 'sudo dmesg | tail'.";
+      break;
+  }
+  return text;
+}
+
+bool StampToMonotonic::stale(std::int64_t stamp_ns) const {
+  const std::int64_t distance = stamp_ns - measured_at_ns_;
+  return !measured_ || distance > kRefreshNs || distance < -kRefreshNs;
+}
+
+void StampToMonotonic::measure(std::int64_t realtime_ns, std::int64_t monotonic_ns) {
+  measured_ = true;
+  measured_at_ns_ = realtime_ns;
+  offset_ns_ = monotonic_ns - realtime_ns;
+}
+
+void StampToMonotonic::measure_now() {
+  // The wall clock read between two monotonic reads: their midpoint is when it was read.
+  const std::int64_t mono_before = to_ns(now(CLOCK_MONOTONIC));
+  const std::int64_t real = to_ns(now(CLOCK_REALTIME));
+  const std::int64_t mono_after = to_ns(now(CLOCK_MONOTONIC));
+  measure(real, mono_before + (mono_after - mono_before) / 2);
+}
+
+std::uint64_t StampToMonotonic::to_monotonic_us(std::int64_t stamp_ns) const {
+  const std::int64_t mono_ns = stamp_ns + offset_ns_;
+  return mono_ns <= 0 ? 0U : static_cast<std::uint64_t>(mono_ns / kNsPerUs);
+}
+
+SocketCan::~SocketCan() { close(); }
+
+SocketCan::SocketCan(SocketCan&& other) noexcept
+    : fd_(std::exchange(other.fd_, -1)),
+      kernel_timestamps_(other.kernel_timestamps_),
+      stamp_clock_(other.stamp_clock_),
+      last_error_(other.last_error_),
+      counters_(other.counters_) {}
+
+SocketCan& SocketCan::operator=(SocketCan&& other) noexcept {
+  if (this != &other) {
+    close();
+    fd_ = std::exchange(other.fd_, -1);
+    kernel_timestamps_ = other.kernel_timestamps_;
+    stamp_clock_ = other.stamp_clock_;
+    last_error_ = other.last_error_;
+    counters_ = other.counters_;
+  }
+  return *this;
+}
+
+void SocketCan::close() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    fd_ = -1;
+  }
+}
+
+CanOpenResult SocketCan::open(const char* iface, const SocketCanOptions& options) {
+  if (is_open()) return {CanOpenStatus::kAlreadyOpen, CanOpenStep::kNone, 0};
+  if (iface == nullptr || iface[0] == '\0' || std::strlen(iface) >= IFNAMSIZ) {
+    return {CanOpenStatus::kInvalidInterfaceName, CanOpenStep::kNone, 0};
+  }
+
+  const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+  if (fd < 0) {
+    const int e = errno;
+    return {classify_open_error(CanOpenStep::kSocket, e), CanOpenStep::kSocket, e};
+  }
+  // Every failure below closes the socket.
+  const auto fail = [fd](CanOpenStep step, int e) {
+    ::close(fd);
+    return CanOpenResult{classify_open_error(step, e), step, e};
+  };
+
+  ifreq request{};
+  std::strncpy(request.ifr_name, iface, IFNAMSIZ - 1);
+  if (ioctl(fd, SIOCGIFINDEX, &request) != 0) return fail(CanOpenStep::kInterfaceIndex, errno);
+  const int index = request.ifr_ifindex;
+  if (ioctl(fd, SIOCGIFHWADDR, &request) != 0) return fail(CanOpenStep::kInterfaceType, errno);
+  if (request.ifr_hwaddr.sa_family != ARPHRD_CAN) {
+    ::close(fd);
+    return {CanOpenStatus::kNotCanInterface, CanOpenStep::kInterfaceType, 0};
+  }
+  if (ioctl(fd, SIOCGIFFLAGS, &request) != 0) return fail(CanOpenStep::kInterfaceFlags, errno);
+  if ((request.ifr_flags & IFF_UP) == 0) {
+    ::close(fd);
+    return {CanOpenStatus::kInterfaceDown, CanOpenStep::kInterfaceFlags, 0};
+  }
+
+  if (!set_option(fd, SOL_CAN_RAW, CAN_RAW_LOOPBACK, options.loopback ? 1 : 0) ||
+      !set_option(fd, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, options.receive_own_frames ? 1 : 0) ||
+      !set_option(fd, SOL_SOCKET, SO_RXQ_OVFL, 1)) {
+    return fail(CanOpenStep::kSocketOption, errno);
+  }
+  // Let CAN FD frames in so that they are counted as malformed instead of vanishing unseen;
+  // kernels without CAN FD simply never deliver any.
+  (void)set_option(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, 1);
+  if (options.receive_error_frames) {
+    const can_err_mask_t mask = CAN_ERR_MASK;
+    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof mask) != 0) {
+      return fail(CanOpenStep::kSocketOption, errno);
+    }
+  }
+  if ((options.send_buffer_bytes > 0 && !set_option(fd, SOL_SOCKET, SO_SNDBUF, options.send_buffer_bytes)) ||
+      (options.receive_buffer_bytes > 0 && !set_option(fd, SOL_SOCKET, SO_RCVBUF, options.receive_buffer_bytes))) {
+    return fail(CanOpenStep::kSocketOption, errno);
+  }
+  const bool stamps = options.kernel_timestamps && set_option(fd, SOL_SOCKET, SO_TIMESTAMPNS, 1);
+
+  sockaddr_can address{};
+  address.can_family = AF_CAN;
+  address.can_ifindex = index;
+  if (bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
+    return fail(CanOpenStep::kBind, errno);
+  }
+
+  fd_ = fd;
+  kernel_timestamps_ = stamps;
+  stamp_clock_ = {};
+  last_error_ = 0;
+  counters_ = {};
+  return {};
+}
+
+bool SocketCan::send(const CanFrame& frame) {
+  if (!frame.extended || frame.id > CanFrame::kExtendedIdMask || frame.dlc > CanFrame::kMaxDataBytes) {
+    ++counters_.tx_invalid;
+    return false;
+  }
+  if (fd_ < 0) {
+    ++counters_.tx_errors;
+    last_error_ = EBADF;
+    return false;
+  }
+  can_frame raw{};
+  raw.can_id = frame.id | CAN_EFF_FLAG;
+  raw.len = frame.dlc;
+  std::memcpy(raw.data, frame.data.data(), frame.dlc);
+
+  const ssize_t written = ::send(fd_, &raw, sizeof raw, MSG_DONTWAIT);
+  if (written == static_cast<ssize_t>(sizeof raw)) {
+    ++counters_.tx_ok;
+    return true;
+  }
+  const int e = written < 0 ? errno : EIO;  // a short write of a CAN frame should not happen
+  last_error_ = e;
+  if (is_would_block(e)) {
+    ++counters_.tx_would_block;
+  } else {
+    ++counters_.tx_errors;
+  }
+  return false;
+}
+
+bool SocketCan::receive(CanFrame& frame) {
+  if (fd_ < 0) return false;
+  for (int discarded = 0; discarded <= kMaxDiscardsPerReceive; ++discarded) {
+    canfd_frame raw{};  // large enough for CAN FD, so that one is read whole and recognised
+    iovec vector{&raw, sizeof raw};
+    alignas(cmsghdr) unsigned char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))];
+    msghdr message{};
+    message.msg_iov = &vector;
+    message.msg_iovlen = 1;
+    message.msg_control = control;
+    message.msg_controllen = sizeof control;
+
+    const ssize_t length = recvmsg(fd_, &message, MSG_DONTWAIT);
+    if (length < 0) {
+      const int e = errno;
+      if (e == EAGAIN || e == EWOULDBLOCK) return false;
+      if (e == EINTR) continue;
+      ++counters_.rx_errors;
+      last_error_ = e;
+      return false;
+    }
+    bool stamped = false;
+    timespec stamp{};
+    for (cmsghdr* c = CMSG_FIRSTHDR(&message); c != nullptr; c = CMSG_NXTHDR(&message, c)) {
+      if (c->cmsg_level != SOL_SOCKET) continue;
+      if (c->cmsg_type == SCM_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof stamp)) {
+        std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
+        stamped = true;
+      } else if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(std::uint32_t))) {
+        std::uint32_t dropped = 0;
+        std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
+        counters_.rx_kernel_dropped = dropped;
+      }
+    }
+
+    if ((raw.can_id & CAN_ERR_FLAG) != 0 && length == static_cast<ssize_t>(CAN_MTU)) {
+      ++counters_.rx_bus_errors;
+      continue;
+    }
+    const bool malformed =
+        (message.msg_flags & MSG_TRUNC) != 0 || length != static_cast<ssize_t>(CAN_MTU) ||  // CAN FD or short
+        (raw.can_id & CAN_RTR_FLAG) != 0 || (raw.can_id & CAN_EFF_FLAG) == 0 || raw.len > CanFrame::kMaxDataBytes;
+    if (malformed) {
+      ++counters_.rx_malformed;
+      continue;
+    }
+
+    frame.id = raw.can_id & CAN_EFF_MASK;
+    frame.extended = true;
+    frame.dlc = raw.len;
+    frame.data = {};
+    std::memcpy(frame.data.data(), raw.data, raw.len);
+    if (stamped) {
+      const std::int64_t stamp_ns = to_ns(stamp);
+      if (stamp_clock_.stale(stamp_ns)) stamp_clock_.measure_now();
+      frame.timestamp_us = stamp_clock_.to_monotonic_us(stamp_ns);
+    } else {
+      frame.timestamp_us = monotonic_now_us();
+    }
+    ++counters_.rx_ok;
+    return true;
+  }
+  return false;
+}
+
+bool SocketCan::wait_readable(std::int64_t timeout_us) const {
+  if (fd_ < 0) return false;
+  pollfd entry{fd_, POLLIN, 0};
+  timespec wait{};
+  if (timeout_us > 0) {
+    wait.tv_sec = static_cast<time_t>(timeout_us / 1'000'000);
+    wait.tv_nsec = static_cast<long>((timeout_us % 1'000'000) * kNsPerUs);
+  }
+  return ppoll(&entry, 1, timeout_us < 0 ? nullptr : &wait, nullptr) > 0;
+}
+
+}  // namespace windhover::hal::posix

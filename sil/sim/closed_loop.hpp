@@ -1,0 +1,74 @@
+// The in-process closed loop: sensor model -> control cascade (float, the firmware's code) ->
+// actuators -> plant (double), at a fixed control rate, without a bus. Used by windhover-sim, the
+// closed-loop tests and the benchmarks.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "firmware/control/controller_config.hpp"
+#include "firmware/control/vehicle_params.hpp"
+#include "sil/plant/mismatch.hpp"
+#include "sil/plant/sensor_model.hpp"
+#include "sil/sim/scenario.hpp"
+
+namespace windhover::sil {
+
+struct RunConfig {
+  ScenarioSpec scenario;
+  std::string airframe_name;
+  control::VehicleParams<double> airframe;  // nominal parameters: the controller's model
+  std::string gains_name;
+  control::ControllerConfig gains;
+  double rate_hz{1000.0};
+  double duration_s{20.0};
+  std::uint64_t seed{1};
+  int substeps{0};                // RK4 steps per control period; 0 = enough for <= 0.25 ms each
+  MismatchSpec mismatch{};        // applied on top of the scenario's mass/inertia mismatch
+  SensorNoise noise{};
+  int delay_steps{0};
+  double log_rate_hz{500.0};      // rows per second in log.csv; 0 = no log
+};
+
+// Everything summary.json reports. All metrics are taken over [settle_s, end of run].
+struct Summary {
+  std::string scenario;
+  std::string airframe;
+  std::string gains;
+  std::string fidelity;
+  double control_rate_hz{0.0};
+  int plant_substeps{0};
+  double duration_s{0.0};
+  double settle_s{0.0};
+  std::uint64_t seed{0};
+  bool diverged{false};
+  double diverged_at_s{-1.0};
+  std::string diverged_reason;
+  std::array<double, 6> rms_error{};       // roll, pitch, yaw (rad), z, x, y (m)
+  std::array<double, 6> max_abs_error{};
+  std::array<double, 6> dob_rms_error{};   // F_hat - F: roll, pitch, yaw (N m), z, x, y (N)
+  std::array<double, 4> control_total_variation_per_s{};  // U1..U4 applied
+  std::array<double, 6> eta_hat_final{};
+  std::array<double, 6> theta_hat_final{};  // inertia / mass estimates
+  std::array<double, 4> max_abs_u{};
+  double saturated_fraction{0.0};           // steps with any mixer axis saturated
+  double tilt_limited_fraction{0.0};
+  double position_rms_m{0.0};               // 3-D position error RMS
+  double wall_time_s{0.0};
+  double realtime_factor{0.0};
+  std::uint64_t steps{0};
+};
+
+// Opens `log_csv` (may be null for no log) and runs the whole scenario. Throws std::runtime_error
+// if the configuration cannot be used (the message names the key).
+[[nodiscard]] Summary run_closed_loop(const RunConfig& config, std::FILE* log_csv);
+
+// The substeps run_closed_loop() uses when config.substeps is 0.
+[[nodiscard]] int default_substeps(double rate_hz);
+
+// Column names of log.csv, in order (tools/plot_figures.py reads them by name).
+[[nodiscard]] std::string log_header();
+
+}  // namespace windhover::sil

@@ -1,0 +1,82 @@
+#include "sil/sim/gain_file.hpp"
+
+#include <algorithm>
+#include <set>
+
+#include "sil/config/airframe.hpp"
+
+namespace windhover::sil {
+namespace {
+
+// Adapts JsonFieldReader to the three callback shapes of for_each_controller_field().
+struct GainFieldReader {
+  JsonFieldReader& reader;
+
+  void operator()(const char* key, float& field, double min, double max) const { reader(key, field, min, max); }
+  void operator()(const char* key, bool& field) const { reader(key, field, 0.0, 1.0); }
+  template <typename Enum, std::size_t N>
+  void operator()(const char* key, Enum& field, const std::array<const char*, N>& names) const {
+    std::array<EnumName<Enum>, N> table{};
+    for (std::size_t i = 0; i < N; ++i) {
+      table[i] = EnumName<Enum>{names[i], static_cast<Enum>(i)};
+    }
+    reader.enumeration(key, field, table);
+  }
+};
+
+std::vector<std::string> stems_in(const std::string& folder) {
+  std::set<std::string> names;
+  for (const std::filesystem::path& dir : config_search_dirs()) {
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(dir / folder, ec)) {
+      if (entry.path().extension() == ".json") {
+        names.insert(entry.path().stem().string());
+      }
+    }
+  }
+  return {names.begin(), names.end()};
+}
+
+}  // namespace
+
+GainSet parse_gains(const nlohmann::json& document, const std::string& context) {
+  GainSet gains;
+  read_json_fields(document, context, KeyPolicy::kKeepDefaults, [&](JsonFieldReader& reader) {
+    reader.text("name", gains.name);
+    reader.text("notes", gains.notes);
+    control::for_each_controller_field(gains.config, GainFieldReader{reader});
+  });
+  const control::ConfigIssue issue = control::validate(gains.config);
+  if (!issue.ok()) {
+    throw ConfigError(format_issue(context, issue));
+  }
+  return gains;
+}
+
+GainSet load_gains(const std::filesystem::path& file) {
+  const std::string context = "gains '" + file.string() + "'";
+  return parse_gains(parse_json_file(file, context), context);
+}
+
+std::vector<std::string> available_gains() { return stems_in("gains"); }
+
+std::filesystem::path find_gains(const std::string& name) {
+  const std::filesystem::path as_path(name);
+  if (as_path.extension() == ".json" && std::filesystem::exists(as_path)) {
+    return as_path;
+  }
+  for (const std::filesystem::path& dir : config_search_dirs()) {
+    const std::filesystem::path candidate = dir / "gains" / (name + ".json");
+    if (std::filesystem::exists(candidate)) {
+      return candidate;
+    }
+  }
+  std::string known;
+  for (const std::string& n : available_gains()) {
+    known += (known.empty() ? "" : ", ") + n;
+  }
+  throw ConfigError("gains '" + name + "': no such file or gain set; available gain sets: " + known +
+                    " (or give the path of a .json file)");
+}
+
+}  // namespace windhover::sil

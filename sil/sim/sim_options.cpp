@@ -1,0 +1,145 @@
+#include "sil/sim/sim_options.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "sil/sim/scenario.hpp"
+
+namespace windhover::sil {
+namespace {
+
+double parse_number(const std::string& option, const std::string& text, double min, double max) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end == nullptr || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
+    throw UsageError(option + " expects a number, got '" + text + "'");
+  }
+  if (v < min || v > max) {
+    char range[96];
+    std::snprintf(range, sizeof range, "[%g, %g]", min, max);
+    throw UsageError(option + " = " + text + " is out of range " + range);
+  }
+  return v;
+}
+
+std::uint64_t parse_unsigned(const std::string& option, const std::string& text) {
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || text.size() > 19) {
+    throw UsageError(option + " expects a whole number from 0 to 9999999999999999999, got '" + text + "'");
+  }
+  return std::strtoull(text.c_str(), nullptr, 10);
+}
+
+int parse_int(const std::string& option, const std::string& text, int min, int max) {
+  const double v = parse_number(option, text, min, max);
+  if (v != std::floor(v)) {
+    throw UsageError(option + " expects a whole number, got '" + text + "'");
+  }
+  return static_cast<int>(v);
+}
+
+std::string one_of(const std::string& option, const std::string& text, const std::vector<std::string>& choices) {
+  std::string list;
+  for (const std::string& c : choices) {
+    if (c == text) {
+      return text;
+    }
+    list += (list.empty() ? "" : ", ") + c;
+  }
+  throw UsageError(option + " = '" + text + "' is not one of: " + list);
+}
+
+}  // namespace
+
+std::string sim_usage() {
+  std::string s =
+      "usage: windhover-sim [--scenario NAME] --out DIR [options]\n"
+      "\n"
+      "Runs the Windhover control cascade against the simulated plant in one process (no bus) and\n"
+      "writes DIR/log.csv and DIR/summary.json; tools/plot_figures.py draws the figures from them.\n"
+      "\n"
+      "options:\n"
+      "  --scenario NAME      what to fly (default paper); see --list\n"
+      "  --out DIR            output folder (created if missing)\n"
+      "  --airframe NAME      airframe file name under sil/config/airframes, or a .json path\n"
+      "                       (default: the scenario's)\n"
+      "  --gains NAME         gain set under sil/config/gains, or a .json path (default: the scenario's,\n"
+      "                       else the airframe's tuned set)\n"
+      "  --rate-hz HZ         control rate, 10 to 1000000 (default: the scenario's)\n"
+      "  --duration-s S       flight time, 0.01 to 3600 (default: the scenario's)\n"
+      "  --seed N             seed of every random part (turbulence, noise); default 1\n"
+      "  --fidelity F         nominal (paper eq. 5, ideal actuators) or full (rigid body, motors)\n"
+      "  --disturbance D      none, paper (eq. 35) or wind (gusts and turbulence)\n"
+      "  --mismatch FRACTION  plant mass and inertias are (1 + FRACTION) x nominal, -0.5 to 1\n"
+      "  --substeps N         RK4 steps per control period, 1 to 1000 (default: <= 0.25 ms each)\n"
+      "  --log-rate-hz HZ     rows per second in log.csv, 0 (no log) to the control rate (default 500)\n"
+      "  --noise              add sensor noise (0.002 rad, 0.01 rad/s, 0.01 m, 0.02 m/s, 5 rad/s)\n"
+      "  --delay-steps N      sensor delay in control periods, 0 to 64\n"
+      "  --list               list the scenarios\n"
+      "  --help               this text\n";
+  return s;
+}
+
+SimOptions parse_sim_options(const std::vector<std::string>& args) {
+  SimOptions o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) {
+        throw UsageError(a + " needs a value; see --help");
+      }
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      o.help = true;
+    } else if (a == "--list") {
+      o.list = true;
+    } else if (a == "--scenario") {
+      o.scenario = value();
+      try {
+        (void)find_scenario(o.scenario);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--scenario: ") + e.what());
+      }
+    } else if (a == "--out") {
+      o.out_dir = value();
+      if (o.out_dir.empty()) {
+        throw UsageError("--out needs a folder name");
+      }
+    } else if (a == "--airframe") {
+      o.airframe = value();
+    } else if (a == "--gains") {
+      o.gains = value();
+    } else if (a == "--rate-hz") {
+      o.rate_hz = parse_number(a, value(), 10.0, 1e6);
+    } else if (a == "--duration-s") {
+      o.duration_s = parse_number(a, value(), 0.01, 3600.0);
+    } else if (a == "--seed") {
+      o.seed = parse_unsigned(a, value());
+    } else if (a == "--fidelity") {
+      o.fidelity = one_of(a, value(), {"nominal", "full"});
+    } else if (a == "--disturbance") {
+      o.disturbance = one_of(a, value(), {"none", "paper", "wind"});
+    } else if (a == "--mismatch") {
+      o.mismatch = parse_number(a, value(), -0.5, 1.0);
+    } else if (a == "--substeps") {
+      o.substeps = parse_int(a, value(), 1, 1000);
+    } else if (a == "--log-rate-hz") {
+      o.log_rate_hz = parse_number(a, value(), 0.0, 1e6);
+    } else if (a == "--noise") {
+      o.noise = true;
+    } else if (a == "--delay-steps") {
+      o.delay_steps = parse_int(a, value(), 0, 64);
+    } else {
+      throw UsageError("unknown option '" + a + "'; see --help");
+    }
+  }
+  if (!o.help && !o.list && o.out_dir.empty()) {
+    throw UsageError("--out DIR is required (the folder for log.csv and summary.json)");
+  }
+  return o;
+}
+
+}  // namespace windhover::sil

@@ -1,0 +1,87 @@
+#include "sil/sim/summary_json.hpp"
+
+#include <cstdio>
+
+namespace windhover::sil {
+namespace {
+
+nlohmann::json axes6(const std::array<double, 6>& v, const char* rot_unit, const char* lin_unit) {
+  const std::string r(rot_unit);
+  const std::string l(lin_unit);
+  return {{"roll_" + r, v[0]}, {"pitch_" + r, v[1]}, {"yaw_" + r, v[2]},
+          {"z_" + l, v[3]},    {"x_" + l, v[4]},     {"y_" + l, v[5]}};
+}
+
+}  // namespace
+
+nlohmann::json summary_to_json(const Summary& s) {
+  nlohmann::json j;
+  j["scenario"] = s.scenario;
+  j["airframe"] = s.airframe;
+  j["gains"] = s.gains;
+  j["fidelity"] = s.fidelity;
+  j["control_rate_hz"] = s.control_rate_hz;
+  j["plant_substeps"] = s.plant_substeps;
+  j["duration_s"] = s.duration_s;
+  j["settle_s"] = s.settle_s;
+  j["seed"] = s.seed;
+  j["steps"] = s.steps;
+  j["diverged"] = s.diverged;
+  if (s.diverged) {
+    j["diverged_at_s"] = s.diverged_at_s;
+    j["diverged_reason"] = s.diverged_reason;
+  }
+  j["rms_error"] = axes6(s.rms_error, "rad", "m");
+  j["max_abs_error"] = axes6(s.max_abs_error, "rad", "m");
+  j["position_rms_error_m"] = s.position_rms_m;
+  j["dob_rms_error"] = axes6(s.dob_rms_error, "Nm", "N");
+  j["control_total_variation"] = {{"U1", s.control_total_variation_per_s[0]},
+                                  {"U2", s.control_total_variation_per_s[1]},
+                                  {"U3", s.control_total_variation_per_s[2]},
+                                  {"U4", s.control_total_variation_per_s[3]},
+                                  {"unit", "N*m/s for U1..U3, N/s for U4"}};
+  j["eta_hat_final"] = s.eta_hat_final;
+  j["theta_hat_final"] = s.theta_hat_final;
+  j["max_abs_u"] = s.max_abs_u;
+  j["saturated_fraction"] = s.saturated_fraction;
+  j["tilt_limited_fraction"] = s.tilt_limited_fraction;
+  j["wall_time_s"] = s.wall_time_s;
+  j["realtime_factor"] = s.realtime_factor;
+  return j;
+}
+
+std::string summary_table(const Summary& s) {
+  std::string out;
+  char line[256];
+  auto add = [&out, &line](int n) {
+    if (n > 0) {
+      out.append(line, static_cast<std::size_t>(std::min(n, static_cast<int>(sizeof(line) - 1))));
+    }
+  };
+  add(std::snprintf(line, sizeof line, "scenario %s, airframe %s, gains %s, %s plant, %.0f Hz, %.1f s (metrics after %.1f s)\n",
+                    s.scenario.c_str(), s.airframe.c_str(), s.gains.c_str(), s.fidelity.c_str(), s.control_rate_hz,
+                    s.duration_s, s.settle_s));
+  if (s.diverged) {
+    add(std::snprintf(line, sizeof line, "DIVERGED at t = %.3f s: %s\n", s.diverged_at_s, s.diverged_reason.c_str()));
+  }
+  add(std::snprintf(line, sizeof line, "| axis  | RMS error   | max error   | DOB RMS error |\n"));
+  add(std::snprintf(line, sizeof line, "|-------|-------------|-------------|---------------|\n"));
+  const char* names[6] = {"roll", "pitch", "yaw", "z", "x", "y"};
+  for (std::size_t i = 0; i < 6; ++i) {
+    const char* unit = i < 3 ? "rad" : "m  ";
+    const char* funit = i < 3 ? "N*m" : "N  ";
+    add(std::snprintf(line, sizeof line, "| %-5s | %8.5f %s | %8.5f %s | %9.4f %s |\n", names[i], s.rms_error[i], unit,
+                      s.max_abs_error[i], unit, s.dob_rms_error[i], funit));
+  }
+  add(std::snprintf(line, sizeof line, "position RMS %.4f m; control TV per s U1..U4: %.3g %.3g %.3g %.3g\n",
+                    s.position_rms_m, s.control_total_variation_per_s[0], s.control_total_variation_per_s[1],
+                    s.control_total_variation_per_s[2], s.control_total_variation_per_s[3]));
+  add(std::snprintf(line, sizeof line, "eta_hat final: %.3g %.3g %.3g %.3g %.3g %.3g; saturated %.1f%% of steps\n",
+                    s.eta_hat_final[0], s.eta_hat_final[1], s.eta_hat_final[2], s.eta_hat_final[3], s.eta_hat_final[4],
+                    s.eta_hat_final[5], 100.0 * s.saturated_fraction));
+  add(std::snprintf(line, sizeof line, "wall time %.3f s, real-time factor %.0fx (%llu steps)\n", s.wall_time_s,
+                    s.realtime_factor, static_cast<unsigned long long>(s.steps)));
+  return out;
+}
+
+}  // namespace windhover::sil

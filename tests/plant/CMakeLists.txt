@@ -1,0 +1,15 @@
+# Tests of the simulated plant (sil/plant) and the SIL configuration (sil/config).
+windhover_add_gtest(windhover_plant_test
+  SOURCES plant_test.cpp disturbance_test.cpp wind_test.cpp sensor_mismatch_test.cpp
+  LIBS windhover_plant
+  LABELS plant)
+windhover_add_gtest(windhover_sil_config_test
+  SOURCES config_test.cpp
+  LIBS windhover_sil_config windhover_plant GTest::gmock
+  LABELS plant config)
+
+# Replaces the global operator new to count allocations: a binary of its own.
+windhover_add_gtest(windhover_plant_no_alloc_test
+  SOURCES no_alloc_test.cpp
+  LIBS windhover_plant
+  LABELS plant)

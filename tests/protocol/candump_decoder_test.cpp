@@ -1,0 +1,198 @@
+// windhover-candump's library: candump -L parsing, decoded output lines, rejection reports and
+// the summary, on hand-written lines and on data/example.candump.
+#include "tools/candump/candump_decoder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "tools/candump/candump_line.hpp"
+
+namespace windhover::tools::candump {
+namespace {
+
+using Lines = std::vector<std::string>;
+
+Lines run(CandumpDecoder& decoder, const Lines& input) {
+  Lines output;
+  std::size_t line_number = 0;
+  for (const std::string& line : input) {
+    const Lines report = decoder.process_line(line, ++line_number);
+    output.insert(output.end(), report.begin(), report.end());
+  }
+  return output;
+}
+
+bool contains(const Lines& lines, const std::string& needle) {
+  return std::any_of(lines.begin(), lines.end(),
+                     [&](const std::string& line) { return line.find(needle) != std::string::npos; });
+}
+
+// ---------------------------------------------------------------- line parsing
+
+TEST(CandumpLine, ParsesAnExtendedDataFrame) {
+  const ParsedLine parsed = parse_candump_line("(1700000000.123456) vcan0 07040665#FF7C0200043FFFC5\r");
+  ASSERT_EQ(parsed.kind, LineKind::kDataFrame) << parsed.error;
+  EXPECT_EQ(parsed.frame.timestamp_us, 1700000000123456ULL);
+  EXPECT_EQ(parsed.frame.timestamp_text, "1700000000.123456");
+  EXPECT_EQ(parsed.frame.interface, "vcan0");
+  EXPECT_TRUE(parsed.frame.frame.extended);
+  EXPECT_EQ(parsed.frame.frame.id, 0x07040665U);
+  EXPECT_EQ(parsed.frame.frame.dlc, 8);
+  EXPECT_EQ(parsed.frame.frame.data[0], 0xFF);
+  EXPECT_EQ(parsed.frame.frame.data[7], 0xC5);
+  EXPECT_EQ(parsed.frame.frame.timestamp_us, 1700000000123456ULL);
+}
+
+TEST(CandumpLine, ParsesStandardFramesShortFractionsAndEmptyData) {
+  const ParsedLine standard = parse_candump_line("(12.5) can1 123#");
+  ASSERT_EQ(standard.kind, LineKind::kDataFrame) << standard.error;
+  EXPECT_FALSE(standard.frame.frame.extended);
+  EXPECT_EQ(standard.frame.frame.id, 0x123U);
+  EXPECT_EQ(standard.frame.frame.dlc, 0);
+  EXPECT_EQ(standard.frame.timestamp_us, 12'500'000U);
+}
+
+TEST(CandumpLine, RecognisesRemoteAndCanFdFrames) {
+  EXPECT_EQ(parse_candump_line("(1.0) vcan0 07040665#R").kind, LineKind::kNotClassicData);
+  EXPECT_EQ(parse_candump_line("(1.0) vcan0 07040665##1FF").kind, LineKind::kNotClassicData);
+  EXPECT_EQ(parse_candump_line("   ").kind, LineKind::kBlank);
+}
+
+TEST(CandumpLine, RejectsMalformedLinesWithAReason) {
+  for (const char* line : {
+           "hello",
+           "1700000000.1 vcan0 07040665#00",           // no parentheses
+           "(17x.1) vcan0 07040665#00",                // bad timestamp
+           "(1.0) vcan0 0704066#00",                   // 7-digit id
+           "(1.0) vcan0 0704066G#00",                  // bad hex in id
+           "(1.0) vcan0 07040665#0",                   // odd data digits
+           "(1.0) vcan0 07040665#0011223344556677C0",  // 9 bytes
+           "(1.0) vcan0 07040665#ZZ",                  // bad hex in data
+           "(1.0) vcan0 800#00",                       // standard id above 0x7FF
+           "(1.0) vcan0 07040665-00",                  // no '#'
+           "(1.0) vcan0 07040665#00 extra",            // trailing text
+       }) {
+    const ParsedLine parsed = parse_candump_line(line);
+    EXPECT_EQ(parsed.kind, LineKind::kMalformed) << line;
+    EXPECT_FALSE(parsed.error.empty()) << line;
+  }
+}
+
+// ---------------------------------------------------------------- decoding
+
+TEST(CandumpDecoder, PrintsTheFactsRawCommandExample) {
+  CandumpDecoder decoder;
+  const Lines out = run(decoder, {"(1700000000.000100) vcan0 07040665#FF7C0200043FFFC5"});
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0], "(1700000000.000100) vcan0 prio=7 src=101 RawCommand tid=5 cmd=[8191,-8192,4096,-1]");
+}
+
+TEST(CandumpDecoder, ReassemblesAMultiFrameEscStatus) {
+  // The three frames of transfer_tx_test.cpp (computed independently with python3).
+  CandumpDecoder decoder;
+  const Lines out = run(decoder, {"(1.000001) vcan0 10040A2A#69F5010203043389",
+                                  "(1.000002) vcan0 10040A2A#4C003CE55CFEFF29", "(1.000003) vcan0 10040A2A#EA8C49"});
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0],
+            "(1.000001) vcan0 prio=16 src=42 esc.Status tid=9 error_count=67305985 "
+            "voltage=16.796875 current=1 temperature=313.25 rpm=-2 power_rating_pct=85 "
+            "esc_index=3");
+  EXPECT_EQ(decoder.decoded_count("esc.Status"), 1U);
+}
+
+TEST(CandumpDecoder, ReportsRejectedFramesWithTheirCounter) {
+  CandumpDecoder decoder;
+  const Lines out = run(decoder, {
+                                     "(2.0) vcan0 10040A2A#69F5010203043389",
+                                     "(2.1) vcan0 10040A2A#4C003CE55CFEFE29",  // one bit flipped
+                                     "(2.2) vcan0 10040A2A#EA8C49",
+                                     "(2.3) vcan0 1004D20A#010203C0",          // dtid 1234
+                                     "(2.4) vcan0 07040665#FF7C0200043FFFE5",  // toggle set
+                                     "(2.5) vcan0 07040665#",                  // dlc 0
+                                 });
+  ASSERT_EQ(out.size(), 4U);
+  EXPECT_EQ(out[0],
+            "(2.200000) vcan0 10040A2A#EA8C49 REJECTED bad_crc: esc.Status prio=16 src=42 tid=9 end "
+            "toggle=0");
+  EXPECT_EQ(out[1],
+            "(2.300000) vcan0 1004D20A#010203C0 REJECTED unaccepted_type: unknown dtid=1234 message "
+            "prio=16 src=10 tid=0 start end toggle=0 raw=010203");
+  EXPECT_NE(out[2].find("REJECTED bad_toggle: RawCommand"), std::string::npos) << out[2];
+  EXPECT_EQ(out[3], "(2.500000) vcan0 07040665# REJECTED malformed_frame");
+  EXPECT_EQ(decoder.counters().count(dronecan::RxError::kBadCrc), 1U);
+  EXPECT_EQ(decoder.counters().count(dronecan::RxError::kUnacceptedType), 1U);
+}
+
+TEST(CandumpDecoder, ReportsMalformedLinesByNumberAndCarriesOn) {
+  CandumpDecoder decoder;
+  const Lines out = run(decoder, {"garbage", "", "(3.0) vcan0 07040665#FF7C0200043FFFC5"});
+  ASSERT_EQ(out.size(), 2U);
+  EXPECT_EQ(out[0].rfind("line 1: malformed input: ", 0), 0U) << out[0];
+  EXPECT_NE(out[1].find("RawCommand tid=5"), std::string::npos);
+  EXPECT_EQ(decoder.malformed_lines(), 1U);
+}
+
+TEST(CandumpDecoder, ReportsAbandonedTransfers) {
+  CandumpDecoder decoder;
+  // Start of an esc.Status, then a new start from the same node: the first never ended.
+  const Lines out = run(decoder, {"(4.0) vcan0 10040A2A#69F5010203043389", "(4.1) vcan0 10040A2A#69F501020304338A"});
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0], "(4.100000) vcan0 ABANDONED missing_frame: 1 unfinished transfer(s) dropped");
+}
+
+TEST(CandumpDecoder, SummaryCountsTypesAndRejectionKinds) {
+  CandumpDecoder decoder;
+  static_cast<void>(run(decoder, {"(5.0) vcan0 07040665#FF7C0200043FFFC5", "(5.1) vcan0 07040665#FF7C0200043FFFC6",
+                                  "nonsense", "(5.2) vcan0 1004D20A#010203C0"}));
+  const Lines summary = decoder.summary();
+  EXPECT_TRUE(contains(summary, "input lines: 4 (frames 3, malformed 1"));
+  EXPECT_TRUE(contains(summary, "transfers decoded: 2"));
+  EXPECT_TRUE(contains(summary, "    RawCommand: 2"));
+  EXPECT_TRUE(contains(summary, "    NodeStatus: 0"));
+  EXPECT_TRUE(contains(summary, "    unaccepted_type: 1"));
+  EXPECT_TRUE(contains(summary, "    bad_crc: 0"));
+  EXPECT_TRUE(contains(summary, "    dtid=1234 message: 1 frame(s)"));
+}
+
+TEST(CandumpDecoder, DecodesTheExampleLog) {
+  std::ifstream file(std::string(WINDHOVER_PROTOCOL_TEST_DATA_DIR) + "/example.candump");
+  ASSERT_TRUE(file);
+  Lines input;
+  for (std::string line; std::getline(file, line);) {
+    input.push_back(line);
+  }
+  CandumpDecoder decoder;
+  const Lines out = run(decoder, input);
+  // What make_example_candump.py puts in (see data/README.md).
+  EXPECT_EQ(decoder.decoded_count("NodeStatus"), 3U);
+  EXPECT_EQ(decoder.decoded_count("GetNodeInfo.Request"), 1U);
+  EXPECT_EQ(decoder.decoded_count("GetNodeInfo.Response"), 1U);
+  EXPECT_EQ(decoder.decoded_count("ArmingStatus"), 1U);
+  EXPECT_EQ(decoder.decoded_count("RawCommand"), 3U);
+  EXPECT_EQ(decoder.decoded_count("esc.Status"), 2U);
+  EXPECT_EQ(decoder.decode_error_count(), 0U);
+  EXPECT_EQ(decoder.malformed_lines(), 1U);
+  using dronecan::RxError;
+  EXPECT_EQ(decoder.counters().count(RxError::kBadCrc), 1U);
+  EXPECT_EQ(decoder.counters().count(RxError::kBadToggle), 1U);
+  EXPECT_EQ(decoder.counters().count(RxError::kUnacceptedType), 1U);
+  EXPECT_EQ(decoder.counters().count(RxError::kMalformedFrame), 1U);
+  EXPECT_EQ(decoder.counters().total_rejections(), 4U);
+  EXPECT_TRUE(contains(out, "prio=7 src=10 RawCommand tid=5 cmd=[8191,-8192,4096,-1]"));
+  EXPECT_TRUE(contains(out, "RawCommand tid=6 cmd=[1000,1000,1000,1000,1000]"));
+  EXPECT_TRUE(contains(out, "src=101 dst=10 GetNodeInfo.Response tid=0 status={uptime_sec=12 "));
+  EXPECT_TRUE(contains(out, "name=\"org.windhover.esc4\""));
+  EXPECT_TRUE(contains(out, "src=102 esc.Status tid=1 error_count=2 voltage=16.703125"));
+  EXPECT_TRUE(contains(out,
+                       "src=101 esc.Status tid=1 error_count=0 voltage=16.796875 current=1 "
+                       "temperature=313.25 rpm=4500"));
+  EXPECT_TRUE(contains(out, "ArmingStatus tid=0 status=255(FULLY_ARMED)"));
+  EXPECT_TRUE(contains(out, "ignored: remote frame"));
+}
+
+}  // namespace
+}  // namespace windhover::tools::candump

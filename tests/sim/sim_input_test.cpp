@@ -1,0 +1,110 @@
+// Bad input to windhover-sim: each option and gain-file problem gives one message that names the
+// problem and the fix.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "sil/sim/gain_file.hpp"
+#include "sil/sim/sim_options.hpp"
+
+namespace windhover::sil {
+namespace {
+
+std::string usage_error(const std::vector<std::string>& args) {
+  try {
+    (void)parse_sim_options(args);
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+struct BadOption {
+  std::vector<std::string> args;
+  const char* expected;
+};
+
+class SimOptionErrors : public ::testing::TestWithParam<BadOption> {};
+
+TEST_P(SimOptionErrors, NameTheProblem) {
+  const std::string message = usage_error(GetParam().args);
+  EXPECT_NE(message.find(GetParam().expected), std::string::npos) << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, SimOptionErrors,
+    ::testing::Values(
+        BadOption{{"--scenario", "paper"}, "--out DIR is required"},
+        BadOption{{"--out", "x", "--bogus"}, "unknown option '--bogus'; see --help"},
+        BadOption{{"--out", "x", "--rate-hz"}, "--rate-hz needs a value"},
+        BadOption{{"--out", "x", "--rate-hz", "fast"}, "--rate-hz expects a number, got 'fast'"},
+        BadOption{{"--out", "x", "--rate-hz", "5"}, "--rate-hz = 5 is out of range [10, 1e+06]"},
+        BadOption{{"--out", "x", "--duration-s", "1e9"}, "--duration-s = 1e9 is out of range"},
+        BadOption{{"--out", "x", "--seed", "-3"}, "--seed expects a whole number"},
+        BadOption{{"--out", "x", "--scenario", "loop"}, "unknown scenario 'loop'; known scenarios: paper, hover"},
+        BadOption{{"--out", "x", "--fidelity", "high"}, "--fidelity = 'high' is not one of: nominal, full"},
+        BadOption{{"--out", "x", "--substeps", "2.5"}, "--substeps expects a whole number"},
+        BadOption{{"--out", "x", "--delay-steps", "65"}, "--delay-steps = 65 is out of range [0, 64]"}),
+    [](const ::testing::TestParamInfo<BadOption>& p) { return "case" + std::to_string(p.index); });
+
+TEST(SimOptions, DefaultsAndOverridesParse) {
+  const SimOptions o = parse_sim_options({"--out", "d", "--scenario", "figure8", "--rate-hz", "400", "--seed", "7"});
+  EXPECT_EQ(o.scenario, "figure8");
+  EXPECT_EQ(o.out_dir, "d");
+  EXPECT_EQ(o.rate_hz.value(), 400.0);
+  EXPECT_EQ(o.seed, 7U);
+  EXPECT_FALSE(o.duration_s.has_value());
+}
+
+std::string gains_error(const std::string& json) {
+  try {
+    (void)parse_gains(parse_json_text(json, "gains 'test.json'"), "gains 'test.json'");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(GainFile, UnknownKeyIsNamedWithASuggestion) {
+  const std::string m = gains_error(R"({"roll": {"c11": 3}})");
+  EXPECT_NE(m.find("gains 'test.json': unknown key 'roll.c11'"), std::string::npos) << m;
+  EXPECT_NE(m.find("roll.c1"), std::string::npos) << m;
+}
+
+TEST(GainFile, OutOfRangeValueNamesKeyAndRange) {
+  const std::string m = gains_error(R"({"z": {"adaptation": {"eta_max": -1}}})");
+  EXPECT_NE(m.find("key 'z.adaptation.eta_max' = -1 is out of range [0, 100000]"), std::string::npos) << m;
+}
+
+TEST(GainFile, BadChoiceListsTheChoices) {
+  const std::string m = gains_error(R"({"yaw": {"switching": "smooth"}})");
+  EXPECT_NE(m.find("\"sgn\", \"sat\", \"tanh\""), std::string::npos) << m;
+}
+
+TEST(GainFile, InconsistentBoundsAreRejected) {
+  const std::string m = gains_error(R"({"x": {"adaptation": {"theta_min_ratio": 3, "theta_max_ratio": 2}}})");
+  EXPECT_NE(m.find("x.adaptation.theta_min_ratio"), std::string::npos) << m;
+}
+
+TEST(GainFile, PartialFileKeepsThePaperDefaults) {
+  const GainSet g = parse_gains(parse_json_text(R"({"roll": {"h": 1.5}, "observer": {"enabled": false}})", "t"), "t");
+  EXPECT_FLOAT_EQ(g.config.channel[control::kRoll].h, 1.5F);
+  EXPECT_FLOAT_EQ(g.config.channel[control::kPitch].h, 20.0F);
+  EXPECT_FALSE(g.config.observer.enabled);
+}
+
+TEST(GainFile, ShippedSetsLoad) {
+  for (const char* name : {"paper", "iris", "os4"}) {
+    EXPECT_NO_THROW((void)load_gains(find_gains(name))) << name;
+  }
+  try {
+    (void)find_gains("nope");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("available gain sets: iris, os4, paper"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace windhover::sil

@@ -1,0 +1,3 @@
+# Programs people run next to the flight code: the candump decoder and friends.
+add_subdirectory(candump)
+add_subdirectory(canping)
