@@ -53,7 +53,7 @@ struct CanOpenResult {
 /// Maps the errno of a failed step of open() to a status (the part of open() that has no I/O).
 [[nodiscard]] CanOpenStatus classify_open_error(CanOpenStep step, int error_number);
 
-/// Short name of a status, e.g. "no kernel CAN support".
+/// Short name of a status, e.g. "interface does not exist".
 [[nodiscard]] const char* to_string(CanOpenStatus status);
 
 /// Name of a step, e.g. "socket(PF_CAN, SOCK_RAW, CAN_RAW)".
@@ -79,7 +79,7 @@ class StampToMonotonic {
   [[nodiscard]] bool stale(std::int64_t stamp_ns) const;
   /// Records the offset from both clocks, read back to back.
   void measure(std::int64_t realtime_ns, std::int64_t monotonic_ns);
-  /// Reads the clocks (three system calls) and measure()s.
+  /// Reads the clocks (three reads: monotonic, wall, monotonic) and measure()s.
   void measure_now();
   /// `stamp_ns` (CLOCK_REALTIME) in microseconds of CLOCK_MONOTONIC, 0 if before its epoch.
   [[nodiscard]] std::uint64_t to_monotonic_us(std::int64_t stamp_ns) const;

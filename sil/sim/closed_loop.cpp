@@ -7,7 +7,6 @@
 #include <memory>
 #include <stdexcept>
 
-#include "firmware/control/cascade.hpp"
 #include "firmware/control/esc_map.hpp"
 #include "firmware/control/euler_kinematics.hpp"
 #include "sil/plant/disturbance.hpp"
@@ -24,8 +23,8 @@ constexpr double kMaxPlantStep_s = 1.0e-3;
 constexpr double kDivergedPositionError_m = 20.0;
 constexpr double kDivergedTilt_rad = 1.4;  // 80 deg
 
-// Wind of the gusty scenarios: steady breeze, three 1-cosine gusts and light Dryden turbulence,
-// acting at a centre of pressure 2 cm above the centre of mass.
+}  // namespace
+
 WindParams scenario_wind() {
   WindParams w;
   w.steady_m_s = {1.5, 0.5, 0.0};
@@ -53,8 +52,10 @@ WindParams scenario_wind() {
   return w;
 }
 
-std::unique_ptr<DisturbanceModel> make_disturbance(const ScenarioSpec& s, const control::VehicleParams<double>& truth,
-                                                   std::uint64_t seed) {
+namespace {
+
+std::unique_ptr<DisturbanceModel> make_disturbance(const ScenarioSpec& s, const std::optional<WindParams>& wind,
+                                                   const control::VehicleParams<double>& truth, std::uint64_t seed) {
   switch (s.disturbance) {
     case DisturbanceKind::kNone:
       return std::make_unique<NoDisturbance>();
@@ -65,7 +66,7 @@ std::unique_ptr<DisturbanceModel> make_disturbance(const ScenarioSpec& s, const 
       return std::make_unique<ConstantDisturbance>(GeneralizedForces{c[0], c[1], c[2], c[3], c[4], c[5]});
     }
     case DisturbanceKind::kWind:
-      return std::make_unique<WindDisturbance>(scenario_wind(), truth, seed);
+      return std::make_unique<WindDisturbance>(wind.value_or(scenario_wind()), truth, seed);
   }
   return nullptr;
 }
@@ -238,17 +239,13 @@ Summary run_closed_loop(const RunConfig& cfg, std::FILE* log_csv) {
   mismatch.inertia_z *= scenario_factor;
   const control::VehicleParams<double> truth = apply_mismatch(cfg.airframe, mismatch);
 
-  control::Cascade cascade;
-  const control::ConfigIssue issue = cascade.configure(controller_model(cfg.airframe), cfg.gains,
-                                                       static_cast<float>(cfg.rate_hz));
-  if (!issue.ok()) {
-    throw std::runtime_error(std::string("controller configuration: key '") + issue.key + "' = " +
-                             std::to_string(issue.value) + " is outside [" + std::to_string(issue.min) + ", " +
-                             std::to_string(issue.max) + "]" + (issue.reason ? std::string(": ") + issue.reason : ""));
-  }
+  const control::VehicleParams<float> model = controller_model(cfg.airframe);
+  const auto rate = static_cast<float>(cfg.rate_hz);
+  const std::unique_ptr<FlightController> controller =
+      cfg.make_controller ? cfg.make_controller(model, rate) : std::make_unique<CascadeController>(model, cfg.gains, rate);
 
   const int substeps = cfg.substeps > 0 ? cfg.substeps : default_substeps(cfg.rate_hz);
-  const std::unique_ptr<DisturbanceModel> disturbance = make_disturbance(sc, truth, cfg.seed);
+  const std::unique_ptr<DisturbanceModel> disturbance = make_disturbance(sc, cfg.wind, truth, cfg.seed);
   Plant plant(truth, sc.fidelity, substeps, disturbance.get());
   plant.reset(hover_state(truth, sc.initial_position_m, 0.0));
   SensorModel sensors(cfg.noise, cfg.delay_steps, cfg.seed, sc.fidelity);
@@ -280,9 +277,9 @@ Summary run_closed_loop(const RunConfig& cfg, std::FILE* log_csv) {
   for (; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt_s;
     const PlantState& x = plant.state();
-    const control::Setpoint sp = trajectory_setpoint(sc.trajectory, t);
-    const control::CascadeOutput& out = cascade.step(sensors.measure(x), sp);
-    const control::CascadeStatus& st = cascade.status();
+    const control::Setpoint sp = app::mission_setpoint(sc.mission, static_cast<float>(t));
+    const control::CascadeOutput& out = controller->step(sensors.measure(x), sp);
+    const control::CascadeStatus& st = controller->status();
 
     ActuatorInput input;
     if (sc.fidelity == Fidelity::kNominal) {
@@ -338,8 +335,8 @@ Summary run_closed_loop(const RunConfig& cfg, std::FILE* log_csv) {
 
   metrics.fill(summary);
   for (std::size_t i = 0; i < 6; ++i) {
-    summary.eta_hat_final[i] = static_cast<double>(cascade.status().channel[i].eta_hat);
-    summary.theta_hat_final[i] = static_cast<double>(cascade.status().channel[i].theta_hat);
+    summary.eta_hat_final[i] = static_cast<double>(controller->status().channel[i].eta_hat);
+    summary.theta_hat_final[i] = static_cast<double>(controller->status().channel[i].theta_hat);
   }
   summary.steps = k;
   summary.wall_time_s = std::chrono::duration<double>(stop - start).count();

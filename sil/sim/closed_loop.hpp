@@ -6,12 +6,17 @@
 #include <array>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include "firmware/control/controller_config.hpp"
 #include "firmware/control/vehicle_params.hpp"
 #include "sil/plant/mismatch.hpp"
 #include "sil/plant/sensor_model.hpp"
+#include "sil/plant/wind.hpp"
+#include "sil/sim/flight_controller.hpp"
 #include "sil/sim/scenario.hpp"
 
 namespace windhover::sil {
@@ -29,7 +34,12 @@ struct RunConfig {
   MismatchSpec mismatch{};        // applied on top of the scenario's mass/inertia mismatch
   SensorNoise noise{};
   int delay_steps{0};
+  std::optional<WindParams> wind;  // replaces scenario_wind() for DisturbanceKind::kWind
   double log_rate_hz{500.0};      // rows per second in log.csv; 0 = no log
+  // Builds the controller to fly from the nominal model and the rate; empty: the paper's cascade
+  // with `gains` (CascadeController).
+  std::function<std::unique_ptr<FlightController>(const control::VehicleParams<float>&, float rate_hz)>
+      make_controller;
 };
 
 // Everything summary.json reports. All metrics are taken over [settle_s, end of run].
@@ -64,6 +74,10 @@ struct Summary {
 // Opens `log_csv` (may be null for no log) and runs the whole scenario. Throws std::runtime_error
 // if the configuration cannot be used (the message names the key).
 [[nodiscard]] Summary run_closed_loop(const RunConfig& config, std::FILE* log_csv);
+
+// The wind of the gusty scenarios (hover, figure8): a steady breeze, three 1-cosine gusts and
+// light Dryden turbulence at a centre of pressure 2 cm above the centre of mass.
+[[nodiscard]] WindParams scenario_wind();
 
 // The substeps run_closed_loop() uses when config.substeps is 0.
 [[nodiscard]] int default_substeps(double rate_hz);

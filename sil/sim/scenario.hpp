@@ -14,18 +14,18 @@
 #include <string>
 #include <vector>
 
+#include "firmware/app/mission.hpp"
 #include "firmware/control/types.hpp"
 #include "sil/plant/plant_types.hpp"
 
 namespace windhover::sil {
 
 enum class DisturbanceKind : std::uint8_t { kNone, kPaper, kConstant, kWind };
-enum class Trajectory : std::uint8_t { kPaper, kHover, kStep, kFigure8 };
 
 struct ScenarioSpec {
   std::string name;
   std::string description;
-  Trajectory trajectory{Trajectory::kHover};
+  app::Mission mission{app::Mission::kHold};  // what the flight code flies (firmware/app/mission.hpp)
   std::string default_airframe;
   std::string default_gains;         // "" = the airframe's tuned set (gains/<airframe>.json)
   Fidelity fidelity{Fidelity::kFull};
@@ -37,9 +37,6 @@ struct ScenarioSpec {
   double mismatch{0.0};               // plant mass and inertias are (1 + mismatch) x nominal
   Eigen::Vector3d initial_position_m{0.0, 0.0, 1.0};
 };
-
-// The setpoint (with derivatives) of a trajectory at time t.
-[[nodiscard]] control::Setpoint trajectory_setpoint(Trajectory trajectory, double t_s);
 
 // All built-in scenarios, in the order --help lists them.
 [[nodiscard]] const std::vector<ScenarioSpec>& scenarios();

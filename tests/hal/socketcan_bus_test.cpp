@@ -127,7 +127,7 @@ class SocketCanBus : public ::testing::Test {
   void require_root(const char* what) {
     if (geteuid() == 0) return;
     if (under_ci()) FAIL() << what << " needs root";
-    GTEST_SKIP() << what << " needs root (it runs ip/tc on " << iface_ << ")";
+    GTEST_SKIP() << what << " needs root (tools/vcan-run gives root inside user-mode Linux)";
   }
 
   std::string iface_;
