@@ -26,6 +26,11 @@ option(WINDHOVER_BUILD_SIL "Build the plant, the simulators and the SIL nodes (h
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# The HAL contracts (hal/*.hpp: C++20 concepts and plain data) are header-only and needed by
+# every board, bare metal included; their Linux implementation is in hal/linux.
+add_library(windhover_hal_contracts INTERFACE)
+target_include_directories(windhover_hal_contracts INTERFACE ${PROJECT_SOURCE_DIR})
+
 add_subdirectory(firmware)
 
 if(WINDHOVER_BOARD STREQUAL "host" OR WINDHOVER_BOARD STREQUAL "linux-aarch64")

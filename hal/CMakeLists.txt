@@ -1,4 +1,12 @@
-# HAL contracts (header-only) and their Linux implementation (SocketCAN, POSIX clock).
-add_library(windhover_hal_contracts INTERFACE)
-target_include_directories(windhover_hal_contracts INTERFACE ${PROJECT_SOURCE_DIR})
+# Linux implementations of the HAL contracts (the contracts themselves, windhover_hal_contracts,
+# are defined at the top level: every board needs them). hal/memory holds in-memory ones for tests.
 add_subdirectory(linux)
+
+# Clock (clock_nanosleep on absolute deadlines), real-time set-up, telemetry stream.
+add_library(windhover_hal_linux STATIC linux/realtime.cpp)
+windhover_strict_warnings(windhover_hal_linux)
+find_package(Threads REQUIRED)
+target_link_libraries(windhover_hal_linux PUBLIC windhover_hal_contracts Threads::Threads)
+
+add_library(windhover_hal_memory INTERFACE)
+target_link_libraries(windhover_hal_memory INTERFACE windhover_hal_contracts)

@@ -1,3 +1,4 @@
 # Programs people run next to the flight code: the candump decoder and friends.
 add_subdirectory(candump)
 add_subdirectory(canping)
+add_subdirectory(jitter)

@@ -55,6 +55,13 @@ void Cascade::reset() {
   status_ = CascadeStatus{};
 }
 
+void Cascade::skip_observer_sample() {
+  for (DisturbanceObserver& o : observer_) {
+    o.restart_difference();
+  }
+  has_previous_measured_ = false;
+}
+
 Cascade::KnownForces Cascade::known_forces(const Vec3f& attitude_rad, const Vec3f& euler_rate_rad_s,
                                            const Vec3f& velocity_m_s, float net_rotor_speed) const {
   const VehicleParams<float>& p = nominal_;

@@ -53,6 +53,10 @@ class Cascade {
   // Integrals, adaptive estimates, observers and filters back to their initial values (on arming).
   void reset();
 
+  // The next step's sample does not follow the last one by exactly one period (a gap): the
+  // observers keep their estimates but skip one difference (disturbance_observer.hpp).
+  void skip_observer_sample();
+
   // One control step at the configured rate.
   const CascadeOutput& step(const VehicleState& state, const Setpoint& setpoint);
 

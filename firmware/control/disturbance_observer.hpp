@@ -37,6 +37,10 @@ class DisturbanceObserver {
     has_previous_ = false;
   }
 
+  // Keeps the estimate but forgets v[k-1]: after a gap in the samples the difference
+  // (v[k] - v[k-1])/dt would not be over one period (the flight loop's dt guard calls this).
+  void restart_difference() { has_previous_ = false; }
+
   // One sample: v_now is v[k], known_force is f_known averaged over the last period [k-1, k]
   // (same unit as F). Returns F_hat[k].
   float update(float v_now, float known_force) {

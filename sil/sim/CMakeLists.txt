@@ -1,12 +1,19 @@
 # The in-process closed loop (scenarios, metrics, log and summary) and windhover-sim.
+# Gain files: header-only use of the control library (the gain list and its validation), so
+# that tests which compile the control sources themselves can link it.
+add_library(windhover_sim_gains gain_file.cpp)
+target_include_directories(windhover_sim_gains PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(windhover_sim_gains PUBLIC windhover_sil_config Eigen3::Eigen)
+windhover_strict_warnings(windhover_sim_gains)
+
 add_library(windhover_sim
   closed_loop.cpp
-  gain_file.cpp
   scenario.cpp
   sim_options.cpp
   summary_json.cpp)
 target_include_directories(windhover_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(windhover_sim PUBLIC windhover_control windhover_plant windhover_sil_config nlohmann_json::nlohmann_json)
+target_link_libraries(windhover_sim PUBLIC windhover_control windhover_plant windhover_sim_gains windhover_sil_config
+  nlohmann_json::nlohmann_json)
 windhover_strict_warnings(windhover_sim)
 
 add_executable(windhover-sim main.cpp)

@@ -5,4 +5,5 @@ add_executable(windhover_benchmarks
   scenario_benchmark.cpp)
 windhover_strict_warnings(windhover_benchmarks)
 target_include_directories(windhover_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(windhover_benchmarks PRIVATE windhover_sim benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(windhover_benchmarks PRIVATE windhover_sim windhover_app windhover_hal_memory benchmark::benchmark
+  benchmark::benchmark_main)

@@ -59,3 +59,47 @@ BENCHMARK(BM_CascadeStep);
 
 }  // namespace
 }  // namespace windhover::control
+
+// ---- one flight-loop step with in-memory HAL implementations (hal/memory): sample check, safety,
+// cascade, ESC command, telemetry every 10th step, supervisor.
+#include "firmware/app/flight_loop.hpp"
+#include "hal/memory/memory_hal.hpp"
+
+namespace windhover::app {
+namespace {
+
+using MemoryBoard = hal::memory::MemoryBoard<TelemetryRecord>;
+
+void BM_FlightLoopStep(benchmark::State& bench) {
+  const auto airframe = sil::load_airframe_by_name("iris").params.cast<float>();
+  const auto gains = sil::load_gains(sil::find_gains("iris")).config;
+  static MemoryBoard board;
+  static FlightLoop<MemoryBoard> loop(board);
+  LoopConfig config;
+  config.mission = Mission::kFigure8;
+  if (!loop.configure(airframe, gains, config).ok()) {
+    bench.SkipWithError("configuration rejected");
+    return;
+  }
+  board.arming.request(hal::ArmRequest::kArm);
+  std::uint64_t k = 0;
+  for (auto _ : bench) {
+    hal::StateSample s;
+    s.timestamp_us = board.clock.now_ns() / 1000U;
+    s.valid = true;
+    const float t = static_cast<float>(k++ % 100000) * 1e-3F;
+    s.position_m = {2.0F * std::sin(0.63F * t), std::sin(1.26F * t), 1.5F};
+    s.attitude_rad = {0.05F * std::sin(3.0F * t), 0.05F * std::cos(3.0F * t), 0.0F};
+    board.state.publish(s);
+    loop.step(board.clock.now_ns());
+    board.clock.advance_ns(config.period_ns());
+    benchmark::DoNotOptimize(board.esc.last());
+  }
+  if (loop.safety().mode() != FlightMode::kArmed) {
+    bench.SkipWithError("the loop left armed mode");
+  }
+}
+BENCHMARK(BM_FlightLoopStep);
+
+}  // namespace
+}  // namespace windhover::app

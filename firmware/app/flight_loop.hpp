@@ -1,0 +1,205 @@
+// The flight loop: a fixed-rate step that reads the HAL inputs, checks them, runs
+// observer -> controller -> mixer -> ESC map and writes the outputs, behind FlightBoard (hal/board.hpp).
+//
+// dt is fixed by the configured rate (100 Hz to 8 kHz) and guarded: the controller always
+// integrates with 1/rate, and when the sample it flies on does not follow the last flown sample by
+// one period (a stall, dropped samples) the observers skip one difference instead of reading the
+// gap as a disturbance (Cascade::skip_observer_sample). No allocation after configure(), no
+// exceptions, no virtual calls: Board is a template parameter, one per binary.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/app/loop_config.hpp"
+#include "firmware/app/loop_supervisor.hpp"
+#include "firmware/app/mission.hpp"
+#include "firmware/app/safety.hpp"
+#include "firmware/app/state_check.hpp"
+#include "firmware/app/telemetry_record.hpp"
+#include "firmware/control/cascade.hpp"
+#include "hal/board.hpp"
+
+namespace windhover::app {
+
+// The controller's input from a checked sample.
+[[nodiscard]] inline control::VehicleState to_vehicle_state(const hal::StateSample& s) {
+  control::VehicleState v;
+  v.attitude_rad = control::Vec3f(s.attitude_rad[0], s.attitude_rad[1], s.attitude_rad[2]);
+  v.body_rate_rad_s = control::Vec3f(s.body_rate_rad_s[0], s.body_rate_rad_s[1], s.body_rate_rad_s[2]);
+  v.position_m = control::Vec3f(s.position_m[0], s.position_m[1], s.position_m[2]);
+  v.velocity_m_s = control::Vec3f(s.velocity_m_s[0], s.velocity_m_s[1], s.velocity_m_s[2]);
+  v.rotor_speed_rad_s = s.rotor_speed_rad_s;
+  v.rotor_speed_valid = s.rotor_speed_valid;
+  return v;
+}
+
+template <typename Board>
+  requires hal::FlightBoard<Board, TelemetryRecord>
+class FlightLoop {
+ public:
+  explicit FlightLoop(Board& board) : board_(board) {}
+
+  // Validates and applies the configuration; on failure nothing changes and the loop stays
+  // disarmed. Call before the first step, never from the loop.
+  [[nodiscard]] control::ConfigIssue configure(const control::VehicleParams<float>& nominal,
+                                               const control::ControllerConfig& gains, const LoopConfig& loop) {
+    control::ConfigIssue issue = validate(loop);
+    if (!issue.ok()) {
+      return issue;
+    }
+    issue = cascade_.configure(nominal, gains, loop.rate_hz);
+    if (!issue.ok()) {
+      return issue;
+    }
+    config_ = loop;
+    period_ns_ = loop.period_ns();
+    stale_limit_us_ = loop.stale_limit_us();
+    weight_N_ = nominal.mass_kg * nominal.gravity_m_s2;
+    safety_ = SafetyMonitor(loop.safety);
+    supervisor_.configure(period_ns_);
+    return issue;
+  }
+
+  // One step, started at deadline_ns (the time it was scheduled for; the supervisor measures how
+  // late it actually began).
+  void step(std::uint64_t deadline_ns) {
+    const std::uint64_t start_ns = board_.clock.now_ns();
+    const std::uint64_t now_us = start_ns / 1000U;
+    board_.service(now_us);
+
+    hal::StateSample sample;
+    const bool have = board_.state.latest(sample);
+    last_check_ = check_sample(have, sample, now_us, stale_limit_us_, has_sequence_, last_sequence_, config_.limits);
+    if (have && last_check_ != SampleCheck::kStale && last_check_ != SampleCheck::kRepeat) {
+      has_sequence_ = true;
+      last_sequence_ = sample.sequence;
+    }
+
+    SafetyInput in;
+    in.request = board_.arming.poll();
+    in.sample = last_check_;
+    if (in.request == hal::ArmRequest::kArm && last_check_ == SampleCheck::kFresh &&
+        safety_.mode() == FlightMode::kDisarmed) {
+      in.thrust_demand_ratio = thrust_demand_ratio_at_arming(sample);
+    }
+    const SafetyDecision decision = safety_.update(in);
+
+    if (decision.just_armed) {
+      cascade_.reset();
+      steps_since_arming_ = 0;
+      has_flown_ = false;
+    }
+    if (decision.mode == FlightMode::kArmed) {
+      if (decision.fly) {
+        fly(sample);
+      }
+      // else: a single rejected or repeated sample holds the last command for one period
+      ++steps_since_arming_;
+    } else {
+      command_ = hal::EscCommand{};  // the safe command: all zero, not armed
+    }
+    board_.esc.write(command_);
+
+    ++steps_;
+    if (config_.telemetry_every_steps != 0 && steps_ % config_.telemetry_every_steps == 0) {
+      publish(now_us, sample);
+    }
+    supervisor_.record(deadline_ns, start_ns, board_.clock.now_ns());
+  }
+
+  // Runs at the configured rate on absolute deadlines until `stop` becomes true or max_steps
+  // steps have run (0: no limit). A step that starts more than a period late moves the schedule
+  // (no burst of catch-up steps); the supervisor has counted the overrun.
+  void run(const volatile bool& stop, std::uint64_t max_steps = 0) {
+    std::uint64_t deadline = board_.clock.now_ns() + period_ns_;
+    for (std::uint64_t n = 0; !stop && (max_steps == 0 || n < max_steps); ++n) {
+      board_.clock.sleep_until_ns(deadline);
+      step(deadline);
+      deadline += period_ns_;
+      const std::uint64_t now = board_.clock.now_ns();
+      if (now > deadline + period_ns_) {
+        deadline = now + period_ns_;
+      }
+    }
+  }
+
+  [[nodiscard]] const LoopSupervisor& supervisor() const { return supervisor_; }
+  [[nodiscard]] const SafetyMonitor& safety() const { return safety_; }
+  [[nodiscard]] const control::Cascade& cascade() const { return cascade_; }
+  [[nodiscard]] const hal::EscCommand& command() const { return command_; }
+  [[nodiscard]] SampleCheck last_check() const { return last_check_; }
+  [[nodiscard]] std::uint64_t steps() const { return steps_; }
+  [[nodiscard]] std::uint64_t dt_guard_trips() const { return dt_guard_trips_; }
+  [[nodiscard]] const LoopConfig& config() const { return config_; }
+
+ private:
+  void fly(const hal::StateSample& sample) {
+    // dt guard: the sample must follow the last flown one by one period (within half a period).
+    if (has_flown_) {
+      const std::uint64_t gap_us = sample.timestamp_us - last_flown_us_;
+      const std::uint64_t period_us = period_ns_ / 1000U;
+      if (gap_us > period_us + period_us / 2U || gap_us < period_us / 2U) {
+        cascade_.skip_observer_sample();
+        ++dt_guard_trips_;
+      }
+    }
+    const float t_s = static_cast<float>(steps_since_arming_) * cascade_.dt_s();
+    const control::CascadeOutput& out = cascade_.step(to_vehicle_state(sample), mission_setpoint(config_.mission, t_s));
+    command_.raw = out.esc_raw;
+    command_.armed = true;
+    has_flown_ = true;
+    last_flown_us_ = sample.timestamp_us;
+  }
+
+  // The thrust the controller would command on the first armed step, over the weight: a dry run
+  // of one step from the reset state (the estimates are reset again when arming goes through).
+  float thrust_demand_ratio_at_arming(const hal::StateSample& sample) {
+    cascade_.reset();
+    const float thrust_N =
+        cascade_.step(to_vehicle_state(sample), mission_setpoint(config_.mission, 0.0F)).demand.thrust_N;
+    cascade_.reset();
+    return thrust_N / weight_N_;
+  }
+
+  void publish(std::uint64_t now_us, const hal::StateSample& sample) {
+    TelemetryRecord r;
+    r.time_us = now_us;
+    r.step = steps_;
+    r.mode = safety_.mode();
+    r.failsafe_reason = safety_.failsafe_reason();
+    r.last_refusal = safety_.last_refusal();
+    r.last_sample = last_check_;
+    r.safety = safety_.counters();
+    r.overruns = supervisor_.overruns();
+    r.rate_violations = supervisor_.rate_violations();
+    r.dt_guard_trips = dt_guard_trips_;
+    r.exec_max_ns = supervisor_.execution().max_ns;
+    r.period_error_max_ns = supervisor_.period_error().max_ns;
+    r.position_m = sample.position_m;
+    r.attitude_rad = sample.attitude_rad;
+    r.esc_raw = command_.raw;
+    r.disturbance_estimate = cascade_.status().disturbance_estimate;
+    r.thrust_demand_N = cascade_.output().demand.thrust_N;
+    (void)board_.telemetry.publish(r);  // non-blocking; the sink counts what it drops
+  }
+
+  Board& board_;
+  LoopConfig config_{};
+  control::Cascade cascade_{};
+  SafetyMonitor safety_{};
+  LoopSupervisor supervisor_{};
+  hal::EscCommand command_{};
+  std::uint64_t period_ns_{1'000'000};
+  std::uint64_t stale_limit_us_{3000};
+  float weight_N_{1.0F};
+  SampleCheck last_check_{SampleCheck::kNone};
+  bool has_sequence_{false};
+  std::uint32_t last_sequence_{0};
+  bool has_flown_{false};
+  std::uint64_t last_flown_us_{0};
+  std::uint64_t steps_{0};
+  std::uint64_t steps_since_arming_{0};
+  std::uint64_t dt_guard_trips_{0};
+};
+
+}  // namespace windhover::app

@@ -1,0 +1,114 @@
+// In-memory implementations of the HAL contracts: a clock that only moves when told (or when
+// slept on), a state input the caller sets, an ESC output that keeps what it was given, an arming
+// input fed from a queue, a telemetry sink that counts. For tests and benchmarks of the flight
+// loop on the host, with nothing but memory behind them. No allocation.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "hal/arming_input.hpp"
+#include "hal/esc_output.hpp"
+#include "hal/state_input.hpp"
+#include "hal/telemetry.hpp"
+
+namespace windhover::hal::memory {
+
+class ManualClock {
+ public:
+  [[nodiscard]] std::uint64_t now_ns() const { return now_ns_; }
+  void sleep_until_ns(std::uint64_t deadline_ns) {
+    if (deadline_ns > now_ns_) {
+      now_ns_ = deadline_ns;  // sleeping is instant: time jumps to the deadline
+    }
+  }
+  void advance_ns(std::uint64_t dt_ns) { now_ns_ += dt_ns; }
+  void set_ns(std::uint64_t t_ns) { now_ns_ = t_ns; }
+
+ private:
+  std::uint64_t now_ns_{1'000'000'000ULL};
+};
+
+class MemoryStateInput {
+ public:
+  [[nodiscard]] bool latest(StateSample& out) const {
+    if (!has_) {
+      return false;
+    }
+    out = sample_;
+    return true;
+  }
+  // Publishes a new sample (sequence increments, like an estimator's output).
+  void publish(StateSample sample) {
+    sample.sequence = ++sequence_;
+    sample_ = sample;
+    has_ = true;
+  }
+  void clear() { has_ = false; }
+
+ private:
+  StateSample sample_{};
+  std::uint32_t sequence_{0};
+  bool has_{false};
+};
+
+class MemoryEsc {
+ public:
+  void write(const EscCommand& command) {
+    last_ = command;
+    ++writes_;
+  }
+  [[nodiscard]] const EscCommand& last() const { return last_; }
+  [[nodiscard]] std::uint64_t writes() const { return writes_; }
+
+ private:
+  EscCommand last_{};
+  std::uint64_t writes_{0};
+};
+
+class MemoryArming {
+ public:
+  [[nodiscard]] ArmRequest poll() {
+    const ArmRequest r = pending_;
+    pending_ = ArmRequest::kNone;
+    return r;
+  }
+  void request(ArmRequest r) { pending_ = r; }
+
+ private:
+  ArmRequest pending_{ArmRequest::kNone};
+};
+
+template <typename Record>
+class MemoryTelemetry {
+ public:
+  bool publish(const Record& r) {
+    last_ = r;
+    ++records_;
+    return true;
+  }
+  bool log(LogLevel /*level*/, const char* /*text*/) {
+    ++lines_;
+    return true;
+  }
+  [[nodiscard]] const Record& last() const { return last_; }
+  [[nodiscard]] std::uint64_t records() const { return records_; }
+
+ private:
+  Record last_{};
+  std::uint64_t records_{0};
+  std::uint64_t lines_{0};
+};
+
+// A complete board of memory parts.
+template <typename Record>
+struct MemoryBoard {
+  ManualClock clock;
+  MemoryStateInput state;
+  MemoryEsc esc;
+  MemoryArming arming;
+  MemoryTelemetry<Record> telemetry;
+  void service(std::uint64_t /*now_us*/) {}
+};
+
+}  // namespace windhover::hal::memory

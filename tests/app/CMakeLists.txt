@@ -1,0 +1,18 @@
+# Tests of the flight loop (firmware/app) on memory boards.
+windhover_add_gtest(app_loop_test
+  SOURCES safety_test.cpp equivalence_test.cpp supervisor_test.cpp
+  LIBS windhover_app windhover_hal_memory windhover_sim
+  LABELS app)
+
+# Zero allocation: this binary replaces malloc and operator new, and compiles the control library
+# itself with Eigen's run-time no-malloc switch and with assertions on, so the check is live.
+add_executable(app_no_alloc_test no_alloc_test.cpp
+  ${PROJECT_SOURCE_DIR}/firmware/control/cascade.cpp
+  ${PROJECT_SOURCE_DIR}/firmware/control/mixer.cpp
+  ${PROJECT_SOURCE_DIR}/firmware/control/sliding_mode_channel.cpp)
+windhover_strict_warnings(app_no_alloc_test)
+target_compile_definitions(app_no_alloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC EIGEN_RUNTIME_NO_MALLOC_DEFINED=1)
+target_compile_options(app_no_alloc_test PRIVATE -UNDEBUG)
+target_link_libraries(app_no_alloc_test PRIVATE windhover_hal_memory windhover_sil_config windhover_sim_gains
+  Eigen3::Eigen GTest::gtest GTest::gtest_main)
+gtest_discover_tests(app_no_alloc_test PROPERTIES LABELS app)

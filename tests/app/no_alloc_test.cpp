@@ -1,0 +1,114 @@
+// No allocation after initialization: 100,000 flight-loop steps under a counting global
+// operator new and malloc, with Eigen's run-time no-malloc check armed, must allocate nothing.
+// This binary compiles the control library's sources itself with EIGEN_RUNTIME_NO_MALLOC and with
+// assertions on (see CMakeLists.txt), so that Eigen's check is live, which it is not under NDEBUG.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "firmware/app/flight_loop.hpp"
+#include "hal/memory/memory_hal.hpp"
+#include "sil/config/airframe.hpp"
+#include "sil/sim/gain_file.hpp"
+
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* __libc_calloc(std::size_t, std::size_t);
+extern "C" void* __libc_realloc(void*, std::size_t);
+extern "C" void __libc_free(void*);
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<std::uint64_t> g_allocations{0};
+void count() {
+  if (g_counting.load(std::memory_order_relaxed)) {
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+}  // namespace
+
+// glibc lets a program interpose malloc and friends; operator new calls malloc, but is replaced
+// too in case the standard library's does not.
+extern "C" void* malloc(std::size_t n) {
+  count();
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(std::size_t n, std::size_t size) {
+  count();
+  return __libc_calloc(n, size);
+}
+extern "C" void* realloc(void* p, std::size_t n) {
+  count();
+  return __libc_realloc(p, n);
+}
+extern "C" void free(void* p) { __libc_free(p); }
+void* operator new(std::size_t n) {
+  count();
+  void* p = __libc_malloc(n == 0 ? 1 : n);
+  if (p == nullptr) {
+    throw std::bad_alloc();
+  }
+  return p;
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete[](void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
+
+namespace windhover::app {
+namespace {
+
+using Board = hal::memory::MemoryBoard<TelemetryRecord>;
+
+TEST(FlightLoopAllocation, HundredThousandStepsAllocateNothing) {
+  static_assert(EIGEN_RUNTIME_NO_MALLOC_DEFINED, "this test needs Eigen's run-time check");
+  const control::VehicleParams<float> nominal = sil::load_airframe_by_name("iris").params.cast<float>();
+  const control::ControllerConfig gains = sil::load_gains(sil::find_gains("iris")).config;
+  LoopConfig config;
+  config.mission = Mission::kFigure8;
+  config.telemetry_every_steps = 10;
+  static Board board;
+  static FlightLoop<Board> loop(board);
+  ASSERT_TRUE(loop.configure(nominal, gains, config).ok());
+  board.arming.request(hal::ArmRequest::kArm);
+
+  // Sanity: the counter sees an allocation when there is one.
+  g_counting = true;
+  void* probe = std::malloc(16);
+  g_counting = false;
+  std::free(probe);
+  ASSERT_EQ(g_allocations.load(), 1U);
+  g_allocations = 0;
+
+  Eigen::internal::set_is_malloc_allowed(false);
+  g_counting = true;
+  for (int k = 0; k < 100000; ++k) {
+    hal::StateSample s;
+    s.timestamp_us = board.clock.now_ns() / 1000U;
+    s.valid = true;
+    const float t = static_cast<float>(k) * 1e-3F;
+    s.position_m = {2.0F * std::sin(0.63F * t), std::sin(1.26F * t), 1.5F};
+    s.velocity_m_s = {1.26F * std::cos(0.63F * t), 1.26F * std::cos(1.26F * t), 0.0F};
+    s.attitude_rad = {0.05F * std::sin(3.0F * t), 0.05F * std::cos(3.0F * t), 0.0F};
+    s.rotor_speed_valid = true;
+    s.rotor_speed_rad_s = {790.0F, 800.0F, 795.0F, 805.0F};
+    if (k % 997 == 500) {
+      s.attitude_rad[0] = NAN;  // the rejection path runs too
+    }
+    board.state.publish(s);
+    loop.step(board.clock.now_ns());
+    board.clock.advance_ns(config.period_ns());
+  }
+  g_counting = false;
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(g_allocations.load(), 0U);
+  EXPECT_EQ(loop.safety().mode(), FlightMode::kArmed);
+  EXPECT_EQ(loop.steps(), 100000U);
+  EXPECT_GT(loop.safety().counters().rejected_samples, 90U);
+  EXPECT_EQ(board.telemetry.records(), 10000U);
+}
+
+}  // namespace
+}  // namespace windhover::app
