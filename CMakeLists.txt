@@ -35,6 +35,7 @@ add_subdirectory(firmware)
 
 if(WINDHOVER_BOARD STREQUAL "host" OR WINDHOVER_BOARD STREQUAL "linux-aarch64")
   add_subdirectory(hal)
+  add_subdirectory(boards/linux)
   if(WINDHOVER_BUILD_SIL)
     add_subdirectory(sil)
     add_subdirectory(tools)
@@ -52,5 +53,11 @@ if(WINDHOVER_BOARD STREQUAL "host" OR WINDHOVER_BOARD STREQUAL "linux-aarch64")
 endif()
 
 if(NOT WINDHOVER_BOARD STREQUAL "host")
+  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/boards/${WINDHOVER_BOARD}/CMakeLists.txt)
+    message(FATAL_ERROR "WINDHOVER_BOARD=${WINDHOVER_BOARD}: no such board (a folder under boards/, or host)")
+  endif()
+  # Boards register their own tests (e.g. the qemu equivalence run of mps2-an500); ctest reads
+  # them from the top of the build tree, so testing is enabled here.
+  enable_testing()
   add_subdirectory(boards/${WINDHOVER_BOARD})
 endif()

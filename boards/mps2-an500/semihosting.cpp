@@ -65,3 +65,10 @@ void exit(int status) {
 }
 
 }  // namespace windhover::boards::mps2
+
+// A trap (HardFault, unexpected exception, abort) ends the emulation with status 100 + reason,
+// so that a crashing test fails at once instead of spinning until ctest's timeout.
+extern "C" void windhover_board_on_trap(std::uint32_t reason) {
+  windhover::boards::mps2::write0("trap: unexpected exception or abort, exiting\n");
+  windhover::boards::mps2::exit(100 + static_cast<int>(reason));
+}

@@ -4,8 +4,6 @@
 
 #include "boards/common/cortex_m/runtime.hpp"
 
-int main();
-
 namespace {
 
 constexpr std::size_t kExternalInterrupts = 32;
@@ -30,7 +28,7 @@ extern "C" {
 
 [[noreturn]] void Reset_Handler() {
   windhover::boards::cortex_m::runtime_init();
-  main();
+  windhover::boards::cortex_m::call_main();
   windhover::boards::cortex_m::trap(windhover::boards::cortex_m::kTrapMainReturned);
 }
 

@@ -108,19 +108,25 @@ class FlightLoop {
   }
 
   // Runs at the configured rate on absolute deadlines until `stop` becomes true or max_steps
-  // steps have run (0: no limit). A step that starts more than a period late moves the schedule
-  // (no burst of catch-up steps); the supervisor has counted the overrun.
-  void run(const volatile bool& stop, std::uint64_t max_steps = 0) {
+  // steps have run (0: no limit), calling after_step() after each step (a host program's log; the
+  // flight code needs nothing there). A step that starts more than a period late moves the
+  // schedule (no burst of catch-up steps); the supervisor has counted the overrun.
+  template <typename AfterStep>
+  void run(const volatile bool& stop, std::uint64_t max_steps, AfterStep&& after_step) {
     std::uint64_t deadline = board_.clock.now_ns() + period_ns_;
     for (std::uint64_t n = 0; !stop && (max_steps == 0 || n < max_steps); ++n) {
       board_.clock.sleep_until_ns(deadline);
       step(deadline);
+      after_step();
       deadline += period_ns_;
       const std::uint64_t now = board_.clock.now_ns();
       if (now > deadline + period_ns_) {
         deadline = now + period_ns_;
       }
     }
+  }
+  void run(const volatile bool& stop, std::uint64_t max_steps = 0) {
+    run(stop, max_steps, [] {});
   }
 
   [[nodiscard]] const LoopSupervisor& supervisor() const { return supervisor_; }
@@ -131,6 +137,8 @@ class FlightLoop {
   [[nodiscard]] std::uint64_t steps() const { return steps_; }
   [[nodiscard]] std::uint64_t dt_guard_trips() const { return dt_guard_trips_; }
   [[nodiscard]] const LoopConfig& config() const { return config_; }
+  // The setpoint of the last step the controller ran (the mission at its time since arming).
+  [[nodiscard]] const control::Setpoint& setpoint() const { return setpoint_; }
 
  private:
   void fly(const hal::StateSample& sample) {
@@ -144,7 +152,8 @@ class FlightLoop {
       }
     }
     const float t_s = static_cast<float>(steps_since_arming_) * cascade_.dt_s();
-    const control::CascadeOutput& out = cascade_.step(to_vehicle_state(sample), mission_setpoint(config_.mission, t_s));
+    setpoint_ = mission_setpoint(config_.mission, t_s);
+    const control::CascadeOutput& out = cascade_.step(to_vehicle_state(sample), setpoint_);
     command_.raw = out.esc_raw;
     command_.armed = true;
     has_flown_ = true;
@@ -189,6 +198,7 @@ class FlightLoop {
   SafetyMonitor safety_{};
   LoopSupervisor supervisor_{};
   hal::EscCommand command_{};
+  control::Setpoint setpoint_{};
   std::uint64_t period_ns_{1'000'000};
   std::uint64_t stale_limit_us_{3000};
   float weight_N_{1.0F};

@@ -3,6 +3,7 @@
 add_library(windhover_control
   cascade.cpp
   mixer.cpp
+  pid_cascade.cpp
   sliding_mode_channel.cpp)
 target_include_directories(windhover_control PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_control PUBLIC Eigen3::Eigen)

@@ -178,7 +178,7 @@ class PidCascade {
   [[nodiscard]] float thrust_max_N() const { return thrust_max_N_; }
 
  private:
-  [[nodiscard]] Vec3f velocity_control(const VehicleState& state, const Setpoint& sp, Vec3f& thrust_N);
+  [[nodiscard]] Vec3f velocity_control(const VehicleState& state, const Setpoint& sp);
   [[nodiscard]] Vec3f attitude_control(const Eigen::Quaternionf& q, const Eigen::Quaternionf& q_sp,
                                        float yaw_rate_ref_rad_s) const;
   [[nodiscard]] Vec3f rate_control(const VehicleState& state, const Vec3f& rate_sp_rad_s);

@@ -11,6 +11,7 @@ add_library(windhover_dronecan STATIC
   messages/esc_status.cpp
   messages/arming_status.cpp
   messages/ahrs_solution.cpp
+  messages/vehicle_state.cpp
 )
 target_include_directories(windhover_dronecan PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(windhover_dronecan PUBLIC cxx_std_20)

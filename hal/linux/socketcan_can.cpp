@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <cstring>
 #include <ctime>
+#include <limits>
 #include <system_error>
 #include <utility>
 
@@ -198,11 +199,19 @@ void StampToMonotonic::measure(std::int64_t realtime_ns, std::int64_t monotonic_
 }
 
 void StampToMonotonic::measure_now() {
-  // The wall clock read between two monotonic reads: their midpoint is when it was read.
-  const std::int64_t mono_before = to_ns(now(CLOCK_MONOTONIC));
-  const std::int64_t real = to_ns(now(CLOCK_REALTIME));
-  const std::int64_t mono_after = to_ns(now(CLOCK_MONOTONIC));
-  measure(real, mono_before + (mono_after - mono_before) / 2);
+  // The wall clock read between two monotonic reads, whose midpoint is taken as the time of the
+  // wall clock read; of three tries the one with the shortest window wins (a preemption between
+  // the reads would make the midpoint wrong by up to half the window).
+  std::int64_t best_window = std::numeric_limits<std::int64_t>::max();
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const std::int64_t mono_before = to_ns(now(CLOCK_MONOTONIC));
+    const std::int64_t real = to_ns(now(CLOCK_REALTIME));
+    const std::int64_t mono_after = to_ns(now(CLOCK_MONOTONIC));
+    if (mono_after - mono_before < best_window) {
+      best_window = mono_after - mono_before;
+      measure(real, mono_before + best_window / 2);
+    }
+  }
 }
 
 std::uint64_t StampToMonotonic::to_monotonic_us(std::int64_t stamp_ns) const {
@@ -217,7 +226,10 @@ SocketCan::SocketCan(SocketCan&& other) noexcept
       kernel_timestamps_(other.kernel_timestamps_),
       stamp_clock_(other.stamp_clock_),
       last_error_(other.last_error_),
-      counters_(other.counters_) {}
+      counters_(other.counters_),
+      rx_batch_(other.rx_batch_),
+      rx_next_(std::exchange(other.rx_next_, 0)),
+      rx_count_(std::exchange(other.rx_count_, 0)) {}
 
 SocketCan& SocketCan::operator=(SocketCan&& other) noexcept {
   if (this != &other) {
@@ -227,6 +239,9 @@ SocketCan& SocketCan::operator=(SocketCan&& other) noexcept {
     stamp_clock_ = other.stamp_clock_;
     last_error_ = other.last_error_;
     counters_ = other.counters_;
+    rx_batch_ = other.rx_batch_;
+    rx_next_ = std::exchange(other.rx_next_, 0);
+    rx_count_ = std::exchange(other.rx_count_, 0);
   }
   return *this;
 }
@@ -335,72 +350,152 @@ bool SocketCan::send(const CanFrame& frame) {
   return false;
 }
 
-bool SocketCan::receive(CanFrame& frame) {
-  if (fd_ < 0) return false;
-  for (int discarded = 0; discarded <= kMaxDiscardsPerReceive; ++discarded) {
-    canfd_frame raw{};  // large enough for CAN FD, so that one is read whole and recognised
-    iovec vector{&raw, sizeof raw};
-    alignas(cmsghdr) unsigned char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))];
-    msghdr message{};
-    message.msg_iov = &vector;
-    message.msg_iovlen = 1;
-    message.msg_control = control;
-    message.msg_controllen = sizeof control;
-
-    const ssize_t length = recvmsg(fd_, &message, MSG_DONTWAIT);
-    if (length < 0) {
+std::size_t SocketCan::send_batch(std::span<const CanFrame> frames) {
+  constexpr std::size_t kBatch = 64;
+  std::size_t queued = 0;
+  while (queued < frames.size()) {
+    std::array<can_frame, kBatch> raw{};
+    std::array<iovec, kBatch> vectors{};
+    std::array<mmsghdr, kBatch> messages{};
+    std::size_t n = 0;
+    for (; n < kBatch && queued + n < frames.size(); ++n) {
+      const CanFrame& f = frames[queued + n];
+      if (!f.extended || f.id > CanFrame::kExtendedIdMask || f.dlc > CanFrame::kMaxDataBytes) {
+        break;  // refused below, one by one, with its counter
+      }
+      raw[n].can_id = f.id | CAN_EFF_FLAG;
+      raw[n].len = f.dlc;
+      std::memcpy(raw[n].data, f.data.data(), f.dlc);
+      vectors[n] = iovec{&raw[n], sizeof(can_frame)};
+      messages[n].msg_hdr.msg_iov = &vectors[n];
+      messages[n].msg_hdr.msg_iovlen = 1;
+    }
+    if (n == 0) {
+      if (!send(frames[queued])) {
+        return queued;
+      }
+      ++queued;
+      continue;
+    }
+    if (fd_ < 0) {
+      counters_.tx_errors += frames.size() - queued;
+      last_error_ = EBADF;
+      return queued;
+    }
+    const int sent = sendmmsg(fd_, messages.data(), static_cast<unsigned>(n), MSG_DONTWAIT);
+    if (sent < 0) {
       const int e = errno;
-      if (e == EAGAIN || e == EWOULDBLOCK) return false;
-      if (e == EINTR) continue;
-      ++counters_.rx_errors;
       last_error_ = e;
+      if (is_would_block(e)) {
+        counters_.tx_would_block += frames.size() - queued;
+      } else {
+        counters_.tx_errors += frames.size() - queued;
+      }
+      return queued;
+    }
+    counters_.tx_ok += static_cast<std::uint64_t>(sent);
+    queued += static_cast<std::size_t>(sent);
+    if (static_cast<std::size_t>(sent) < n) {
+      counters_.tx_would_block += frames.size() - queued;  // the queue filled up mid-batch
+      return queued;
+    }
+  }
+  return queued;
+}
+
+bool SocketCan::receive(CanFrame& frame) {
+  if (rx_next_ == rx_count_ && !refill()) {
+    return false;
+  }
+  frame = rx_batch_[rx_next_++];
+  return true;
+}
+
+// One recvmmsg; keeps the good frames, counts and drops the rest. False when nothing good came
+// (after at most a few reads, so that a flood of junk cannot hold the caller).
+bool SocketCan::refill() {
+  rx_next_ = 0;
+  rx_count_ = 0;
+  if (fd_ < 0) return false;
+  constexpr std::size_t kControlBytes = CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t));
+  for (int attempt = 0; attempt * static_cast<int>(kReceiveBatch) <= kMaxDiscardsPerReceive; ++attempt) {
+    std::array<canfd_frame, kReceiveBatch> raw{};  // CAN FD sized: such a frame is read whole and recognised
+    std::array<iovec, kReceiveBatch> vectors{};
+    std::array<mmsghdr, kReceiveBatch> messages{};
+    alignas(cmsghdr) std::array<std::array<unsigned char, kControlBytes>, kReceiveBatch> control{};
+    for (std::size_t i = 0; i < kReceiveBatch; ++i) {
+      vectors[i] = iovec{&raw[i], sizeof(canfd_frame)};
+      messages[i].msg_hdr.msg_iov = &vectors[i];
+      messages[i].msg_hdr.msg_iovlen = 1;
+      messages[i].msg_hdr.msg_control = control[i].data();
+      messages[i].msg_hdr.msg_controllen = kControlBytes;
+    }
+    const int got = recvmmsg(fd_, messages.data(), kReceiveBatch, MSG_DONTWAIT, nullptr);
+    if (got < 0) {
+      const int e = errno;
+      if (e == EINTR) continue;
+      if (e != EAGAIN && e != EWOULDBLOCK) {
+        ++counters_.rx_errors;
+        last_error_ = e;
+      }
       return false;
     }
-    bool stamped = false;
-    timespec stamp{};
-    for (cmsghdr* c = CMSG_FIRSTHDR(&message); c != nullptr; c = CMSG_NXTHDR(&message, c)) {
-      if (c->cmsg_level != SOL_SOCKET) continue;
-      if (c->cmsg_type == SCM_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof stamp)) {
-        std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
-        stamped = true;
-      } else if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(std::uint32_t))) {
-        std::uint32_t dropped = 0;
-        std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
-        counters_.rx_kernel_dropped = dropped;
+    for (std::size_t m = 0; m < static_cast<std::size_t>(got); ++m) {
+      msghdr& message = messages[m].msg_hdr;
+      const auto length = static_cast<ssize_t>(messages[m].msg_len);
+      const canfd_frame& r = raw[m];
+      bool stamped = false;
+      timespec stamp{};
+      for (cmsghdr* c = CMSG_FIRSTHDR(&message); c != nullptr; c = CMSG_NXTHDR(&message, c)) {
+        if (c->cmsg_level != SOL_SOCKET) continue;
+        if (c->cmsg_type == SCM_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof stamp)) {
+          std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
+          stamped = true;
+        } else if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(std::uint32_t))) {
+          std::uint32_t dropped = 0;
+          std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
+          counters_.rx_kernel_dropped = dropped;
+        }
       }
+      if ((r.can_id & CAN_ERR_FLAG) != 0 && length == static_cast<ssize_t>(CAN_MTU)) {
+        ++counters_.rx_bus_errors;
+        continue;
+      }
+      const bool malformed = (message.msg_flags & MSG_TRUNC) != 0 ||
+                             length != static_cast<ssize_t>(CAN_MTU) ||  // CAN FD or short
+                             (r.can_id & CAN_RTR_FLAG) != 0 || (r.can_id & CAN_EFF_FLAG) == 0 ||
+                             r.len > CanFrame::kMaxDataBytes;
+      if (malformed) {
+        ++counters_.rx_malformed;
+        continue;
+      }
+      CanFrame& frame = rx_batch_[rx_count_++];
+      frame.id = r.can_id & CAN_EFF_MASK;
+      frame.extended = true;
+      frame.dlc = r.len;
+      frame.data = {};
+      std::memcpy(frame.data.data(), r.data, r.len);
+      if (stamped) {
+        const std::int64_t stamp_ns = to_ns(stamp);
+        if (stamp_clock_.stale(stamp_ns)) stamp_clock_.measure_now();
+        frame.timestamp_us = stamp_clock_.to_monotonic_us(stamp_ns);
+      } else {
+        frame.timestamp_us = monotonic_now_us();
+      }
+      ++counters_.rx_ok;
     }
-
-    if ((raw.can_id & CAN_ERR_FLAG) != 0 && length == static_cast<ssize_t>(CAN_MTU)) {
-      ++counters_.rx_bus_errors;
-      continue;
+    if (rx_count_ > 0) {
+      return true;
     }
-    const bool malformed =
-        (message.msg_flags & MSG_TRUNC) != 0 || length != static_cast<ssize_t>(CAN_MTU) ||  // CAN FD or short
-        (raw.can_id & CAN_RTR_FLAG) != 0 || (raw.can_id & CAN_EFF_FLAG) == 0 || raw.len > CanFrame::kMaxDataBytes;
-    if (malformed) {
-      ++counters_.rx_malformed;
-      continue;
+    if (static_cast<std::size_t>(got) < kReceiveBatch) {
+      return false;  // the queue is empty and held only junk
     }
-
-    frame.id = raw.can_id & CAN_EFF_MASK;
-    frame.extended = true;
-    frame.dlc = raw.len;
-    frame.data = {};
-    std::memcpy(frame.data.data(), raw.data, raw.len);
-    if (stamped) {
-      const std::int64_t stamp_ns = to_ns(stamp);
-      if (stamp_clock_.stale(stamp_ns)) stamp_clock_.measure_now();
-      frame.timestamp_us = stamp_clock_.to_monotonic_us(stamp_ns);
-    } else {
-      frame.timestamp_us = monotonic_now_us();
-    }
-    ++counters_.rx_ok;
-    return true;
   }
   return false;
 }
 
 bool SocketCan::wait_readable(std::int64_t timeout_us) const {
+  if (rx_next_ < rx_count_) return true;  // frames already read, not yet handed out
   if (fd_ < 0) return false;
   pollfd entry{fd_, POLLIN, 0};
   timespec wait{};

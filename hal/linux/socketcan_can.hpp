@@ -10,7 +10,10 @@
 // requests, CAN FD frames, bad lengths) are counted as malformed and dropped by receive().
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -79,7 +82,7 @@ class StampToMonotonic {
   [[nodiscard]] bool stale(std::int64_t stamp_ns) const;
   /// Records the offset from both clocks, read back to back.
   void measure(std::int64_t realtime_ns, std::int64_t monotonic_ns);
-  /// Reads the clocks (three reads: monotonic, wall, monotonic) and measure()s.
+  /// Reads the clocks (monotonic, wall, monotonic; best of three) and measure()s.
   void measure_now();
   /// `stamp_ns` (CLOCK_REALTIME) in microseconds of CLOCK_MONOTONIC, 0 if before its epoch.
   [[nodiscard]] std::uint64_t to_monotonic_us(std::int64_t stamp_ns) const;
@@ -141,6 +144,10 @@ class SocketCan {
   /// CLOCK_MONOTONIC. One system call per frame (recvmsg) when stamped.
   bool receive(CanFrame& frame);
 
+  /// Sends frames[0..n) with as few system calls as the kernel allows (sendmmsg); returns how
+  /// many were queued. The ones after the first refused are counted like send() counts them.
+  std::size_t send_batch(std::span<const CanFrame> frames);
+
   /// Sleeps until receive() has something to report (a frame or an error) or `timeout_us`
   /// passes; a negative timeout waits forever, 0 only polls. True when readable; false on
   /// timeout and, as with poll(), when a signal handler ran (so the caller can react to it).
@@ -161,6 +168,13 @@ class SocketCan {
   StampToMonotonic stamp_clock_{};
   int last_error_{0};
   SocketCanCounters counters_{};
+  // receive() reads up to kReceiveBatch frames per system call (recvmmsg) and hands them out one
+  // by one: inside user-mode Linux every system call costs tens of microseconds.
+  static constexpr std::size_t kReceiveBatch = 32;
+  bool refill();
+  std::array<CanFrame, kReceiveBatch> rx_batch_{};
+  std::size_t rx_next_{0};
+  std::size_t rx_count_{0};
 };
 
 }  // namespace windhover::hal::posix

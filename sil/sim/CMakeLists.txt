@@ -8,7 +8,9 @@ windhover_strict_warnings(windhover_sim_gains)
 
 add_library(windhover_sim
   closed_loop.cpp
+  plant_harness.cpp
   scenario.cpp
+  step_record.cpp
   sim_options.cpp
   summary_json.cpp)
 target_include_directories(windhover_sim PUBLIC ${PROJECT_SOURCE_DIR})

@@ -21,6 +21,17 @@
 
 namespace windhover::sil {
 
+class Plant;
+
+// What RunConfig::on_step sees once per control step; the references are valid during the call only.
+struct StepSample {
+  double t_s;
+  const Plant& plant;                             // true state and truth parameters, before the step
+  const control::CascadeOutput& command;          // the controller's output this step
+  const control::CascadeStatus& status;
+  const std::array<double, 6>& disturbance_true;  // F1..F6 the nominal model misses (eq. 6)
+};
+
 struct RunConfig {
   ScenarioSpec scenario;
   std::string airframe_name;
@@ -40,6 +51,9 @@ struct RunConfig {
   // with `gains` (CascadeController).
   std::function<std::unique_ptr<FlightController>(const control::VehicleParams<float>&, float rate_hz)>
       make_controller;
+  // Called once per control step after the metrics are recorded and before the plant advances (also
+  // on the step that diverges); empty: never called. For metrics Summary lacks (windhover-compare).
+  std::function<void(const StepSample&)> on_step;
 };
 
 // Everything summary.json reports. All metrics are taken over [settle_s, end of run].
@@ -81,8 +95,5 @@ struct Summary {
 
 // The substeps run_closed_loop() uses when config.substeps is 0.
 [[nodiscard]] int default_substeps(double rate_hz);
-
-// Column names of log.csv, in order (tools/plot_figures.py reads them by name).
-[[nodiscard]] std::string log_header();
 
 }  // namespace windhover::sil

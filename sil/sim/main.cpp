@@ -18,39 +18,6 @@ using namespace windhover::sil;
 
 constexpr int kExitUsage = 2;
 
-RunConfig make_run_config(const SimOptions& o) {
-  RunConfig cfg;
-  cfg.scenario = find_scenario(o.scenario);
-  ScenarioSpec& sc = cfg.scenario;
-  if (o.fidelity) {
-    sc.fidelity = *o.fidelity == "nominal" ? Fidelity::kNominal : Fidelity::kFull;
-  }
-  if (o.disturbance) {
-    sc.disturbance = *o.disturbance == "none"    ? DisturbanceKind::kNone
-                     : *o.disturbance == "paper" ? DisturbanceKind::kPaper
-                                                 : DisturbanceKind::kWind;
-  }
-  if (o.mismatch) {
-    sc.mismatch = *o.mismatch;
-  }
-  const Airframe airframe = load_airframe(find_airframe(o.airframe.value_or(sc.default_airframe)));
-  cfg.airframe_name = std::filesystem::path(o.airframe.value_or(sc.default_airframe)).stem().string();
-  cfg.airframe = airframe.params;
-  const std::string gains = o.gains.value_or(sc.default_gains.empty() ? cfg.airframe_name : sc.default_gains);
-  cfg.gains_name = std::filesystem::path(gains).stem().string();
-  cfg.gains = load_gains(find_gains(gains)).config;
-  cfg.rate_hz = o.rate_hz.value_or(sc.default_rate_hz);
-  cfg.duration_s = o.duration_s.value_or(sc.duration_s);
-  cfg.seed = o.seed;
-  cfg.substeps = o.substeps;
-  cfg.log_rate_hz = std::min(o.log_rate_hz, cfg.rate_hz);
-  cfg.delay_steps = o.delay_steps;
-  if (o.noise) {
-    cfg.noise = SensorNoise{0.002, 0.01, 0.01, 0.02, 5.0};
-  }
-  return cfg;
-}
-
 // Writes `text` to `path` through a temporary file, so a reader never sees half a file.
 void write_atomically(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path tmp = path.string() + ".partial";

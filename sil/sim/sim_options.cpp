@@ -4,7 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
+#include "sil/config/airframe.hpp"
+#include "sil/sim/closed_loop.hpp"
+#include "sil/sim/gain_file.hpp"
 #include "sil/sim/scenario.hpp"
 
 namespace windhover::sil {
@@ -82,7 +86,7 @@ std::string sim_usage() {
   return s;
 }
 
-SimOptions parse_sim_options(const std::vector<std::string>& args) {
+SimOptions parse_sim_options(const std::vector<std::string>& args, bool require_out) {
   SimOptions o;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -136,10 +140,43 @@ SimOptions parse_sim_options(const std::vector<std::string>& args) {
       throw UsageError("unknown option '" + a + "'; see --help");
     }
   }
-  if (!o.help && !o.list && o.out_dir.empty()) {
+  if (require_out && !o.help && !o.list && o.out_dir.empty()) {
     throw UsageError("--out DIR is required (the folder for log.csv and summary.json)");
   }
   return o;
+}
+
+RunConfig make_run_config(const SimOptions& o) {
+  RunConfig cfg;
+  cfg.scenario = find_scenario(o.scenario);
+  ScenarioSpec& sc = cfg.scenario;
+  if (o.fidelity) {
+    sc.fidelity = *o.fidelity == "nominal" ? Fidelity::kNominal : Fidelity::kFull;
+  }
+  if (o.disturbance) {
+    sc.disturbance = *o.disturbance == "none"    ? DisturbanceKind::kNone
+                     : *o.disturbance == "paper" ? DisturbanceKind::kPaper
+                                                 : DisturbanceKind::kWind;
+  }
+  if (o.mismatch) {
+    sc.mismatch = *o.mismatch;
+  }
+  const std::string airframe = o.airframe.value_or(sc.default_airframe);
+  cfg.airframe = load_airframe(find_airframe(airframe)).params;
+  cfg.airframe_name = std::filesystem::path(airframe).stem().string();
+  const std::string gains = o.gains.value_or(sc.default_gains.empty() ? cfg.airframe_name : sc.default_gains);
+  cfg.gains_name = std::filesystem::path(gains).stem().string();
+  cfg.gains = load_gains(find_gains(gains)).config;
+  cfg.rate_hz = o.rate_hz.value_or(sc.default_rate_hz);
+  cfg.duration_s = o.duration_s.value_or(sc.duration_s);
+  cfg.seed = o.seed;
+  cfg.substeps = o.substeps;
+  cfg.log_rate_hz = std::min(o.log_rate_hz, cfg.rate_hz);
+  cfg.delay_steps = o.delay_steps;
+  if (o.noise) {
+    cfg.noise = SensorNoise{0.002, 0.01, 0.01, 0.02, 5.0};
+  }
+  return cfg;
 }
 
 }  // namespace windhover::sil

@@ -34,8 +34,13 @@ struct SimOptions {
   int delay_steps{0};
 };
 
-// Throws UsageError.
-[[nodiscard]] SimOptions parse_sim_options(const std::vector<std::string>& args);
+// Throws UsageError. require_out: --out DIR must be given (windhover-sim; the plant node has none).
+[[nodiscard]] SimOptions parse_sim_options(const std::vector<std::string>& args, bool require_out = true);
+
+// The run the options describe: scenario with its overrides, airframe and gains loaded from their
+// files. Throws UsageError or ConfigError (sil/config/json_fields.hpp).
+struct RunConfig;
+[[nodiscard]] RunConfig make_run_config(const SimOptions& options);
 
 [[nodiscard]] std::string sim_usage();
 

@@ -79,7 +79,7 @@ std::string summary_table(const Summary& s) {
   add(std::snprintf(line, sizeof line, "eta_hat final: %.3g %.3g %.3g %.3g %.3g %.3g; saturated %.1f%% of steps\n",
                     s.eta_hat_final[0], s.eta_hat_final[1], s.eta_hat_final[2], s.eta_hat_final[3], s.eta_hat_final[4],
                     s.eta_hat_final[5], 100.0 * s.saturated_fraction));
-  add(std::snprintf(line, sizeof line, "wall time %.3f s, real-time factor %.0fx (%llu steps)\n", s.wall_time_s,
+  add(std::snprintf(line, sizeof line, "wall time %.3f s, real-time factor %.3gx (%llu steps)\n", s.wall_time_s,
                     s.realtime_factor, static_cast<unsigned long long>(s.steps)));
   return out;
 }

@@ -1,9 +1,9 @@
 # HAL tests.
 #
-# Label "hal": pure tests that run anywhere.
-# Label "vcan": tests on a CAN bus. ctest runs them through tools/vcan-run, which gives them a
+# Every test here has the label "hal"; those on a CAN bus also "vcan" (ctest -LE vcan skips them).
+# The bus tests: ctest runs them through tools/vcan-run, which gives them a
 # vcan0: natively when this machine has one, else inside user-mode Linux (a private vcan0 per
-# run, about 3.5 s of boot and halt each). Run only these with: ctest -L vcan
+# run, 2.5 to 3.5 s of boot and halt each; tools/vcan/README.md). Run only these with: ctest -L vcan
 
 windhover_add_gtest(windhover_hal_socketcan_status_test
   SOURCES socketcan_status_test.cpp

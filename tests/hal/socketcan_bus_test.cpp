@@ -28,6 +28,7 @@ using windhover::hal::posix::SocketCan;
 using windhover::hal::posix::SocketCanOptions;
 
 constexpr std::int64_t kOneSecondUs = 1'000'000;
+constexpr std::uint64_t kStampToleranceUs = 1'000;
 
 std::string interface_name() {
   const char* name = std::getenv("WINDHOVER_VCAN_IFACE");
@@ -149,12 +150,26 @@ TEST_F(SocketCanBus, FrameArrivesIntactWithKernelTimestamp) {
     EXPECT_TRUE(got.extended);
     EXPECT_EQ(got.dlc, sent.dlc);
     EXPECT_EQ(got.data, sent.data);  // bytes past dlc are zero on both sides
-    EXPECT_GE(got.timestamp_us, before);
-    EXPECT_LE(got.timestamp_us, after);
+    // Between sending and reading, give or take the error of the clock offset (see
+    // StampToMonotonic; tens of us in user-mode Linux, where a clock read is a system call).
+    EXPECT_GE(got.timestamp_us + kStampToleranceUs, before);
+    EXPECT_LE(got.timestamp_us, after + kStampToleranceUs);
   }
   EXPECT_EQ(a_.counters().tx_ok, 4U);
   EXPECT_EQ(b_.counters().rx_ok, 4U);
   EXPECT_EQ(b_.counters().rx_malformed, 0U);
+}
+
+TEST_F(SocketCanBus, TimestampIsTheArrivalNotTheRead) {
+  const std::uint64_t before = monotonic_us();
+  ASSERT_TRUE(a_.send(make_frame(0x77, 1)));
+  const timespec pause{0, 50'000'000};
+  nanosleep(&pause, nullptr);
+  const std::uint64_t read_at = monotonic_us();
+  CanFrame got;
+  ASSERT_NO_FATAL_FAILURE(receive_within_a_second(b_, got));
+  EXPECT_GE(got.timestamp_us + kStampToleranceUs, before);
+  EXPECT_LE(got.timestamp_us + 40'000, read_at) << "the stamp is the time of the read";
 }
 
 TEST_F(SocketCanBus, FramesGoOutWithTheExtendedIdFlag) {

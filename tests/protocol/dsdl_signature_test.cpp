@@ -108,6 +108,10 @@ TEST(DsdlSignature, PinsTheConstantsOfTheCppMessageTypes) {
   expect_constants_match<ArmingStatus>(arming, arming.message_or_request);
   const TypeInfo& solution = namespaces.type("uavcan.equipment.ahrs.Solution");
   expect_constants_match<AhrsSolution>(solution, solution.message_or_request);
+  const TypeInfo& state = namespaces.type("windhover.sil.VehicleState");
+  expect_constants_match<VehicleState>(state, state.message_or_request);
+  EXPECT_EQ(VehicleState::kSignature, 0xEA1BC4ED7EFAB876ULL);
+  EXPECT_EQ(state.data_type_signature, VehicleState::kSignature);
   EXPECT_EQ(SoftwareVersion::kSignature, namespaces.type("uavcan.protocol.SoftwareVersion").data_type_signature);
   EXPECT_EQ(HardwareVersion::kSignature, namespaces.type("uavcan.protocol.HardwareVersion").data_type_signature);
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "firmware/protocol/messages/standard_types.hpp"
+#include "firmware/protocol/transfer.hpp"
 
 namespace windhover::dronecan {
 namespace {
@@ -364,6 +365,43 @@ TEST(AhrsSolutionCodec, RejectsCovariancePrefixAboveNine) {
   payload[15] = 0x0A;
   AhrsSolution back;
   EXPECT_EQ(decoded(payload, back), CodecError::kArrayTooLong);
+}
+
+TEST(VehicleStateCodec, LaysOutFloat32FieldsLittleEndianAndRatesAsFloat16) {
+  VehicleState m;
+  m.sequence = 0x01020304U;
+  m.position_m = {1.0F, -2.0F, 1.5F};
+  m.velocity_m_s = {0.25F, 0.0F, -0.5F};
+  m.attitude_rad = {0.1F, -0.2F, 3.0F};
+  m.body_rate_rad_s = {1.0F, -0.5F, 0.0F};
+  m.flags = VehicleState::kFlagValid;
+  std::array<std::uint8_t, 47> payload{};
+  const EncodeResult r = encode(m, payload);
+  ASSERT_EQ(r.error, CodecError::kNone);
+  ASSERT_EQ(r.payload_bytes, 47U);
+  // Byte-aligned integers and float32 are plain little-endian (FACTS.md bit order).
+  EXPECT_EQ((std::array<std::uint8_t, 4>{payload[0], payload[1], payload[2], payload[3]}),
+            (std::array<std::uint8_t, 4>{0x04, 0x03, 0x02, 0x01}));
+  EXPECT_EQ((std::array<std::uint8_t, 4>{payload[4], payload[5], payload[6], payload[7]}),
+            (std::array<std::uint8_t, 4>{0x00, 0x00, 0x80, 0x3F}));  // 1.0f
+  // float16 1.0 = 0x3C00, -0.5 = 0xB800, little-endian at byte 40.
+  EXPECT_EQ(payload[40], 0x00);
+  EXPECT_EQ(payload[41], 0x3C);
+  EXPECT_EQ(payload[42], 0x00);
+  EXPECT_EQ(payload[43], 0xB8);
+  EXPECT_EQ(payload[46], 0x01);
+  VehicleState back;
+  ASSERT_EQ(decode(payload, back), CodecError::kNone);
+  EXPECT_EQ(back, m);  // every value chosen is exact in float16
+  EXPECT_EQ(frame_count_for_payload(47U), 7U);
+}
+
+TEST(VehicleStateCodec, RejectsATruncatedPayload) {
+  std::array<std::uint8_t, 46> payload{};
+  VehicleState out;
+  out.flags = 7;
+  EXPECT_EQ(decode(payload, out), CodecError::kTruncated);
+  EXPECT_EQ(out.flags, 7);
 }
 
 }  // namespace

@@ -113,6 +113,12 @@ std::string format_fields(const AhrsSolution& m) {
          " linear_acceleration_covariance=" + floats(m.linear_acceleration_covariance.span());
 }
 
+std::string format_fields(const VehicleState& m) {
+  return "sequence=" + std::to_string(m.sequence) + " position_m=" + floats(m.position_m) + " velocity_m_s=" + floats(m.velocity_m_s) +
+         " attitude_rad=" + floats(m.attitude_rad) + " body_rate_rad_s=" + floats(m.body_rate_rad_s) +
+         " flags=" + std::to_string(m.flags) + ((m.flags & VehicleState::kFlagValid) != 0 ? "(VALID)" : "(INVALID)");
+}
+
 template <typename Message>
 MessageCodec codec_for(std::string_view display_name) {
   return MessageCodec{accepted_type_of<Message>(), Message::kName, display_name,
@@ -142,6 +148,7 @@ std::span<const MessageCodec> standard_codecs() {
       codec_for<EscStatus>("esc.Status"),
       codec_for<ArmingStatus>("ArmingStatus"),
       codec_for<AhrsSolution>("ahrs.Solution"),
+      codec_for<VehicleState>("windhover.VehicleState"),
   };
   return kCodecs;
 }

@@ -15,6 +15,9 @@ extern ExceptionHandler __init_array_end[];
 
 // Read by a debugger after a trap.
 volatile std::uint32_t g_trap_reason = 0U;
+
+// A board may report traps (mps2-an500 ends the emulation with a status); default: nothing.
+[[gnu::weak]] void windhover_board_on_trap(std::uint32_t /*reason*/) {}
 }
 
 namespace windhover::boards::cortex_m {
@@ -38,6 +41,7 @@ void runtime_init() {
 [[noreturn]] void trap(std::uint32_t reason) {
   disable_interrupts();
   g_trap_reason = reason;
+  windhover_board_on_trap(reason);
   for (;;) {
     asm volatile("bkpt 0x01");  // halts under a debugger; a HardFault (ending here again) without one
   }

@@ -20,6 +20,9 @@ namespace windhover::boards::cortex_m {
 // from the reset handler (before touching a global or a float).
 void runtime_init();
 
+// Calls the application's main() (ISO C++ forbids calling main from C++; the branch is asm).
+inline void call_main() { asm volatile("bl main" ::: "r0", "r1", "r2", "r3", "r12", "lr", "memory", "cc"); }
+
 // Where unexpected exceptions and failed invariants end: interrupts off, spin (a debugger sees
 // the reason in `g_trap_reason`; a watchdog, where the board has one, resets).
 [[noreturn]] void trap(std::uint32_t reason);
@@ -35,4 +38,6 @@ inline constexpr std::uint32_t kTrapPureVirtual = 5U;
 extern "C" {
 void Default_Handler();
 void HardFault_Handler();
+// Called by trap() before it spins; weak and empty unless the board defines it.
+void windhover_board_on_trap(std::uint32_t reason);
 }

@@ -13,15 +13,17 @@
 #include "firmware/protocol/messages/esc_status.hpp"
 #include "firmware/protocol/messages/get_node_info.hpp"
 #include "firmware/protocol/messages/node_status.hpp"
+#include "firmware/protocol/messages/vehicle_state.hpp"
 #include "firmware/protocol/receiver.hpp"
 
 namespace windhover::dronecan {
 
-/// Acceptance-table entries for every type in firmware/protocol/messages.
+/// Acceptance-table entries for every type in firmware/protocol/messages (the vendor
+/// windhover.sil.VehicleState included).
 inline constexpr std::array kStandardAcceptedTypes{
     accepted_type_of<NodeStatus>(),    accepted_type_of<GetNodeInfoRequest>(), accepted_type_of<GetNodeInfoResponse>(),
     accepted_type_of<EscRawCommand>(), accepted_type_of<EscStatus>(),          accepted_type_of<ArmingStatus>(),
-    accepted_type_of<AhrsSolution>()};
+    accepted_type_of<AhrsSolution>(), accepted_type_of<VehicleState>()};
 
 /// The largest kMaxPayloadBytes of a table: the receiver buffer size it needs.
 [[nodiscard]] constexpr std::size_t max_payload_bytes_of(std::span<const AcceptedType> types) {

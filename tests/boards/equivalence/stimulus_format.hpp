@@ -1,11 +1,12 @@
 // The recorded stimulus of the cross-target equivalence test: the nominal model, the gains and N
 // control steps of (VehicleState, Setpoint) inputs with the outputs the host build of
-// control::Cascade gave for them. Written by windhover-record-stimulus (host), replayed by the
+// control::Cascade gave for them, and the ESC commands the host build of the whole flight loop
+// (app::FlightLoop, loop_replay.hpp) gave for the same states. Written by windhover-record-stimulus (host), replayed by the
 // host test and by the Cortex-M7 image in qemu (boards/mps2-an500), which compare their outputs
 // with the recorded ones (equivalence.hpp).
 //
 // File layout, all 32-bit little-endian words (both ends are little-endian IEEE-754 machines):
-//   header        StimulusHeader (6 words)
+//   header        StimulusHeader (7 words)
 //   vehicle       vehicle_field_count floats: for_each_vehicle_field() order, then the frame
 //   controller    controller_field_count floats: for_each_controller_field() order (enums as
 //                 their value, flags as 0/1)
@@ -24,11 +25,12 @@
 #include "firmware/control/controller_config.hpp"
 #include "firmware/control/types.hpp"
 #include "firmware/control/vehicle_params.hpp"
+#include "hal/esc_output.hpp"
 
 namespace windhover::boards::equivalence {
 
 inline constexpr std::uint32_t kStimulusMagic = 0x4D495453U;  // "STIM"
-inline constexpr std::uint32_t kStimulusVersion = 1U;
+inline constexpr std::uint32_t kStimulusVersion = 2U;
 
 struct StimulusHeader {
   std::uint32_t magic{kStimulusMagic};
@@ -37,8 +39,9 @@ struct StimulusHeader {
   std::uint32_t vehicle_field_count{0};
   std::uint32_t controller_field_count{0};
   float rate_hz{0.0F};
+  std::uint32_t mission{0};  // app::Mission the flight loop flies (the recorded scenario's)
 };
-static_assert(sizeof(StimulusHeader) == 24);
+static_assert(sizeof(StimulusHeader) == 28);
 
 // Inputs of one step: VehicleState (attitude, body rate, position, velocity, rotor speeds, flag)
 // and Setpoint (x, y, z, yaw, each pos/vel/acc).
@@ -51,6 +54,8 @@ enum class Output : std::uint8_t {
   kThrottle1, kThrottle2, kThrottle3, kThrottle4,                // throttle
   kEscRaw1, kEscRaw2, kEscRaw3, kEscRaw4,                        // esc_raw (exact integers)
   kSatRoll, kSatPitch, kSatYaw, kSatThrust,                      // mixer.saturation (0/1)
+  kLoopEscRaw1, kLoopEscRaw2, kLoopEscRaw3, kLoopEscRaw4,        // FlightLoop's EscCommand.raw
+  kLoopArmed,                                                    // FlightLoop's EscCommand.armed
   kCount
 };
 inline constexpr std::size_t kOutputFloats = static_cast<std::size_t>(Output::kCount);
@@ -63,7 +68,8 @@ inline constexpr std::array<const char*, kOutputFloats> kOutputNames{
     "rotor_speed_1", "rotor_speed_2", "rotor_speed_3", "rotor_speed_4",
     "throttle_1", "throttle_2", "throttle_3", "throttle_4",
     "esc_raw_1", "esc_raw_2", "esc_raw_3", "esc_raw_4",
-    "saturated.roll", "saturated.pitch", "saturated.yaw", "saturated.thrust"};
+    "saturated.roll", "saturated.pitch", "saturated.yaw", "saturated.thrust",
+    "loop.esc_raw_1", "loop.esc_raw_2", "loop.esc_raw_3", "loop.esc_raw_4", "loop.armed"};
 
 using OutputValues = std::array<float, kOutputFloats>;
 
@@ -231,6 +237,7 @@ inline void decode_inputs(FloatCursor& c, StepInputs& in) {
   in.setpoint.yaw = detail::take_axis(c);
 }
 
+// The cascade's part of the outputs (the flight loop's part is filled by set_loop_outputs).
 [[nodiscard]] inline OutputValues output_values(const control::CascadeOutput& out) {
   const control::MixerOutput& m = out.mixer;
   const auto flag = [](bool b) { return b ? 1.0F : 0.0F; };
@@ -257,7 +264,19 @@ inline void decode_inputs(FloatCursor& c, StepInputs& in) {
                       flag(m.saturation.roll),
                       flag(m.saturation.pitch),
                       flag(m.saturation.yaw),
-                      flag(m.saturation.thrust)};
+                      flag(m.saturation.thrust),
+                      0.0F,
+                      0.0F,
+                      0.0F,
+                      0.0F,
+                      0.0F};
+}
+
+inline void set_loop_outputs(const hal::EscCommand& command, OutputValues& values) {
+  for (std::size_t i = 0; i < hal::kEscCount; ++i) {
+    values[static_cast<std::size_t>(Output::kLoopEscRaw1) + i] = static_cast<float>(command.raw[i]);
+  }
+  values[static_cast<std::size_t>(Output::kLoopArmed)] = command.armed ? 1.0F : 0.0F;
 }
 
 inline void encode_outputs(const OutputValues& values, FloatCursor& c) {

@@ -1,0 +1,104 @@
+// The Linux board of windhover-fc: a SocketCAN port, the flight controller's DroneCAN node as state
+// input and ESC output, a one-shot automatic arming input, and either the real clock (real time)
+// or a lockstep clock that advances one period per state the plant sends.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/app/fc_node.hpp"
+#include "firmware/app/telemetry_record.hpp"
+#include "hal/can.hpp"
+#include "hal/linux/posix_clock.hpp"
+#include "hal/linux/socketcan_port.hpp"
+#include "hal/linux/stream_telemetry.hpp"
+
+namespace windhover::boards::linux_board {
+
+using hal::posix::SocketCanPort;
+
+using Node = app::FcNode<SocketCanPort>;
+
+struct NodeState {
+  Node* node;
+  [[nodiscard]] bool latest(hal::StateSample& out) const { return node->latest(out); }
+};
+struct NodeEsc {
+  Node* node;
+  void write(const hal::EscCommand& c) const { node->write(c); }
+};
+
+// Requests arming every 100 ms until the loop has armed once; never again after that, so a
+// failsafe is never left by itself (safety.hpp: only a disarm leaves it).
+class AutoArm {
+ public:
+  explicit AutoArm(bool enabled, std::uint64_t not_before_us) : enabled_(enabled), not_before_us_(not_before_us) {}
+  [[nodiscard]] hal::ArmRequest poll() {
+    if (!enabled_ || done_ || now_us_ < not_before_us_ || now_us_ < next_us_) {
+      return hal::ArmRequest::kNone;
+    }
+    next_us_ = now_us_ + 100'000U;
+    return hal::ArmRequest::kArm;
+  }
+  void update(std::uint64_t now_us, bool armed) {
+    now_us_ = now_us;
+    done_ = done_ || armed;
+  }
+
+ private:
+  bool enabled_;
+  std::uint64_t not_before_us_;
+  bool done_{false};
+  std::uint64_t now_us_{0};
+  std::uint64_t next_us_{0};
+};
+
+// Lockstep: sleep_until_ns() returns when the plant has sent its next state (or after
+// `plant_timeout_ms` of wall time without one: the loop then sees the state go stale and fails
+// safe, so nothing hangs), and time is the deadline: one period per state.
+class LockstepClock {
+ public:
+  LockstepClock(SocketCanPort* can, Node* node, std::int64_t plant_timeout_ms)
+      : can_(can), node_(node), timeout_ms_(plant_timeout_ms) {}
+  [[nodiscard]] std::uint64_t now_ns() const { return now_ns_; }
+  void sleep_until_ns(std::uint64_t deadline_ns) {
+    const std::uint32_t seen = node_->last_state_sequence();
+    const bool had_state = node_->has_state();
+    // The timeout counts idle 10 ms waits rather than reading the clock: inside user-mode Linux
+    // a clock read is a system call of tens of microseconds, and this runs every step.
+    std::int64_t idle_ms = 0;
+    while (idle_ms < timeout_ms_) {
+      node_->service(deadline_ns / 1000U);
+      if (node_->has_state() && (!had_state || node_->last_state_sequence() != seen)) {
+        break;
+      }
+      if (!can_->wait_readable(10'000)) {
+        idle_ms += 10;
+      }
+    }
+    now_ns_ = deadline_ns;
+  }
+
+ private:
+  SocketCanPort* can_;
+  Node* node_;
+  std::int64_t timeout_ms_;
+  std::uint64_t now_ns_{1'000'000'000ULL};
+};
+
+template <typename Clock>
+struct FcBoard {
+  Clock clock;
+  NodeState state;
+  NodeEsc esc;
+  AutoArm arming;
+  hal::posix::StreamTelemetry<app::TelemetryRecord>& telemetry;
+  Node* node;
+
+  void service(std::uint64_t now_us) {
+    node->service(now_us);
+    arming.update(now_us, armed_seen);
+  }
+  bool armed_seen{false};
+};
+
+}  // namespace windhover::boards::linux_board

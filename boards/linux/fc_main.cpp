@@ -1,0 +1,170 @@
+// windhover-fc: the flight firmware built for a Linux board. It flies the airframe and gains
+// compiled into it (tools/gen_settings.py) with the vehicle on a SocketCAN bus: state from
+// windhover.sil.VehicleState, rotor speeds from esc.Status, commands out as esc.RawCommand.
+//
+//   windhover-fc [--iface vcan0] [--airframe iris] [--gains NAME] [--rate-hz 400] [--esc-rate-hz 400]
+//                [--mission hold|step|figure8|paper] [--lockstep] [--duration-s S] [--log FILE] ...
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "boards/linux/fc_board.hpp"
+#include "boards/linux/fc_options.hpp"
+#include "firmware/app/flight_loop.hpp"
+#include "hal/linux/realtime.hpp"
+#include "windhover/compiled_settings.hpp"
+
+namespace {
+
+using namespace windhover;
+using namespace windhover::boards::linux_board;
+
+volatile bool g_stop = false;
+extern "C" void on_signal(int /*signal*/) { g_stop = true; }
+
+void print_record(const app::TelemetryRecord& r, std::FILE* out) {
+  std::fprintf(out, "t=%.3f s step=%llu mode=%s pos=(%.3f %.3f %.3f) esc=[%d %d %d %d] rejected=%llu failsafes=%llu overruns=%llu\n",
+               static_cast<double>(r.time_us) * 1e-6, static_cast<unsigned long long>(r.step), app::to_string(r.mode),
+               static_cast<double>(r.position_m[0]), static_cast<double>(r.position_m[1]),
+               static_cast<double>(r.position_m[2]), r.esc_raw[0], r.esc_raw[1], r.esc_raw[2], r.esc_raw[3],
+               static_cast<unsigned long long>(r.safety.rejected_samples),
+               static_cast<unsigned long long>(r.safety.failsafes), static_cast<unsigned long long>(r.overruns));
+}
+
+// One row per step of the controller's side of the flight, joined with the plant's log on the
+// state sequence by windhover-sil-report.
+class StepLog {
+ public:
+  explicit StepLog(std::FILE* out) : out_(out) {
+    if (out_ != nullptr) {
+      std::setvbuf(out_, nullptr, _IOFBF, 1 << 20);
+      std::fprintf(out_,
+                   "seq,mode,x_ref_m,y_ref_m,z_ref_m,yaw_ref_rad,roll_ref_rad,pitch_ref_rad,"
+                   "U1_demand_Nm,U2_demand_Nm,U3_demand_Nm,U4_demand_N,F1_hat,F2_hat,F3_hat,F4_hat,F5_hat,F6_hat,"
+                   "theta_hat_roll,theta_hat_pitch,theta_hat_yaw,m_hat_z,m_hat_x,m_hat_y,"
+                   "eta_hat_roll,eta_hat_pitch,eta_hat_yaw,eta_hat_z,eta_hat_x,eta_hat_y,S_roll,S_pitch,S_yaw,S_z,S_x,S_y,"
+                   "omega1_cmd,omega2_cmd,omega3_cmd,omega4_cmd,sat_roll,sat_pitch,sat_yaw,sat_thrust,tilt_limited,"
+                   "esc1,esc2,esc3,esc4\n");
+    }
+  }
+  template <typename Loop>
+  void row(const Loop& loop, std::uint32_t seq, bool flew) {
+    if (out_ == nullptr || !flew) {
+      return;
+    }
+    const control::CascadeStatus& st = loop.cascade().status();
+    const control::CascadeOutput& out = loop.cascade().output();
+    const control::Setpoint& sp = loop.setpoint();
+    std::fprintf(out_, "%u,%d,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g", seq, static_cast<int>(loop.safety().mode()),
+                 static_cast<double>(sp.x.pos), static_cast<double>(sp.y.pos), static_cast<double>(sp.z.pos),
+                 static_cast<double>(sp.yaw.pos), static_cast<double>(st.attitude_ref_rad(0)),
+                 static_cast<double>(st.attitude_ref_rad(1)));
+    std::fprintf(out_, ",%.7g,%.7g,%.7g,%.7g", static_cast<double>(out.demand.roll_Nm),
+                 static_cast<double>(out.demand.pitch_Nm), static_cast<double>(out.demand.yaw_Nm),
+                 static_cast<double>(out.demand.thrust_N));
+    for (float f : st.disturbance_estimate) std::fprintf(out_, ",%.7g", static_cast<double>(f));
+    for (const auto& c : st.channel) std::fprintf(out_, ",%.7g", static_cast<double>(c.theta_hat));
+    for (const auto& c : st.channel) std::fprintf(out_, ",%.7g", static_cast<double>(c.eta_hat));
+    for (const auto& c : st.channel) std::fprintf(out_, ",%.7g", static_cast<double>(c.surface));
+    for (float w : out.mixer.rotor_speed_rad_s) std::fprintf(out_, ",%.7g", static_cast<double>(w));
+    const control::AxisSaturation& s = out.mixer.saturation;
+    std::fprintf(out_, ",%d,%d,%d,%d,%d", s.roll, s.pitch, s.yaw, s.thrust, st.tilt_limited);
+    for (std::int16_t e : loop.command().raw) std::fprintf(out_, ",%d", e);
+    std::fputc('\n', out_);
+  }
+  void close() {
+    if (out_ != nullptr) {
+      std::fclose(out_);
+      out_ = nullptr;
+    }
+  }
+
+ private:
+  std::FILE* out_;
+};
+
+template <typename Clock>
+int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, const control::VehicleParams<float>& airframe,
+        const control::ControllerConfig& gains) {
+  hal::posix::StreamTelemetry<app::TelemetryRecord> telemetry(stderr, &print_record);
+  using Board = FcBoard<Clock>;
+  static_assert(hal::FlightBoard<Board, app::TelemetryRecord>);
+  Board board{clock, NodeState{&node}, NodeEsc{&node}, AutoArm(o.arm, static_cast<std::uint64_t>(o.arm_after_s * 1e6)),
+              telemetry, &node};
+  auto loop = std::make_unique<app::FlightLoop<Board>>(board);
+  app::LoopConfig config;
+  config.rate_hz = static_cast<float>(o.rate_hz);
+  config.mission = o.mission;
+  config.telemetry_every_steps = o.telemetry_every_steps;
+  config.stale_limit_periods = static_cast<float>(o.stale_limit_periods);
+  const control::ConfigIssue issue = loop->configure(airframe, gains, config);
+  if (!issue.ok()) {
+    std::fprintf(stderr, "windhover-fc: configuration rejected: key '%s' = %g outside [%g, %g]%s%s\n", issue.key,
+                 issue.value, issue.min, issue.max, issue.reason ? ": " : "", issue.reason ? issue.reason : "");
+    return 2;
+  }
+  StepLog log(o.log_file.empty() ? nullptr : std::fopen(o.log_file.c_str(), "w"));
+  const std::uint64_t max_steps = o.duration_s > 0.0 ? static_cast<std::uint64_t>(o.duration_s * o.rate_hz + 0.5) : 0;
+  loop->run(g_stop, max_steps, [&] {
+    board.armed_seen = board.armed_seen || loop->safety().mode() == app::FlightMode::kArmed;
+    log.row(*loop, node.last_state_sequence(), loop->last_check() == app::SampleCheck::kFresh &&
+                                                    loop->safety().mode() == app::FlightMode::kArmed);
+  });
+  // Stop the motors on the way out, whatever the state: one last safe command.
+  node.write(hal::EscCommand{});
+  log.close();
+  print_exit_report(*loop, node, can);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  FcOptions o;
+  try {
+    o = parse_fc_options(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const FcUsageError& e) {
+    std::fprintf(stderr, "windhover-fc: %s\n", e.what());
+    return 2;
+  }
+  if (o.help) {
+    std::fputs(fc_usage().c_str(), stdout);
+    return 0;
+  }
+  control::VehicleParams<float> airframe;
+  control::ControllerConfig gains;
+  if (!load_compiled(o, airframe, gains)) {
+    return 2;
+  }
+  SocketCanPort can;
+  const hal::posix::CanOpenResult opened = can.open(o.iface.c_str());
+  if (!opened.ok()) {
+    std::fprintf(stderr, "windhover-fc: %s\n", hal::posix::describe(opened, o.iface).c_str());
+    return 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  if (!o.lockstep) {
+    const hal::posix::RealtimeResult rt = hal::posix::enter_realtime(80);
+    std::fprintf(stderr, "windhover-fc: %s\n", rt.message.c_str());
+  }
+  app::FcNodeConfig node_config;
+  node_config.identity.node_id = static_cast<std::uint8_t>(o.node_id);
+  node_config.state_source_node_id = static_cast<std::uint8_t>(o.plant_node_id);
+  node_config.esc_node_id = static_cast<std::uint8_t>(o.plant_node_id);
+  node_config.esc_rate_hz = static_cast<float>(o.lockstep ? o.rate_hz : o.esc_rate_hz);
+  node_config.use_frame_timestamps = !o.lockstep;
+  static Node node(can, node_config);
+  std::fprintf(stderr, "windhover-fc: node %d on %s, airframe %s, gains %s, %s at %.0f Hz, RawCommand at %.0f Hz, mission %s\n",
+               o.node_id, o.iface.c_str(), o.airframe.c_str(), o.gains.c_str(), o.lockstep ? "lockstep" : "real time",
+               o.rate_hz, static_cast<double>(node_config.esc_rate_hz), mission_name(o.mission));
+  if (o.lockstep) {
+    return fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), airframe, gains);
+  }
+  return fly(o, can, node, hal::posix::MonotonicClock{}, airframe, gains);
+}

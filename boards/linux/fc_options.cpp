@@ -1,0 +1,191 @@
+#include "boards/linux/fc_options.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "firmware/app/settings.hpp"
+#include "windhover/compiled_settings.hpp"
+
+namespace windhover::boards::linux_board {
+namespace {
+
+double number(const std::string& option, const std::string& text, double min, double max) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
+    throw FcUsageError(option + " expects a number, got '" + text + "'");
+  }
+  if (v < min || v > max) {
+    char range[80];
+    std::snprintf(range, sizeof range, "[%g, %g]", min, max);
+    throw FcUsageError(option + " = " + text + " is out of range " + range);
+  }
+  return v;
+}
+
+int whole(const std::string& option, const std::string& text, int min, int max) {
+  const double v = number(option, text, min, max);
+  if (v != std::floor(v)) {
+    throw FcUsageError(option + " expects a whole number, got '" + text + "'");
+  }
+  return static_cast<int>(v);
+}
+
+template <typename Sets>
+std::string names_of(const Sets& sets) {
+  std::string s;
+  for (const app::SettingSet& set : sets) {
+    s += (s.empty() ? "" : ", ") + std::string(set.name);
+  }
+  return s;
+}
+
+template <typename Sets>
+const app::SettingSet* find(const Sets& sets, const std::string& name) {
+  for (const app::SettingSet& set : sets) {
+    if (name == set.name) {
+      return &set;
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+const char* mission_name(app::Mission m) {
+  switch (m) {
+    case app::Mission::kPaper: return "paper";
+    case app::Mission::kHold: return "hold";
+    case app::Mission::kStep: return "step";
+    case app::Mission::kFigure8: return "figure8";
+  }
+  return "?";
+}
+
+std::string fc_usage() {
+  return "usage: windhover-fc [options]\n"
+         "\n"
+         "The Windhover flight firmware for a Linux board: flies the vehicle on a SocketCAN bus\n"
+         "(state: windhover.sil.VehicleState, rotor speeds: esc.Status; commands: esc.RawCommand,\n"
+         "ArmingStatus, NodeStatus; answers GetNodeInfo). Airframes and gains are compiled in.\n"
+         "\n"
+         "options:\n"
+         "  --iface NAME          CAN interface (default vcan0; can0 on a flight computer)\n"
+         "  --airframe NAME       compiled-in airframe (default iris)\n"
+         "  --gains NAME          compiled-in gain set (default: the airframe's)\n"
+         "  --rate-hz HZ          control rate, 100 to 8000 (default 400)\n"
+         "  --esc-rate-hz HZ      RawCommand rate, 50 to the control rate (default 400)\n"
+         "  --mission NAME        hold, step, figure8 or paper (default hold)\n"
+         "  --lockstep            one step per state the plant sends (deterministic; plant in --lockstep too)\n"
+         "  --duration-s S        stop after S seconds of flight time (default: until SIGINT/SIGTERM)\n"
+         "  --log FILE            one CSV row per flown step (for windhover-sil-report)\n"
+         "  --node-id N           this node's id, 1 to 127 (default 10)\n"
+         "  --plant-node-id N     the node whose state and ESC telemetry are believed (default 20)\n"
+         "  --no-arm              never request arming (the motors stay stopped)\n"
+         "  --arm-after-s S       request arming only after S seconds (default 0)\n"
+         "  --telemetry-every N   one telemetry line every N steps on stderr, 0 for none (default 400)\n"
+         "  --plant-timeout-ms MS lockstep: how long to wait for the plant's next state (default 1000)\n"
+         "  --stale-limit-periods N  a state older than N periods is stale (default 3)\n"
+         "  --help                this text\n";
+}
+
+FcOptions parse_fc_options(const std::vector<std::string>& args) {
+  FcOptions o;
+  bool esc_rate_given = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) {
+        throw FcUsageError(a + " needs a value; see --help");
+      }
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      o.help = true;
+    } else if (a == "--iface") {
+      o.iface = value();
+    } else if (a == "--airframe") {
+      o.airframe = value();
+    } else if (a == "--gains") {
+      o.gains = value();
+    } else if (a == "--rate-hz") {
+      o.rate_hz = number(a, value(), 100.0, 8000.0);
+    } else if (a == "--esc-rate-hz") {
+      o.esc_rate_hz = number(a, value(), 50.0, 8000.0);
+      esc_rate_given = true;
+    } else if (a == "--mission") {
+      const std::string m = value();
+      if (m == "hold") o.mission = app::Mission::kHold;
+      else if (m == "step") o.mission = app::Mission::kStep;
+      else if (m == "figure8") o.mission = app::Mission::kFigure8;
+      else if (m == "paper") o.mission = app::Mission::kPaper;
+      else throw FcUsageError("--mission = '" + m + "' is not one of: hold, step, figure8, paper");
+    } else if (a == "--lockstep") {
+      o.lockstep = true;
+    } else if (a == "--duration-s") {
+      o.duration_s = number(a, value(), 0.01, 86400.0);
+    } else if (a == "--log") {
+      o.log_file = value();
+    } else if (a == "--node-id") {
+      o.node_id = whole(a, value(), 1, 127);
+    } else if (a == "--plant-node-id") {
+      o.plant_node_id = whole(a, value(), 1, 127);
+    } else if (a == "--no-arm") {
+      o.arm = false;
+    } else if (a == "--arm-after-s") {
+      o.arm_after_s = number(a, value(), 0.0, 3600.0);
+    } else if (a == "--telemetry-every") {
+      o.telemetry_every_steps = static_cast<std::uint32_t>(whole(a, value(), 0, 1000000));
+    } else if (a == "--stale-limit-periods") {
+      o.stale_limit_periods = number(a, value(), 1.0, 1000.0);
+    } else if (a == "--plant-timeout-ms") {
+      o.plant_timeout_ms = whole(a, value(), 10, 600000);
+    } else {
+      throw FcUsageError("unknown option '" + a + "'; see --help");
+    }
+  }
+  if (!esc_rate_given) {
+    o.esc_rate_hz = std::min(o.esc_rate_hz, o.rate_hz);
+  }
+  if (o.esc_rate_hz > o.rate_hz) {
+    throw FcUsageError("--esc-rate-hz must not exceed --rate-hz (" + std::to_string(o.rate_hz) + ")");
+  }
+  if (o.node_id == o.plant_node_id) {
+    throw FcUsageError("--node-id and --plant-node-id must differ (both " + std::to_string(o.node_id) + ")");
+  }
+  return o;
+}
+
+bool load_compiled(FcOptions& o, control::VehicleParams<float>& airframe, control::ControllerConfig& gains) {
+  if (o.gains.empty()) {
+    o.gains = o.airframe;
+  }
+  const app::SettingSet* a = find(app::compiled::kAirframeSets, o.airframe);
+  if (a == nullptr) {
+    std::fprintf(stderr, "windhover-fc: no airframe '%s' compiled in; compiled-in airframes: %s\n", o.airframe.c_str(),
+                 names_of(app::compiled::kAirframeSets).c_str());
+    return false;
+  }
+  const app::SettingSet* g = find(app::compiled::kGainsSets, o.gains);
+  if (g == nullptr) {
+    std::fprintf(stderr, "windhover-fc: no gain set '%s' compiled in; compiled-in gain sets: %s\n", o.gains.c_str(),
+                 names_of(app::compiled::kGainsSets).c_str());
+    return false;
+  }
+  control::ConfigIssue issue = app::apply_airframe(a->settings, airframe);
+  if (issue.ok()) {
+    issue = app::apply_gains(g->settings, gains);
+  }
+  if (!issue.ok()) {
+    std::fprintf(stderr, "windhover-fc: compiled-in setting '%s' = %g rejected: allowed [%g, %g]%s%s\n", issue.key,
+                 issue.value, issue.min, issue.max, issue.reason ? ", " : "", issue.reason ? issue.reason : "");
+    return false;
+  }
+  return true;
+}
+
+}  // namespace windhover::boards::linux_board

@@ -1,0 +1,54 @@
+// Command line of windhover-fc, and the exit report. Parsing is separate so that every bad input
+// is tested (each error names the option, the value and what is allowed).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "boards/linux/fc_board.hpp"
+#include "firmware/app/mission.hpp"
+#include "firmware/control/controller_config.hpp"
+#include "firmware/control/vehicle_params.hpp"
+
+namespace windhover::boards::linux_board {
+
+class FcUsageError : public std::runtime_error {
+ public:
+  explicit FcUsageError(const std::string& m) : std::runtime_error(m) {}
+};
+
+struct FcOptions {
+  bool help{false};
+  std::string iface{"vcan0"};
+  std::string airframe{"iris"};
+  std::string gains;  // default: the airframe's tuned set
+  double rate_hz{400.0};
+  double esc_rate_hz{400.0};
+  app::Mission mission{app::Mission::kHold};
+  bool lockstep{false};
+  double duration_s{0.0};  // 0: until SIGINT or SIGTERM
+  std::string log_file;
+  int node_id{10};
+  int plant_node_id{20};
+  bool arm{true};
+  double arm_after_s{0.0};
+  std::uint32_t telemetry_every_steps{400};
+  std::int64_t plant_timeout_ms{1000};
+  double stale_limit_periods{3.0};
+};
+
+[[nodiscard]] FcOptions parse_fc_options(const std::vector<std::string>& args);
+[[nodiscard]] std::string fc_usage();
+[[nodiscard]] const char* mission_name(app::Mission m);
+
+// Looks the airframe and gains up in the compiled-in sets; prints what is wrong and false if not.
+[[nodiscard]] bool load_compiled(FcOptions& o, control::VehicleParams<float>& airframe, control::ControllerConfig& gains);
+
+// The exit report on stderr: safety counters, loop timing, bus counters.
+template <typename Loop>
+void print_exit_report(const Loop& loop, const Node& node, const SocketCanPort& can);
+
+}  // namespace windhover::boards::linux_board
+
+#include "boards/linux/fc_report.hpp"

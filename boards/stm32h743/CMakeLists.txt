@@ -1,0 +1,37 @@
+# Board stm32h743: the flight image for a Pixhawk-class STM32H743.
+#   cmake --preset stm32h743 && cmake --build --preset stm32h743
+# Gives build/stm32h743/boards/stm32h743/windhover-stm32h743.{elf,bin,hex,map} and the reports
+# .size.txt (flash and RAM against the budgets) and .stack.txt (worst stack depth of the loop).
+include(${PROJECT_SOURCE_DIR}/boards/cmake/board_image.cmake)
+add_subdirectory(${PROJECT_SOURCE_DIR}/boards/common ${CMAKE_BINARY_DIR}/boards/common)
+
+# Drivers: no chip needed to compile them, so the host build compiles the same files for
+# tests/boards/stm32h743 (against register blocks in RAM).
+add_library(windhover_stm32h743_drivers STATIC
+  drivers/clock_tree.cpp
+  drivers/fdcan_port.cpp
+  drivers/pwm_output.cpp)
+target_include_directories(windhover_stm32h743_drivers PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(windhover_stm32h743_drivers PUBLIC windhover_hal_contracts)
+windhover_firmware_target(windhover_stm32h743_drivers)
+
+# OBJECT: the vector table is referenced only by the linker script.
+add_library(windhover_stm32h743_startup OBJECT startup.cpp drivers/cycle_clock.cpp)
+target_include_directories(windhover_stm32h743_startup PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(windhover_stm32h743_startup PUBLIC windhover_cortex_m windhover_hal_contracts)
+windhover_firmware_target(windhover_stm32h743_startup)
+
+add_executable(windhover-stm32h743 app/main.cpp)
+target_link_libraries(windhover-stm32h743 PRIVATE
+  windhover_stm32h743_startup windhover_stm32h743_drivers windhover_app windhover_compiled_settings
+  windhover_dronecan windhover_control windhover_cortex_m)
+windhover_firmware_target(windhover-stm32h743)
+# Budgets of the flight code (issue 5): 128 KiB of flash, 32 KiB of RAM (static data + stack).
+windhover_board_image(windhover-stm32h743
+  LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/stm32h743.ld
+  FLASH_REGIONS FLASH:0x08000000:0x200000
+  RAM_REGIONS DTCM:0x20000000:0x20000 AXI_SRAM:0x24000000:0x80000 ITCM:0x00000000:0x10000
+  FLASH_BUDGET 131072
+  RAM_BUDGET 32768
+  STACK_ROOTS main "FlightLoop<.*>::step\\(" SysTick_Handler
+  EXTRA_STACK "SysTick exception entry with FPU state (26 words + alignment)=108")

@@ -1,0 +1,61 @@
+// Board description of stm32h743: a Pixhawk-class flight controller on an STM32H743 (Cortex-M7
+// with FPv5-D16, revision V silicon for 480 MHz), 8 MHz HSE crystal, DroneCAN on FDCAN1 at
+// 1 Mbit/s, four PWM ESC outputs on TIM1. Declarative: the drivers and main.cpp read only these
+// constants, and each one is checked at compile time below (a pin without the signal, a clock
+// out of range or a bit rate the kernel clock cannot make does not build).
+// Pins as on Pixhawk FMUv5/FMUv6 (CAN1 on PD0/PD1, FMU PWM 1-4 on PE14/PE13/PE11/PE9).
+#pragma once
+
+#include <cstdint>
+
+#include "boards/stm32h743/drivers/clock_tree.hpp"
+#include "boards/stm32h743/drivers/fdcan_config.hpp"
+#include "boards/stm32h743/drivers/gpio_pin.hpp"
+#include "boards/stm32h743/drivers/pwm_output.hpp"
+
+namespace windhover::boards::stm32h743 {
+
+enum class EscProtocol : std::uint8_t { kDroneCan, kPwm };
+
+struct Board {
+  static constexpr const char* kName = "stm32h743";
+
+  // Clock: HSE 8 MHz / M 2 = 4 MHz reference, x N 240 = 960 MHz VCO, / P 2 = 480 MHz CPU,
+  // / Q 12 = 80 MHz FDCAN kernel clock; AHB 240 MHz, APB 120 MHz, timers 240 MHz.
+  static constexpr ClockRequest kClock{8'000'000U, 2U, 240U, 2U, 12U, false};
+  static constexpr ClockPlan kClockPlan = plan_clock(kClock);
+  static_assert(kClockPlan.ok(), "clock request outside the STM32H743's limits");
+  static_assert(kClockPlan.cpu_hz == 480'000'000U && kClockPlan.fdcan_kernel_hz == 80'000'000U);
+
+  // The fixed-rate loop and its tick.
+  static constexpr float kLoopRateHz = 1000.0F;
+  static constexpr std::uint32_t kTickHz = 1000U;
+
+  // DroneCAN on FDCAN1, classic CAN 1 Mbit/s, sample point 87.5 %.
+  static constexpr std::uint32_t kCanBitrate = 1'000'000U;
+  static constexpr auto kCanTiming = nominal_bit_timing(kClockPlan.fdcan_kernel_hz, kCanBitrate, 875U);
+  static_assert(kCanTiming.has_value(), "the FDCAN kernel clock cannot make this bit rate");
+  static constexpr Pin kCanRx{Port::kD, 0};
+  static constexpr Pin kCanTx{Port::kD, 1};
+  static_assert(pin_supports(kCanRx, Signal::kFdcan1Rx) && pin_supports(kCanTx, Signal::kFdcan1Tx));
+  // FDCAN1 owns the first part of the message RAM: 8 extended filters, 32 Rx, 16 Tx elements.
+  static constexpr MessageRamRequest kCanRam{0U, 0U, 8U, 32U, 16U};
+  static_assert(layout_message_ram(kCanRam).ok);
+  static constexpr std::uint8_t kNodeId = 10U;
+  static constexpr std::uint8_t kStateSourceNodeId = 20U;  // the estimator's node (the SIL plant in HIL)
+  static constexpr std::uint8_t kEscNodeId = 20U;
+
+  // ESCs: DroneCAN RawCommand by default; PWM on TIM1 channels 1-4 as the alternative.
+  static constexpr EscProtocol kEscProtocol = EscProtocol::kDroneCan;
+  static constexpr PwmConfig kPwm{kClockPlan.timer_hz, 400U, 1000U, 2000U, 1000U};
+  static_assert(pwm_timing(kPwm).has_value());
+  static constexpr Pin kPwmPins[4] = {{Port::kE, 9}, {Port::kE, 11}, {Port::kE, 13}, {Port::kE, 14}};
+  static_assert(pin_supports(kPwmPins[0], Signal::kTim1Ch1) && pin_supports(kPwmPins[1], Signal::kTim1Ch2) &&
+                pin_supports(kPwmPins[2], Signal::kTim1Ch3) && pin_supports(kPwmPins[3], Signal::kTim1Ch4));
+
+  // Airframe and gains compiled in (firmware/app/settings.hpp, generated from sil/config).
+  static constexpr const char* kAirframe = "iris";
+  static constexpr const char* kGains = "iris";
+};
+
+}  // namespace windhover::boards::stm32h743

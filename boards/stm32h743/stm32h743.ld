@@ -1,0 +1,67 @@
+/* STM32H743 memory map (RM0433 section 2.3.2, figure 7 "Memory map"; DS12110 section 3.3):
+ *   0x08000000  flash, 2 MiB (bank 1 + bank 2), AXI bus, behind the instruction cache
+ *   0x00000000  ITCM RAM, 64 KiB (not used yet: room for the hot loop, see README)
+ *   0x20000000  DTCM RAM, 128 KiB, zero wait states, never cached: data, bss and the stack
+ *   0x24000000  AXI SRAM (D1), 512 KiB: DMA-reachable buffers (.axi_bss, none yet)
+ *   0x30000000  SRAM1-3 (D2), 0x38000000 SRAM4 (D3): unused
+ * The vector table is the first thing in flash, where the boot address BOOT_ADD0 points. */
+MEMORY
+{
+  FLASH (rx)   : ORIGIN = 0x08000000, LENGTH = 2048K
+  ITCM (rwx)   : ORIGIN = 0x00000000, LENGTH = 64K
+  DTCM (rw)    : ORIGIN = 0x20000000, LENGTH = 128K
+  AXI_SRAM (rw): ORIGIN = 0x24000000, LENGTH = 512K
+}
+
+__stack_size__ = 8K;
+
+ENTRY(Reset_Handler)
+
+SECTIONS
+{
+  .vectors : { KEEP(*(.vectors)) } > FLASH
+
+  .text : {
+    *(.text .text.*)
+    *(.rodata .rodata.*)
+    . = ALIGN(4);
+  } > FLASH
+
+  .ARM.exidx : { *(.ARM.exidx* .gnu.linkonce.armexidx.*) } > FLASH
+
+  .init_array : {
+    . = ALIGN(4);
+    __init_array_start = .;
+    KEEP(*(SORT(.init_array.*)))
+    KEEP(*(.init_array))
+    __init_array_end = .;
+  } > FLASH
+
+  .data : {
+    . = ALIGN(4);
+    __data_start__ = .;
+    *(.data .data.*)
+    . = ALIGN(4);
+    __data_end__ = .;
+  } > DTCM AT > FLASH
+  __data_load__ = LOADADDR(.data);
+
+  .bss (NOLOAD) : {
+    . = ALIGN(4);
+    __bss_start__ = .;
+    *(.bss .bss.* COMMON)
+    . = ALIGN(4);
+    __bss_end__ = .;
+  } > DTCM
+
+  .stack (NOLOAD) : {
+    . = ALIGN(8);
+    __stack_bottom__ = .;
+    . += __stack_size__;
+    __stack_top__ = .;
+  } > DTCM
+
+  .axi_bss (NOLOAD) : { *(.axi_bss .axi_bss.*) } > AXI_SRAM
+}
+
+INCLUDE heap_forbidden.ld

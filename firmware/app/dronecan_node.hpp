@@ -1,0 +1,152 @@
+// What every Windhover DroneCAN node does over a HAL CanPort: send messages with their own
+// transfer ids, broadcast uavcan.protocol.NodeStatus once a second, answer
+// uavcan.protocol.GetNodeInfo. The flight controller's node (fc_node.hpp) and the SIL plant node
+// (sil/can) are built on it. No allocation, no exceptions.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+#include "firmware/protocol/messages/message_tx.hpp"
+#include "firmware/protocol/messages/standard_types.hpp"
+#include "firmware/protocol/transfer.hpp"
+#include "hal/can.hpp"
+
+namespace windhover::app {
+
+// Transfer priorities (0 highest .. 31 lowest). RawCommand at 7 as ArduPilot sends it
+// (CANARD_TRANSFER_PRIORITY_HIGH - 1, FACTS.md); state just after it; status traffic medium;
+// NodeStatus low (CANARD_TRANSFER_PRIORITY_LOW).
+inline constexpr std::uint8_t kPriorityEscCommand = 7;
+inline constexpr std::uint8_t kPriorityState = 8;
+inline constexpr std::uint8_t kPriorityStatus = 16;
+inline constexpr std::uint8_t kPriorityNodeStatus = 24;
+
+struct NodeIdentity {
+  std::uint8_t node_id{10};  // 1..127
+  std::string_view name{"org.windhover.node"};
+  std::uint8_t software_major{0};
+  std::uint8_t software_minor{1};
+};
+
+struct NodeTxCounters {
+  std::uint64_t transfers{0};
+  std::uint64_t frames{0};
+  std::uint64_t dropped_frames{0};  // the port refused them (queue full): counted, never waited for
+  std::uint64_t encode_failures{0};
+};
+
+template <hal::CanPort Can>
+class NodeCore {
+ public:
+  NodeCore(Can& can, const NodeIdentity& identity) : can_(can), identity_(identity) {}
+
+  // Broadcasts a message; returns false if any frame was dropped.
+  template <typename Message>
+  bool publish(const Message& message, std::uint8_t priority) {
+    static_assert(dronecan::max_frame_count_of<Message>() <= kMaxMessageFrames, "frame buffer too small");
+    const std::optional<std::uint8_t> tid = transfer_ids_.take(Message::kDataTypeId, Message::kKind, 0);
+    dronecan::TxHeader header;
+    header.priority = priority;
+    header.source_node_id = identity_.node_id;
+    header.transfer_id = tid.value_or(0);
+    return send_frames(dronecan::make_message_frames(message, header, frames_));
+  }
+
+  // Once a second (and at the first call): uavcan.protocol.NodeStatus.
+  void maybe_publish_node_status(std::uint64_t now_us, std::uint8_t health, std::uint16_t vendor_code) {
+    if (has_started_ && now_us < next_status_us_) {
+      return;
+    }
+    if (!has_started_) {
+      has_started_ = true;
+      start_us_ = now_us;
+      next_status_us_ = now_us;
+    }
+    next_status_us_ += 1'000'000U;
+    if (next_status_us_ <= now_us) {
+      next_status_us_ = now_us + 1'000'000U;  // after a stall: no burst
+    }
+    status_.uptime_sec = static_cast<std::uint32_t>((now_us - start_us_) / 1'000'000U);
+    status_.health = health;
+    status_.mode = dronecan::NodeStatus::kModeOperational;
+    status_.vendor_specific_status_code = vendor_code;
+    (void)publish(status_, kPriorityNodeStatus);
+  }
+
+  // Answers a GetNodeInfo request addressed to us; true if `t` was one.
+  bool handle_get_node_info(const dronecan::RxTransfer& t) {
+    if (t.kind != dronecan::TransferKind::kServiceRequest || t.data_type_id != dronecan::GetNodeInfoRequest::kDataTypeId ||
+        t.destination_node_id != identity_.node_id) {
+      return false;
+    }
+    dronecan::GetNodeInfoResponse response;
+    response.status = status_;
+    response.software_version.major = identity_.software_major;
+    response.software_version.minor = identity_.software_minor;
+    for (char c : identity_.name.substr(0, dronecan::GetNodeInfoResponse::kMaxNameLength)) {
+      (void)response.name.push_back(c);
+    }
+    response.hardware_version.unique_id[0] = identity_.node_id;  // SIL: unique per node id on the bus
+    std::array<std::uint8_t, dronecan::GetNodeInfoResponse::kMaxPayloadBytes> payload{};
+    const dronecan::EncodeResult encoded = encode(response, std::span<std::uint8_t>(payload));
+    if (!encoded.ok()) {
+      ++tx_.encode_failures;
+      return true;
+    }
+    dronecan::TxTransfer transfer;
+    transfer.kind = dronecan::TransferKind::kServiceResponse;
+    transfer.data_type_id = dronecan::GetNodeInfoResponse::kDataTypeId;
+    transfer.data_type_signature = dronecan::GetNodeInfoResponse::kSignature;
+    transfer.priority = t.priority;
+    transfer.source_node_id = identity_.node_id;
+    transfer.destination_node_id = t.source_node_id;
+    transfer.transfer_id = t.transfer_id;  // a response repeats its request's transfer id
+    transfer.payload = std::span<const std::uint8_t>(payload.data(), encoded.payload_bytes);
+    (void)send_frames(dronecan::make_frames(transfer, response_frames_), response_frames_);
+    return true;
+  }
+
+  [[nodiscard]] const NodeTxCounters& tx_counters() const { return tx_; }
+  [[nodiscard]] const NodeIdentity& identity() const { return identity_; }
+
+ private:
+  template <std::size_t N>
+  bool send_frames(const dronecan::TxResult& result, const std::array<hal::CanFrame, N>& frames) {
+    if (!result.ok()) {
+      ++tx_.encode_failures;
+      return false;
+    }
+    bool all = true;
+    for (std::size_t i = 0; i < result.frame_count; ++i) {
+      if (can_.send(frames[i])) {
+        ++tx_.frames;
+      } else {
+        ++tx_.dropped_frames;
+        all = false;
+      }
+    }
+    ++tx_.transfers;
+    return all;
+  }
+  bool send_frames(const dronecan::TxResult& result) { return send_frames(result, frames_); }
+
+  static constexpr std::size_t kMaxMessageFrames = 8;  // the largest broadcast here (7 frames)
+  static constexpr std::size_t kMaxResponseFrames =
+      dronecan::frame_count_for_payload(dronecan::GetNodeInfoResponse::kMaxPayloadBytes);
+
+  Can& can_;
+  NodeIdentity identity_;
+  dronecan::TransferIdCounters<8> transfer_ids_{};
+  std::array<hal::CanFrame, kMaxMessageFrames> frames_{};
+  std::array<hal::CanFrame, kMaxResponseFrames> response_frames_{};
+  dronecan::NodeStatus status_{};
+  bool has_started_{false};
+  std::uint64_t start_us_{0};
+  std::uint64_t next_status_us_{0};
+  NodeTxCounters tx_{};
+};
+
+}  // namespace windhover::app

@@ -1,0 +1,11 @@
+# The plant as a DroneCAN node on SocketCAN: windhover-plant (ESCs and state sensors of the SIL).
+add_executable(windhover-plant plant_main.cpp)
+target_link_libraries(windhover-plant PRIVATE windhover_sim windhover_app windhover_hal_linux_can windhover_hal_linux
+  windhover_dronecan)
+windhover_strict_warnings(windhover-plant)
+install(TARGETS windhover-plant)
+
+# Joins the two nodes' logs of a SIL flight into windhover-sim's log.csv and summary.json.
+add_executable(windhover-sil-report report_main.cpp)
+target_link_libraries(windhover-sil-report PRIVATE windhover_sim)
+windhover_strict_warnings(windhover-sil-report)

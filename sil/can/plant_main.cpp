@@ -1,0 +1,397 @@
+// windhover-plant: the vehicle on the CAN bus. It flies the simulated plant of windhover-sim
+// (scenarios, airframes, disturbances) and plays what the flight controller talks to: four ESCs
+// (uavcan.equipment.esc.RawCommand in, esc.Status out, motors stopped when commands stop) and the
+// state sensors (windhover.sil.VehicleState out). Real time, or lockstep (one plant step per
+// RawCommand: deterministic, as fast as the bus allows).
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "firmware/app/dronecan_node.hpp"
+#include "firmware/protocol/messages/standard_types.hpp"
+#include "firmware/protocol/receiver.hpp"
+#include "hal/linux/posix_clock.hpp"
+#include "hal/linux/socketcan_port.hpp"
+#include "sil/can/esc_emulator.hpp"
+#include "sil/config/json_fields.hpp"
+#include "sil/sim/plant_harness.hpp"
+#include "sil/sim/sim_options.hpp"
+
+namespace {
+
+using namespace windhover;
+using namespace windhover::sil;
+
+volatile bool g_stop = false;
+extern "C" void on_signal(int /*signal*/) { g_stop = true; }
+
+struct PlantOptions {
+  SimOptions sim;
+  std::string iface{"vcan0"};
+  int node_id{20};
+  int fc_node_id{10};
+  bool lockstep{false};
+  double esc_status_hz{50.0};  // per ESC, real time; lockstep sends every step
+  double esc_timeout_ms{100.0};
+  std::string log_file;
+  double fc_timeout_s{2.0};    // lockstep: give up when the controller is silent this long
+  double arm_timeout_s{60.0};  // real time: give up when the controller has not armed after this long
+};
+
+std::string plant_usage() {
+  return "usage: windhover-plant [options]\n"
+         "\n"
+         "The simulated vehicle as a DroneCAN node (id 20 by default): four ESCs and the state sensors of\n"
+         "windhover-sim's plant, on a SocketCAN interface. Pair it with windhover-fc (tools/sil-flight).\n"
+         "\n"
+         "CAN options:\n"
+         "  --iface NAME          CAN interface (default vcan0)\n"
+         "  --node-id N           this node's id, 1 to 127 (default 20)\n"
+         "  --fc-node-id N        the flight controller whose RawCommand and ArmingStatus are obeyed (default 10)\n"
+         "  --lockstep            one plant step per RawCommand (windhover-fc --lockstep)\n"
+         "  --esc-status-hz HZ    esc.Status rate per ESC in real time, 1 to 1000 (default 50)\n"
+         "  --esc-timeout-ms MS   a motor stops when no RawCommand came for this long (default 100)\n"
+         "  --fc-timeout-s S      lockstep: stop when the controller is silent this long (default 2)\n"
+         "  --arm-timeout-s S     real time: stop when the controller has not armed after S s (default 60);\n"
+         "                        until it arms the vehicle is held at its start point\n"
+         "  --log FILE            one CSV row per plant step (for windhover-sil-report)\n"
+         "\n"
+         "plant options (as windhover-sim; --rate-hz is the plant step and state rate, default 400):\n" +
+         sim_usage().substr(sim_usage().find("  --scenario"));
+}
+
+PlantOptions parse_plant_options(const std::vector<std::string>& args) {
+  PlantOptions o;
+  std::vector<std::string> rest;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) {
+        throw UsageError(a + " needs a value; see --help");
+      }
+      return args[++i];
+    };
+    auto whole = [&](int min, int max) {
+      const std::string v = value();
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < min || n > max) {
+        throw UsageError(a + " = '" + v + "' is not a whole number in [" + std::to_string(min) + ", " +
+                         std::to_string(max) + "]");
+      }
+      return static_cast<int>(n);
+    };
+    if (a == "--iface") {
+      o.iface = value();
+    } else if (a == "--node-id") {
+      o.node_id = whole(1, 127);
+    } else if (a == "--fc-node-id") {
+      o.fc_node_id = whole(1, 127);
+    } else if (a == "--lockstep") {
+      o.lockstep = true;
+    } else if (a == "--esc-status-hz") {
+      o.esc_status_hz = whole(1, 1000);
+    } else if (a == "--esc-timeout-ms") {
+      o.esc_timeout_ms = whole(1, 10000);
+    } else if (a == "--fc-timeout-s") {
+      o.fc_timeout_s = whole(1, 600);
+    } else if (a == "--arm-timeout-s") {
+      o.arm_timeout_s = whole(1, 3600);
+    } else if (a == "--log") {
+      o.log_file = value();
+    } else {
+      rest.push_back(a);
+    }
+  }
+  o.sim = parse_sim_options(rest, false);
+  if (!o.sim.rate_hz) {
+    o.sim.rate_hz = 400.0;
+  }
+  if (o.node_id == o.fc_node_id) {
+    throw UsageError("--node-id and --fc-node-id must differ (both " + std::to_string(o.node_id) + ")");
+  }
+  return o;
+}
+
+using Can = hal::posix::SocketCanPort;
+
+class PlantNode {
+ public:
+  static constexpr std::array kAccepted{dronecan::accepted_type_of<dronecan::EscRawCommand>(),
+                                        dronecan::accepted_type_of<dronecan::ArmingStatus>(),
+                                        dronecan::accepted_type_of<dronecan::GetNodeInfoRequest>(),
+                                        dronecan::accepted_type_of<dronecan::NodeStatus>()};
+
+  PlantNode(Can& can, const PlantOptions& o, const control::VehicleParams<double>& truth)
+      : can_(can),
+        fc_node_id_(static_cast<std::uint8_t>(o.fc_node_id)),
+        core_(can, app::NodeIdentity{static_cast<std::uint8_t>(o.node_id), "org.windhover.sil.plant", 0, 1}),
+        receiver_(receiver_config(static_cast<std::uint8_t>(o.node_id))),
+        escs_(truth, EscEmulatorConfig{static_cast<std::uint64_t>(o.esc_timeout_ms * 1000.0)}) {}
+
+  // Drains the queue; true if a RawCommand from the controller arrived.
+  bool service(std::uint64_t now_us) {
+    bool command = false;
+    hal::CanFrame frame;
+    while (can_.receive(frame)) {
+      const dronecan::RxResult r = receiver_.receive(frame, now_us);
+      if (r.status != dronecan::RxStatus::kDelivered) {
+        continue;
+      }
+      const dronecan::RxTransfer& t = r.transfer;
+      if (core_.handle_get_node_info(t)) {
+        continue;
+      }
+      if (t.kind != dronecan::TransferKind::kMessage) {
+        continue;
+      }
+      if (t.data_type_id == dronecan::EscRawCommand::kDataTypeId) {
+        if (t.source_node_id != fc_node_id_) {
+          ++untrusted_;
+          continue;
+        }
+        dronecan::EscRawCommand c;
+        if (decode(t.payload, c) == dronecan::CodecError::kNone) {
+          escs_.on_raw_command(c, now_us);
+          command = true;
+        } else {
+          ++undecodable_;
+        }
+      } else if (t.data_type_id == dronecan::ArmingStatus::kDataTypeId) {
+        if (t.source_node_id != fc_node_id_) {
+          ++untrusted_;
+          continue;
+        }
+        dronecan::ArmingStatus a;
+        if (decode(t.payload, a) == dronecan::CodecError::kNone) {
+          escs_.on_arming_status(a.status == dronecan::ArmingStatus::kStatusFullyArmed, now_us);
+        } else {
+          ++undecodable_;
+        }
+      }
+    }
+    (void)receiver_.expire(now_us);
+    core_.maybe_publish_node_status(now_us, dronecan::NodeStatus::kHealthOk, 0);
+    return command;
+  }
+
+  void publish_state(const control::VehicleState& v, std::uint32_t sequence) {
+    dronecan::VehicleState m;
+    m.sequence = sequence;
+    for (int i = 0; i < 3; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      m.position_m[k] = v.position_m(i);
+      m.velocity_m_s[k] = v.velocity_m_s(i);
+      m.attitude_rad[k] = v.attitude_rad(i);
+      m.body_rate_rad_s[k] = v.body_rate_rad_s(i);
+    }
+    m.flags = dronecan::VehicleState::kFlagValid;
+    (void)core_.publish(m, app::kPriorityState);
+  }
+
+  void publish_esc_status(const std::array<double, 4>& rotor_speed_rad_s, double dt_s) {
+    for (std::size_t i = 0; i < 4; ++i) {
+      (void)core_.publish(escs_.status(i, rotor_speed_rad_s[i], dt_s), app::kPriorityStatus);
+    }
+  }
+
+  EscEmulator& escs() { return escs_; }
+  [[nodiscard]] std::uint64_t untrusted() const { return untrusted_; }
+  [[nodiscard]] std::uint64_t undecodable() const { return undecodable_; }
+  [[nodiscard]] const dronecan::RxCounters& rx_counters() const { return receiver_.counters(); }
+  [[nodiscard]] const app::NodeTxCounters& tx_counters() const { return core_.tx_counters(); }
+
+ private:
+  static dronecan::ReceiverConfig receiver_config(std::uint8_t node_id) {
+    dronecan::ReceiverConfig r;
+    r.accepted_types = kAccepted;
+    r.local_node_id = node_id;
+    return r;
+  }
+
+  Can& can_;
+  std::uint8_t fc_node_id_;
+  app::NodeCore<Can> core_;
+  dronecan::Receiver<8, 8> receiver_;
+  EscEmulator escs_;
+  std::uint64_t untrusted_{0};
+  std::uint64_t undecodable_{0};
+};
+
+void write_log_header(std::FILE* f) {
+  std::fprintf(f,
+               "seq,t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,roll_rad,pitch_rad,yaw_rad,droll_rad_s,dpitch_rad_s,dyaw_rad_s,"
+               "U1_Nm,U2_Nm,U3_Nm,U4_N,F1_Nm,F2_Nm,F3_Nm,F4_N,F5_N,F6_N,omega1,omega2,omega3,omega4,"
+               "throttle1,throttle2,throttle3,throttle4\n");
+}
+
+void write_log_row(std::FILE* f, std::uint32_t seq, const PlantHarness& h, const std::array<double, 4>& throttle) {
+  const PlantState& x = h.state();
+  std::fprintf(f, "%u,%.6f", seq, x.time_s);
+  for (const Eigen::Vector3d* v : {&x.position_m, &x.velocity_m_s, &x.attitude_rad, &x.euler_rate_rad_s}) {
+    for (int i = 0; i < 3; ++i) std::fprintf(f, ",%.9g", (*v)(i));
+  }
+  for (double u : h.applied_wrench()) std::fprintf(f, ",%.9g", u);
+  for (double d : h.true_disturbance()) std::fprintf(f, ",%.9g", d);
+  for (double w : x.rotor_speed_rad_s) std::fprintf(f, ",%.9g", w);
+  for (double t : throttle) std::fprintf(f, ",%.6g", t);
+  std::fputc('\n', f);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  PlantOptions o;
+  RunConfig cfg;
+  try {
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    for (const std::string& a : args) {
+      if (a == "--help" || a == "-h") {
+        std::fputs(plant_usage().c_str(), stdout);
+        return 0;
+      }
+    }
+    o = parse_plant_options(args);
+    cfg = make_run_config(o.sim);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "windhover-plant: %s\n", e.what());
+    return 2;
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "windhover-plant: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "windhover-plant: %s\n", e.what());
+    return 2;
+  }
+  if (cfg.scenario.fidelity != Fidelity::kFull) {
+    std::fprintf(stderr,
+                 "windhover-plant: scenario '%s' uses the nominal plant (U applied directly), which cannot be driven "
+                 "through ESC commands; fly it with windhover-sim, or add --fidelity full\n",
+                 cfg.scenario.name.c_str());
+    return 2;
+  }
+  std::FILE* log = nullptr;
+  if (!o.log_file.empty()) {
+    log = std::fopen(o.log_file.c_str(), "w");
+    if (log == nullptr) {
+      std::fprintf(stderr, "windhover-plant: cannot create %s; check that its folder exists and is writable\n",
+                   o.log_file.c_str());
+      return 2;
+    }
+    std::setvbuf(log, nullptr, _IOFBF, 1 << 20);
+    write_log_header(log);
+  }
+  Can can;
+  const hal::posix::CanOpenResult opened = can.open(o.iface.c_str());
+  if (!opened.ok()) {
+    std::fprintf(stderr, "windhover-plant: %s\n", hal::posix::describe(opened, o.iface).c_str());
+    return 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  PlantHarness vehicle(cfg);
+  auto node = std::make_unique<PlantNode>(can, o, vehicle.truth());
+  const double dt_s = 1.0 / cfg.rate_hz;
+  const auto period_ns = static_cast<std::uint64_t>(1e9 / cfg.rate_hz);
+  const auto steps = static_cast<std::uint64_t>(std::llround(cfg.duration_s * cfg.rate_hz));
+  const auto esc_every = o.lockstep ? 1ULL : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(cfg.rate_hz / o.esc_status_hz));
+  std::fprintf(stderr, "windhover-plant: node %d on %s, scenario %s, airframe %s, %s at %.0f Hz for %.1f s\n", o.node_id,
+               o.iface.c_str(), cfg.scenario.name.c_str(), cfg.airframe_name.c_str(), o.lockstep ? "lockstep" : "real time",
+               cfg.rate_hz, cfg.duration_s);
+
+  hal::posix::MonotonicClock wall;
+  // Time on the bus side: sim time in lockstep (deterministic), the wall clock in real time.
+  auto bus_time_us = [&](std::uint64_t k) {
+    return o.lockstep ? static_cast<std::uint64_t>(static_cast<double>(k) * dt_s * 1e6) + 1'000'000U
+                      : wall.now_ns() / 1000U;
+  };
+  std::uint64_t deadline = wall.now_ns();
+  std::uint64_t k = 0;
+  std::array<double, 4> throttle{};
+  if (log != nullptr) {
+    write_log_row(log, 0, vehicle, throttle);
+  }
+  can.hold();
+  node->publish_esc_status(vehicle.state().rotor_speed_rad_s, dt_s);
+  node->publish_state(vehicle.measure(), 0);
+  can.flush();
+  bool fc_lost = false;
+  bool never_armed = false;
+  // The scenario's clock starts when the controller arms the ESCs: until then the vehicle is held
+  // at its start point (a vehicle on a stand) and its state keeps going out, so that the controller
+  // has a fresh state to arm on. In lockstep the controller arms on its first step.
+  std::uint32_t seq = 0;
+  bool started = false;
+  std::uint64_t held_steps = 0;
+  const auto hold_limit = static_cast<std::uint64_t>(o.arm_timeout_s * cfg.rate_hz);
+  while (k < steps && !g_stop) {
+    if (o.lockstep) {
+      // Wait for the controller's command for this step (the timeout counts idle 10 ms waits:
+      // no clock reads, which cost a system call each inside user-mode Linux).
+      bool got = node->service(bus_time_us(k));
+      for (double idle_s = 0.0; !got && !g_stop && idle_s < o.fc_timeout_s;) {
+        if (!can.wait_readable(10'000)) {
+          idle_s += 0.01;
+        }
+        got = node->service(bus_time_us(k));
+      }
+      if (!got) {
+        fc_lost = !g_stop;
+        break;
+      }
+    } else {
+      deadline += period_ns;
+      wall.sleep_until_ns(deadline);
+      (void)node->service(bus_time_us(k));
+    }
+    started = started || node->escs().armed();
+    if (!started) {
+      if (++held_steps > hold_limit) {
+        never_armed = true;
+        break;
+      }
+      ++seq;
+      if (log != nullptr) {
+        write_log_row(log, seq, vehicle, throttle);
+      }
+      node->publish_state(vehicle.measure(), seq);
+      continue;
+    }
+    throttle = node->escs().throttle(bus_time_us(k));
+    vehicle.step_throttle(throttle, dt_s);
+    ++k;
+    ++seq;
+    if (log != nullptr) {
+      write_log_row(log, seq, vehicle, throttle);
+    }
+    can.hold();  // this step's ESC telemetry and state leave in one system call
+    if (k % esc_every == 0) {
+      node->publish_esc_status(vehicle.state().rotor_speed_rad_s, dt_s * static_cast<double>(esc_every));
+    }
+    node->publish_state(vehicle.measure(), seq);
+    can.flush();
+  }
+  if (log != nullptr) {
+    std::fclose(log);
+  }
+  const EscCounters& e = node->escs().counters();
+  std::fprintf(stderr,
+               "windhover-plant: %llu steps (%.2f s)%s; RawCommand %llu (%llu short, %llu negative), command timeouts %llu, "
+               "untrusted %llu, undecodable %llu; frames sent %llu, dropped %llu; dronecan rx delivered %u, rejected %u\n",
+               static_cast<unsigned long long>(k), static_cast<double>(k) * dt_s,
+               fc_lost        ? ", stopped: no RawCommand from the controller"
+               : never_armed  ? ", stopped: the controller never armed the ESCs"
+                              : "",
+               static_cast<unsigned long long>(e.commands),
+               static_cast<unsigned long long>(e.short_commands), static_cast<unsigned long long>(e.negative_commands),
+               static_cast<unsigned long long>(e.timeouts), static_cast<unsigned long long>(node->untrusted()),
+               static_cast<unsigned long long>(node->undecodable()),
+               static_cast<unsigned long long>(node->tx_counters().frames),
+               static_cast<unsigned long long>(node->tx_counters().dropped_frames), node->rx_counters().delivered(),
+               node->rx_counters().total_rejections());
+  return fc_lost || never_armed ? 1 : 0;
+}

@@ -1,0 +1,233 @@
+// windhover-sil-report: the summary.json and log.csv of a SIL flight over CAN, from the two nodes'
+// logs (windhover-plant --log, windhover-fc --log) joined on the state sequence: plant row n is the
+// truth at the time of state n, controller row n what the controller computed from state n. The
+// records, metrics and columns are windhover-sim's (sil/sim/step_record.hpp), so the two
+// summaries mean the same thing and can be compared number by number.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sil/sim/closed_loop.hpp"
+#include "sil/sim/scenario.hpp"
+#include "sil/sim/step_record.hpp"
+#include "sil/sim/summary_json.hpp"
+
+namespace {
+
+using namespace windhover::sil;
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  [[nodiscard]] std::size_t column(const std::string& name, const std::string& file) const {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return i;
+    }
+    throw std::runtime_error(file + ": no column '" + name + "'");
+  }
+};
+
+Table read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    throw std::runtime_error("cannot open " + path);
+  }
+  Table t;
+  std::string line;
+  if (!std::getline(in, line)) {
+    throw std::runtime_error(path + " is empty");
+  }
+  std::stringstream h(line);
+  for (std::string cell; std::getline(h, cell, ',');) t.header.push_back(cell);
+  std::size_t line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    std::vector<double> row;
+    row.reserve(t.header.size());
+    const char* p = line.c_str();
+    while (*p != '\0') {
+      char* end = nullptr;
+      row.push_back(std::strtod(p, &end));
+      if (end == p) break;
+      p = *end == ',' ? end + 1 : end;
+    }
+    if (row.size() != t.header.size()) {
+      std::cerr << "windhover-sil-report: " << path << ":" << line_no << ": " << row.size() << " fields, expected "
+                << t.header.size() << "; skipped (a flight cut short leaves a partial last line)\n";
+      continue;
+    }
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+int usage(const std::string& why) {
+  std::cerr << "windhover-sil-report: " << why
+            << "\nusage: windhover-sil-report --plant-log FILE --fc-log FILE --out DIR --scenario NAME --airframe NAME "
+               "--gains NAME --rate-hz HZ [--mode lockstep|realtime] [--wall-time-s S] [--log-rate-hz HZ]\n";
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::map<std::string, std::string> opt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help") {
+      return usage("joins a SIL flight's plant and controller logs into log.csv and summary.json") == 2 ? 0 : 0;
+    }
+    if (a.rfind("--", 0) != 0 || i + 1 >= argc) {
+      return usage("bad argument '" + a + "'");
+    }
+    opt[a.substr(2)] = argv[++i];
+  }
+  for (const char* required : {"plant-log", "fc-log", "out", "scenario", "airframe", "gains", "rate-hz"}) {
+    if (opt.count(required) == 0) {
+      return usage(std::string("--") + required + " is required");
+    }
+  }
+  try {
+    const ScenarioSpec spec = find_scenario(opt["scenario"]);
+    const double rate_hz = std::stod(opt["rate-hz"]);
+    const double log_rate_hz = opt.count("log-rate-hz") ? std::stod(opt["log-rate-hz"]) : 500.0;
+    const Table plant = read_csv(opt["plant-log"]);
+    const Table fc = read_csv(opt["fc-log"]);
+    const std::string& pf = opt["plant-log"];
+    const std::string& ff = opt["fc-log"];
+
+    std::map<std::uint32_t, std::size_t> fc_by_seq;
+    const std::size_t fc_seq = fc.column("seq", ff);
+    for (std::size_t i = 0; i < fc.rows.size(); ++i) {
+      fc_by_seq[static_cast<std::uint32_t>(fc.rows[i][fc_seq])] = i;
+    }
+    auto p = [&](const char* name) { return plant.column(name, pf); };
+    auto f = [&](const char* name) { return fc.column(name, ff); };
+    const std::size_t p_seq = p("seq"), p_t = p("t_s"), p_x = p("x_m"), p_vx = p("vx_m_s"), p_roll = p("roll_rad"),
+                      p_droll = p("droll_rad_s"), p_u1 = p("U1_Nm"), p_f1 = p("F1_Nm"), p_w1 = p("omega1");
+    const std::size_t f_xref = f("x_ref_m"), f_rollref = f("roll_ref_rad"), f_ud = f("U1_demand_Nm"), f_fh = f("F1_hat"),
+                      f_th = f("theta_hat_roll"), f_eta = f("eta_hat_roll"), f_s = f("S_roll"), f_wc = f("omega1_cmd"),
+                      f_sat = f("sat_roll");
+
+    Summary summary;
+    summary.scenario = spec.name;
+    summary.airframe = opt["airframe"];
+    summary.gains = opt["gains"];
+    summary.fidelity = "full";
+    summary.control_rate_hz = rate_hz;
+    summary.settle_s = spec.settle_s;
+    Metrics metrics(spec.settle_s);
+    const std::filesystem::path out_dir(opt["out"]);
+    std::filesystem::create_directories(out_dir);
+    const std::filesystem::path log_tmp = out_dir / "log.csv.partial";
+    std::FILE* log = std::fopen(log_tmp.c_str(), "w");
+    if (log == nullptr) {
+      return usage("cannot create " + log_tmp.string());
+    }
+    std::fprintf(log, "%s\n", log_header().c_str());
+    const auto log_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(rate_hz / log_rate_hz)));
+    const std::vector<double>* controller = nullptr;
+    std::uint64_t joined = 0;
+    std::uint64_t held = 0;
+    double last_t = 0.0;
+    for (const std::vector<double>& row : plant.rows) {
+      const auto seq = static_cast<std::uint32_t>(row[p_seq]);
+      const auto it = fc_by_seq.find(seq);
+      if (it != fc_by_seq.end()) {
+        controller = &fc.rows[it->second];
+        ++joined;
+      } else if (controller != nullptr) {
+        ++held;  // no command computed from this state: the last one still acts
+      }
+      if (controller == nullptr) {
+        continue;  // before the controller's first flown step
+      }
+      if (summary.diverged) {
+        break;  // as windhover-sim: the metrics end where the flight diverged
+      }
+      const std::vector<double>& c = *controller;
+      StepRecord r;
+      r.t_s = row[p_t];
+      last_t = r.t_s;
+      for (int i = 0; i < 3; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        r.position_m(i) = row[p_x + k];
+        r.velocity_m_s(i) = row[p_vx + k];
+        r.attitude_rad(i) = row[p_roll + k];
+        r.euler_rate_rad_s(i) = row[p_droll + k];
+      }
+      for (std::size_t i = 0; i < 4; ++i) {
+        r.reference[i] = c[f_xref + i];
+        r.u_applied[i] = row[p_u1 + i];
+        r.u_demand[i] = c[f_ud + i];
+        r.rotor_speed_rad_s[i] = row[p_w1 + i];
+        r.rotor_command_rad_s[i] = c[f_wc + i];
+      }
+      r.attitude_reference = {c[f_rollref], c[f_rollref + 1]};
+      for (std::size_t i = 0; i < 6; ++i) {
+        r.f_true[i] = row[p_f1 + i];
+        r.f_hat[i] = c[f_fh + i];
+        r.theta_hat[i] = c[f_th + i];
+        r.eta_hat[i] = c[f_eta + i];
+        r.surface[i] = c[f_s + i];
+      }
+      for (std::size_t i = 0; i < 5; ++i) {
+        r.saturation[i] = c[f_sat + i] != 0.0;
+      }
+      metrics.record(r);
+      if (seq % log_every == 0) {
+        write_log_row(log, r);
+      }
+      if (!summary.diverged) {
+        const std::string why = divergence_reason(r);
+        if (!why.empty()) {
+          summary.diverged = true;
+          summary.diverged_reason = why;
+          summary.diverged_at_s = r.t_s;
+        }
+      }
+      ++summary.steps;
+    }
+    std::fclose(log);
+    std::filesystem::rename(log_tmp, out_dir / "log.csv");
+    if (controller == nullptr) {
+      throw std::runtime_error("no step of " + ff + " matches a state of " + pf + ": did the controller fly at all?");
+    }
+    metrics.fill(summary);
+    const std::vector<double>& last = *controller;
+    for (std::size_t i = 0; i < 6; ++i) {
+      summary.eta_hat_final[i] = last[f_eta + i];
+      summary.theta_hat_final[i] = last[f_th + i];
+    }
+    summary.duration_s = last_t;
+    if (opt.count("wall-time-s")) {
+      summary.wall_time_s = std::stod(opt["wall-time-s"]);
+      summary.realtime_factor = summary.wall_time_s > 0 ? last_t / summary.wall_time_s : 0.0;
+    }
+    nlohmann::json j = summary_to_json(summary);
+    j["sil"] = {{"mode", opt.count("mode") ? opt["mode"] : "unknown"},
+                {"plant_steps", plant.rows.size()},
+                {"controller_steps", fc.rows.size()},
+                {"joined_steps", joined},
+                {"steps_without_a_new_command", held}};
+    {
+      std::ofstream s(out_dir / "summary.json.partial");
+      s << j.dump(2) << "\n";
+    }
+    std::filesystem::rename(out_dir / "summary.json.partial", out_dir / "summary.json");
+    std::cout << summary_table(summary);
+    std::cout << "joined " << joined << " controller steps to " << plant.rows.size() << " plant steps (" << held
+              << " plant steps without a new command); wrote " << (out_dir / "log.csv").string() << " and "
+              << (out_dir / "summary.json").string() << "\n";
+    return summary.diverged ? 1 : 0;
+  } catch (const std::exception& e) {
+    std::cerr << "windhover-sil-report: " << e.what() << "\n";
+    return 2;
+  }
+}

@@ -1,0 +1,81 @@
+#include "sil/compare/pid_gains.hpp"
+
+#include <array>
+#include <set>
+
+#include "sil/config/airframe.hpp"
+
+namespace windhover::sil {
+namespace {
+
+// Adapts JsonFieldReader to the three callback shapes of for_each_pid_field().
+struct PidFieldReader {
+  JsonFieldReader& reader;
+
+  void operator()(const char* key, float& field, double min, double max) const { reader(key, field, min, max); }
+  void operator()(const char* key, bool& field) const { reader(key, field, 0.0, 1.0); }
+  template <typename Enum, std::size_t N>
+  void operator()(const char* key, Enum& field, const std::array<const char*, N>& names) const {
+    std::array<EnumName<Enum>, N> table{};
+    for (std::size_t i = 0; i < N; ++i) {
+      table[i] = EnumName<Enum>{names[i], static_cast<Enum>(i)};
+    }
+    reader.enumeration(key, field, table);
+  }
+};
+
+}  // namespace
+
+PidGainSet parse_pid_gains(const nlohmann::json& document, const std::string& context) {
+  PidGainSet gains;
+  read_json_fields(document, context, KeyPolicy::kAllRequired, [&](JsonFieldReader& reader) {
+    reader.text("name", gains.name);
+    reader.text("notes", gains.notes);
+    control::for_each_pid_field(gains.config, PidFieldReader{reader});
+  });
+  const control::ConfigIssue issue = control::validate(gains.config);
+  if (!issue.ok()) {
+    throw ConfigError(format_issue(context, issue));
+  }
+  return gains;
+}
+
+PidGainSet load_pid_gains(const std::filesystem::path& file) {
+  const std::string context = "PID gains '" + file.string() + "'";
+  return parse_pid_gains(parse_json_file(file, context), context);
+}
+
+std::vector<std::string> available_pid_gains() {
+  std::set<std::string> names;
+  for (const std::filesystem::path& dir : config_search_dirs()) {
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(dir / "pid", ec)) {
+      if (entry.path().extension() == ".json") {
+        names.insert(entry.path().stem().string());
+      }
+    }
+  }
+  return {names.begin(), names.end()};
+}
+
+std::filesystem::path find_pid_gains(const std::string& name) {
+  std::error_code ec;
+  const std::filesystem::path as_path(name);
+  if (as_path.extension() == ".json" && std::filesystem::is_regular_file(as_path, ec)) {
+    return as_path;
+  }
+  for (const std::filesystem::path& dir : config_search_dirs()) {
+    const std::filesystem::path candidate = dir / "pid" / (name + ".json");
+    if (std::filesystem::is_regular_file(candidate, ec)) {
+      return candidate;
+    }
+  }
+  std::string known;
+  for (const std::string& n : available_pid_gains()) {
+    known += (known.empty() ? "" : ", ") + n;
+  }
+  throw ConfigError("PID gains '" + name + "': no such file or gain set; available PID gain sets: " +
+                    (known.empty() ? "(none)" : known) + " (or give the path of a .json file)");
+}
+
+}  // namespace windhover::sil

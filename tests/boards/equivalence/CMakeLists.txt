@@ -1,0 +1,28 @@
+# The stimulus of the cross-target equivalence test (needs the SIL part: plant, closed loop).
+# windhover_stimulus records tests/boards/equivalence/stimulus.bin in the build tree; the
+# mps2-an500 build replays it in qemu (its WINDHOVER_STIMULUS_FILE points here).
+if(NOT TARGET windhover_sim)
+  return()
+endif()
+
+add_executable(windhover-record-stimulus record_stimulus.cpp)
+target_link_libraries(windhover-record-stimulus PRIVATE windhover_sim windhover_app windhover_hal_memory)
+windhover_strict_warnings(windhover-record-stimulus)
+
+# 6 s of the figure8 scenario on the Iris at 1 kHz: wind gusts and turbulence, 20% mass and
+# inertia mismatch, ESC telemetry (measured rotor speeds) on, and the take-off transient.
+set(WINDHOVER_STIMULUS_ARGS --scenario figure8 --airframe iris --duration 6 --rate 1000)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/stimulus.bin
+  COMMAND windhover-record-stimulus --out ${CMAKE_CURRENT_BINARY_DIR}/stimulus.bin ${WINDHOVER_STIMULUS_ARGS}
+  DEPENDS windhover-record-stimulus
+  COMMENT "Recording the equivalence stimulus (host closed loop)")
+add_custom_target(windhover_stimulus ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/stimulus.bin)
+
+windhover_add_gtest(board_equivalence_host_test
+  SOURCES replay_test.cpp
+  LIBS windhover_control windhover_app windhover_hal_memory
+  LABELS board)
+target_compile_options(board_equivalence_host_test PRIVATE -Wno-double-promotion)
+add_dependencies(board_equivalence_host_test windhover_stimulus)
+target_compile_definitions(board_equivalence_host_test PRIVATE
+  WINDHOVER_STIMULUS_FILE="${CMAKE_CURRENT_BINARY_DIR}/stimulus.bin")

@@ -1,0 +1,15 @@
+# Host tests of the STM32H743 drivers: the same driver sources the image is built from, compiled
+# for the host and run against register blocks and a message RAM in ordinary memory.
+set(drivers ${PROJECT_SOURCE_DIR}/boards/stm32h743/drivers)
+add_library(windhover_stm32h743_drivers_host STATIC
+  ${drivers}/clock_tree.cpp
+  ${drivers}/fdcan_port.cpp
+  ${drivers}/pwm_output.cpp)
+target_include_directories(windhover_stm32h743_drivers_host PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(windhover_stm32h743_drivers_host PUBLIC windhover_hal_contracts)
+windhover_firmware_target(windhover_stm32h743_drivers_host)
+
+windhover_add_gtest(board_stm32h743_driver_test
+  SOURCES clock_tree_test.cpp fdcan_config_test.cpp fdcan_port_test.cpp pwm_output_test.cpp gpio_test.cpp
+  LIBS windhover_stm32h743_drivers_host windhover_dronecan
+  LABELS board)

@@ -1,0 +1,26 @@
+# Tests of the comparison (sil/compare) and of the PID cascade it flies (firmware/control).
+#   compare_pid_test        control::PidCascade: loop signs, anti-windup, tilt limit, configuration
+#   compare_pid_no_alloc    PidCascade::step allocates nothing (own binary: replaces operator new)
+#   compare_campaign_test   jobs, draws, bit-exact reproduction, sharding and merging, CSV, options
+#   compare_flight_test     every controller flies hover on both airframes within its bound
+#   compare_cli             windhover-compare itself: exit status 2 and messages, shard + merge
+windhover_add_gtest(compare_pid_test
+  SOURCES pid_cascade_test.cpp
+  LIBS windhover_control
+  LABELS compare)
+windhover_add_gtest(compare_pid_no_alloc
+  SOURCES pid_no_alloc_test.cpp
+  LIBS windhover_control
+  LABELS compare)
+windhover_add_gtest(compare_campaign_test
+  SOURCES campaign_test.cpp options_test.cpp results_csv_test.cpp
+  LIBS windhover_compare
+  LABELS compare)
+windhover_add_gtest(compare_flight_test
+  SOURCES hover_flight_test.cpp
+  LIBS windhover_compare
+  LABELS compare closed_loop)
+
+add_test(NAME compare_cli
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:windhover-compare>)
+set_tests_properties(compare_cli PROPERTIES LABELS compare TIMEOUT 120)

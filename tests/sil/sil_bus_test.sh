@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# Bus tests of the SIL over a real vcan0 (ctest label vcan). Each case runs itself inside
+# tools/vcan-run, which provides vcan0 natively or in user-mode Linux. A machine that can provide
+# no bus skips (exit 77), except under CI=true, where that is a failure.
+#
+#   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | raw-rate | esc-stop | realtime
+set -u -o pipefail
+build=$1 case=$2
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+py=python3
+
+if [ -z "${WINDHOVER_VCAN_RUN:-}" ]; then
+  "$root/tools/vcan-run" --timeout 900 -- "$0" "$@"
+  status=$?
+  if [ $status -eq 125 ] && [ "${CI:-}" != true ]; then
+    echo "no CAN bus on this machine, skipped (under CI=true this fails)"; exit 77
+  fi
+  exit $status
+fi
+
+out=$(mktemp -d /tmp/windhover-sil-test.XXXXXX)
+fail() { echo "FAIL: $*"; echo "(files kept in $out)"; exit 1; }
+json() { $py -c "import json,sys; d=json.load(open('$1')); print(eval('d' + sys.argv[1]))" "$2"; }
+count_raw() {  # RawCommand frames from node 10 (CAN id 0x0704060A = prio 7, DTID 1030, source 10)
+  grep -c " 0704060A#" "$1"
+}
+
+case "$case" in
+  lockstep)
+    # A closed-loop lockstep flight meets the core issue's hover bound, and agrees with the
+    # in-process simulator flying the same scenario (tolerance in the README).
+    "$root/tools/sil-flight" --build "$build" --scenario hover --rate-hz 400 --duration-s 12 --out "$out" --no-plots \
+      >"$out/sil-flight.txt" 2>&1 || { cat "$out/sil-flight.txt"; fail "sil-flight"; }
+    "$build/sil/sim/windhover-sim" --scenario hover --rate-hz 400 --duration-s 12 --out "$out/sim" --log-rate-hz 0 >/dev/null \
+      || fail "windhover-sim"
+    $py - "$out/summary.json" "$out/sim/summary.json" <<'PY' || fail "summaries differ beyond the tolerance"
+import json, sys
+bus, sim = (json.load(open(p)) for p in sys.argv[1:3])
+assert not bus["diverged"], "lockstep flight diverged"
+assert bus["position_rms_error_m"] < 0.10, f"position RMS {bus['position_rms_error_m']} >= 0.10 m"
+assert bus["sil"]["joined_steps"] >= 4790, bus["sil"]
+# Tolerance: the bus carries body rates as float16 and rotor speeds as integer rpm (esc.Status);
+# everything else is bit for bit what the simulator's controller reads.
+for axis in ("x_m", "y_m", "z_m"):
+    a, b = bus["rms_error"][axis], sim["rms_error"][axis]
+    assert abs(a - b) <= 0.002 + 0.05 * b, f"{axis}: bus {a} vs sim {b}"
+for axis in ("roll_rad", "pitch_rad", "yaw_rad"):
+    a, b = bus["rms_error"][axis], sim["rms_error"][axis]
+    assert abs(a - b) <= 0.0005 + 0.05 * b, f"{axis}: bus {a} vs sim {b}"
+print("lockstep agrees with windhover-sim:", {k: (round(bus["rms_error"][k], 5), round(sim["rms_error"][k], 5)) for k in sim["rms_error"]})
+PY
+    ;;
+  raw-rate)
+    # candump captures decodable RawCommand frames at the configured rate (real time, 400 Hz).
+    "$root/tools/sil-flight" --build "$build" --realtime --scenario hover --rate-hz 400 --duration-s 4 --out "$out" --no-plots \
+      >"$out/sil-flight.txt" 2>&1 || { cat "$out/sil-flight.txt"; fail "sil-flight"; }
+    n=$(count_raw "$out/candump.log")
+    span=$(grep " 0704060A#" "$out/candump.log" | awk '{gsub(/[()]/,"",$1); if (NR==1) a=$1; b=$1} END {print b-a}')
+    rate=$(awk -v n="$n" -v s="$span" 'BEGIN {printf "%.1f", (n-1)/s}')
+    echo "RawCommand: $n frames over $span s = $rate Hz"
+    awk -v r="$rate" 'BEGIN {exit !(r > 380 && r < 420)}' || fail "RawCommand rate $rate Hz, expected 400 +- 5%"
+    decoded=$("$build/tools/candump/windhover-candump" "$out/candump.log" | grep -c "RawCommand cmd=\[")
+    [ "$decoded" -ge "$n" ] || fail "only $decoded of $n RawCommand frames decoded"
+    ;;
+  esc-stop)
+    # The simulated ESCs stop their motors when commands stop arriving (the controller is killed).
+    b=$build
+    "$b/sil/can/windhover-plant" --scenario hover --rate-hz 400 --duration-s 4 --log "$out/plant_log.csv" 2>"$out/plant.txt" &
+    plant=$!
+    "$b/boards/linux/windhover-fc" --rate-hz 400 --telemetry-every 0 2>"$out/fc.txt" &
+    fc=$!
+    sleep 2
+    kill -KILL $fc
+    wait $plant || fail "plant exited $?"
+    $py - "$out/plant_log.csv" <<'PY' || fail "the motors did not stop in time"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+thr = lambda r: max(float(r[f"throttle{i}"]) for i in range(1, 5))
+flying = [i for i, r in enumerate(rows) if thr(r) > 0.3]
+assert flying, "the motors never ran"
+last = flying[-1]
+stopped = next((i for i in range(last, len(rows)) if thr(rows[i]) == 0.0), None)
+assert stopped is not None, "throttle never returned to 0 after the controller died"
+t_stop = float(rows[stopped]["t_s"]) - float(rows[last]["t_s"])
+# esc timeout 100 ms, plus the gap until the kill is noticed (one plant step of 2.5 ms)
+assert t_stop <= 0.11, f"motors stopped {t_stop:.3f} s after the last command"
+w_end = max(float(rows[-1][f"omega{i}"]) for i in range(1, 5))
+assert w_end < 50.0, f"rotors still at {w_end} rad/s at the end"
+print(f"last command at t={rows[last]['t_s']} s; throttle 0 after {t_stop*1000:.1f} ms; rotors at {w_end:.1f} rad/s at the end")
+PY
+    grep -q "command timeouts 1" "$out/plant.txt" || fail "the plant did not count the command timeout: $(tail -1 "$out/plant.txt")"
+    ;;
+  realtime)
+    # A real-time flight of a few seconds: both nodes on the wall clock.
+    "$root/tools/sil-flight" --build "$build" --realtime --scenario hover --rate-hz 400 --duration-s 8 --out "$out" --no-plots \
+      >"$out/sil-flight.txt" 2>&1 || { cat "$out/sil-flight.txt"; fail "sil-flight"; }
+    [ "$(json "$out/summary.json" '["diverged"]')" = False ] || fail "diverged"
+    pos=$(json "$out/summary.json" '["position_rms_error_m"]')
+    echo "real-time flight: position RMS $pos m"
+    awk -v p="$pos" 'BEGIN {exit !(p < 0.15)}' || fail "position RMS $pos m"
+    ;;
+  *) echo "unknown case '$case'"; exit 2 ;;
+esac
+echo "PASS: $case"
+rm -rf "$out"
