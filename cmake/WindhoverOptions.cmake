@@ -18,3 +18,29 @@ function(windhover_firmware_target target)
     $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
   target_compile_definitions(${target} PRIVATE EIGEN_NO_MALLOC)
 endfunction()
+
+# Sanitizers (issue 7). WINDHOVER_SANITIZE=ON builds every target of the project with
+# AddressSanitizer and UndefinedBehaviorSanitizer (gcc or clang); any undefined behaviour aborts
+# (-fno-sanitize-recover), so a test that triggers it fails. Set before the first target is made
+# (this file is included at the top), so the flags reach every library, program and test.
+# WINDHOVER_FUZZ=ON (clang only) adds libFuzzer coverage instrumentation on top, for tests/fuzz.
+option(WINDHOVER_SANITIZE "Build everything with ASan + UBSan (aborting on undefined behaviour)" OFF)
+option(WINDHOVER_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; implies WINDHOVER_SANITIZE)" OFF)
+
+function(windhover_enable_sanitizers)
+  set(flags -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  if(WINDHOVER_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+      message(FATAL_ERROR "WINDHOVER_FUZZ=ON needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ "
+                          "-DCMAKE_C_COMPILER=clang (Debian: apt-get install -y clang libclang-rt-14-dev)")
+    endif()
+    # Coverage instrumentation for every object; only the fuzz executables link libFuzzer's main.
+    list(APPEND flags -fsanitize=fuzzer-no-link)
+  endif()
+  add_compile_options(${flags})
+  add_link_options(-fsanitize=address,undefined)
+endfunction()
+
+if(WINDHOVER_SANITIZE OR WINDHOVER_FUZZ)
+  windhover_enable_sanitizers()
+endif()

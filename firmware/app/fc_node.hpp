@@ -82,7 +82,8 @@ class FcNode {
     out = sample_;
     bool rotors = true;
     for (std::size_t i = 0; i < hal::kEscCount; ++i) {
-      rotors = rotors && esc_seen_[i] && now_us_ - esc_time_us_[i] <= config_.esc_telemetry_timeout_us;
+      const std::uint64_t age_us = now_us_ > esc_time_us_[i] ? now_us_ - esc_time_us_[i] : 0;
+      rotors = rotors && esc_seen_[i] && age_us <= config_.esc_telemetry_timeout_us;
     }
     out.rotor_speed_valid = rotors;
     out.rotor_speed_rad_s = rotor_speed_rad_s_;

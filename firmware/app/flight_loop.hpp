@@ -33,6 +33,23 @@ namespace windhover::app {
   return v;
 }
 
+// The other way: a state input's sample from a controller state (in-memory boards, replays).
+[[nodiscard]] inline hal::StateSample to_state_sample(const control::VehicleState& v, std::uint64_t timestamp_us) {
+  hal::StateSample s;
+  s.timestamp_us = timestamp_us;
+  s.valid = true;
+  for (int i = 0; i < 3; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    s.attitude_rad[k] = v.attitude_rad(i);
+    s.body_rate_rad_s[k] = v.body_rate_rad_s(i);
+    s.position_m[k] = v.position_m(i);
+    s.velocity_m_s[k] = v.velocity_m_s(i);
+  }
+  s.rotor_speed_rad_s = v.rotor_speed_rad_s;
+  s.rotor_speed_valid = v.rotor_speed_valid;
+  return s;
+}
+
 template <typename Board>
   requires hal::FlightBoard<Board, TelemetryRecord>
 class FlightLoop {

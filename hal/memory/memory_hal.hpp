@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "hal/arming_input.hpp"
+#include "hal/can.hpp"
 #include "hal/esc_output.hpp"
 #include "hal/state_input.hpp"
 #include "hal/telemetry.hpp"
@@ -109,6 +110,55 @@ struct MemoryBoard {
   MemoryArming arming;
   MemoryTelemetry<Record> telemetry;
   void service(std::uint64_t /*now_us*/) {}
+};
+
+}  // namespace windhover::hal::memory
+
+namespace windhover::hal::memory {
+
+// A CAN port backed by two fixed queues: what the code under test sends, and what it will receive.
+template <std::size_t kCapacity = 4096>
+class MemoryCanPort {
+ public:
+  bool send(const CanFrame& frame) {
+    if (sent_count_ == kCapacity) {
+      ++counters_.tx_dropped;
+      return false;
+    }
+    sent_[sent_count_++] = frame;
+    ++counters_.tx_ok;
+    return true;
+  }
+  bool receive(CanFrame& frame) {
+    if (rx_head_ == rx_count_) {
+      return false;
+    }
+    frame = rx_[rx_head_++];
+    ++counters_.rx_ok;
+    return true;
+  }
+  [[nodiscard]] CanErrorCounters error_counters() const { return counters_; }
+
+  // Test side.
+  bool inject(const CanFrame& frame) {
+    if (rx_count_ == kCapacity) {
+      return false;
+    }
+    rx_[rx_count_++] = frame;
+    return true;
+  }
+  [[nodiscard]] std::size_t sent_count() const { return sent_count_; }
+  [[nodiscard]] const CanFrame& sent(std::size_t i) const { return sent_[i]; }
+  void clear_sent() { sent_count_ = 0; }
+  void clear_received() { rx_head_ = rx_count_ = 0; }
+
+ private:
+  std::array<CanFrame, kCapacity> sent_{};
+  std::size_t sent_count_{0};
+  std::array<CanFrame, kCapacity> rx_{};
+  std::size_t rx_head_{0};
+  std::size_t rx_count_{0};
+  CanErrorCounters counters_{};
 };
 
 }  // namespace windhover::hal::memory

@@ -45,37 +45,8 @@ PidGainSet load_pid_gains(const std::filesystem::path& file) {
   return parse_pid_gains(parse_json_file(file, context), context);
 }
 
-std::vector<std::string> available_pid_gains() {
-  std::set<std::string> names;
-  for (const std::filesystem::path& dir : config_search_dirs()) {
-    std::error_code ec;
-    for (const auto& entry : std::filesystem::directory_iterator(dir / "pid", ec)) {
-      if (entry.path().extension() == ".json") {
-        names.insert(entry.path().stem().string());
-      }
-    }
-  }
-  return {names.begin(), names.end()};
-}
+std::vector<std::string> available_pid_gains() { return available_config_files("pid"); }
 
-std::filesystem::path find_pid_gains(const std::string& name) {
-  std::error_code ec;
-  const std::filesystem::path as_path(name);
-  if (as_path.extension() == ".json" && std::filesystem::is_regular_file(as_path, ec)) {
-    return as_path;
-  }
-  for (const std::filesystem::path& dir : config_search_dirs()) {
-    const std::filesystem::path candidate = dir / "pid" / (name + ".json");
-    if (std::filesystem::is_regular_file(candidate, ec)) {
-      return candidate;
-    }
-  }
-  std::string known;
-  for (const std::string& n : available_pid_gains()) {
-    known += (known.empty() ? "" : ", ") + n;
-  }
-  throw ConfigError("PID gains '" + name + "': no such file or gain set; available PID gain sets: " +
-                    (known.empty() ? "(none)" : known) + " (or give the path of a .json file)");
-}
+std::filesystem::path find_pid_gains(const std::string& name) { return find_config_file("pid", "PID gains", name); }
 
 }  // namespace windhover::sil

@@ -41,15 +41,15 @@ std::vector<std::filesystem::path> config_search_dirs() {
   return dirs;
 }
 
-std::vector<std::string> available_airframes() {
+std::vector<std::string> available_config_files(const std::string& folder) {
   std::set<std::string> names;
   for (const std::filesystem::path& dir : config_search_dirs()) {
     std::error_code ec;
-    const std::filesystem::path airframes = dir / "airframes";
-    if (!std::filesystem::is_directory(airframes, ec)) {
+    const std::filesystem::path files = dir / folder;
+    if (!std::filesystem::is_directory(files, ec)) {
       continue;
     }
-    for (const auto& entry : std::filesystem::directory_iterator(airframes, ec)) {
+    for (const auto& entry : std::filesystem::directory_iterator(files, ec)) {
       if (entry.is_regular_file(ec) && entry.path().extension() == ".json") {
         names.insert(entry.path().stem().string());
       }
@@ -58,7 +58,7 @@ std::vector<std::string> available_airframes() {
   return {names.begin(), names.end()};
 }
 
-std::filesystem::path find_airframe(const std::string& name) {
+std::filesystem::path find_config_file(const std::string& folder, const std::string& kind, const std::string& name) {
   std::error_code ec;
   const std::filesystem::path as_path(name);
   if (as_path.extension() == ".json" && std::filesystem::is_regular_file(as_path, ec)) {
@@ -66,18 +66,18 @@ std::filesystem::path find_airframe(const std::string& name) {
   }
   std::string searched;
   for (const std::filesystem::path& dir : config_search_dirs()) {
-    const std::filesystem::path candidate = dir / "airframes" / (name + ".json");
+    const std::filesystem::path candidate = dir / folder / (name + ".json");
     if (std::filesystem::is_regular_file(candidate, ec)) {
       return candidate;
     }
-    searched += (searched.empty() ? "" : ", ") + (dir / "airframes").string();
+    searched += (searched.empty() ? "" : ", ") + (dir / folder).string();
   }
   std::string available;
-  for (const std::string& n : available_airframes()) {
+  for (const std::string& n : available_config_files(folder)) {
     available += (available.empty() ? "" : ", ") + n;
   }
-  throw ConfigError("airframe '" + name + "' not found in " + searched +
-                    "; available: " + (available.empty() ? "(none)" : available));
+  throw ConfigError(kind + " '" + name + "' not found in " + searched + "; available: " +
+                    (available.empty() ? "(none)" : available) + " (or give the path of a .json file)");
 }
 
 }  // namespace windhover::sil

@@ -44,12 +44,24 @@ void visit_airframe(Reader& reader, Airframe& airframe) {
 // sil/config (compiled in), the installed share/windhover/config.
 [[nodiscard]] std::vector<std::filesystem::path> config_search_dirs();
 
+// Names (file stems) of the .json files in `folder` (airframes, gains, pid) of the search
+// directories, sorted, without duplicates.
+[[nodiscard]] std::vector<std::string> available_config_files(const std::string& folder);
+
+// "os4" -> <dir>/<folder>/os4.json in the first search directory that has it; a path to an
+// existing .json file is returned as it is. Throws ConfigError naming `kind` ("airframe", "gains"),
+// the folders searched and the available names.
+[[nodiscard]] std::filesystem::path find_config_file(const std::string& folder, const std::string& kind,
+                                                     const std::string& name);
+
 // Names (file stems) of the airframes found in the search directories, sorted, without duplicates.
-[[nodiscard]] std::vector<std::string> available_airframes();
+[[nodiscard]] inline std::vector<std::string> available_airframes() { return available_config_files("airframes"); }
 
 // "os4" -> <dir>/airframes/os4.json in the first search directory that has it. A path to an
 // existing .json file is returned as it is. Throws ConfigError listing the available names.
-[[nodiscard]] std::filesystem::path find_airframe(const std::string& name);
+[[nodiscard]] inline std::filesystem::path find_airframe(const std::string& name) {
+  return find_config_file("airframes", "airframe", name);
+}
 
 [[nodiscard]] inline Airframe load_airframe_by_name(const std::string& name) {
   return load_airframe(find_airframe(name));

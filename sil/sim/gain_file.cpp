@@ -1,7 +1,5 @@
 #include "sil/sim/gain_file.hpp"
 
-#include <algorithm>
-#include <set>
 
 #include "sil/config/airframe.hpp"
 
@@ -24,19 +22,6 @@ struct GainFieldReader {
   }
 };
 
-std::vector<std::string> stems_in(const std::string& folder) {
-  std::set<std::string> names;
-  for (const std::filesystem::path& dir : config_search_dirs()) {
-    std::error_code ec;
-    for (const auto& entry : std::filesystem::directory_iterator(dir / folder, ec)) {
-      if (entry.path().extension() == ".json") {
-        names.insert(entry.path().stem().string());
-      }
-    }
-  }
-  return {names.begin(), names.end()};
-}
-
 }  // namespace
 
 GainSet parse_gains(const nlohmann::json& document, const std::string& context) {
@@ -58,25 +43,8 @@ GainSet load_gains(const std::filesystem::path& file) {
   return parse_gains(parse_json_file(file, context), context);
 }
 
-std::vector<std::string> available_gains() { return stems_in("gains"); }
+std::vector<std::string> available_gains() { return available_config_files("gains"); }
 
-std::filesystem::path find_gains(const std::string& name) {
-  const std::filesystem::path as_path(name);
-  if (as_path.extension() == ".json" && std::filesystem::exists(as_path)) {
-    return as_path;
-  }
-  for (const std::filesystem::path& dir : config_search_dirs()) {
-    const std::filesystem::path candidate = dir / "gains" / (name + ".json");
-    if (std::filesystem::exists(candidate)) {
-      return candidate;
-    }
-  }
-  std::string known;
-  for (const std::string& n : available_gains()) {
-    known += (known.empty() ? "" : ", ") + n;
-  }
-  throw ConfigError("gains '" + name + "': no such file or gain set; available gain sets: " + known +
-                    " (or give the path of a .json file)");
-}
+std::filesystem::path find_gains(const std::string& name) { return find_config_file("gains", "gains", name); }
 
 }  // namespace windhover::sil

@@ -1,7 +1,7 @@
 # Tests of the flight loop (firmware/app) on memory boards.
 windhover_add_gtest(app_loop_test
-  SOURCES safety_test.cpp equivalence_test.cpp settings_test.cpp supervisor_test.cpp
-  LIBS windhover_app windhover_hal_memory windhover_compiled_settings windhover_sim
+  SOURCES safety_test.cpp equivalence_test.cpp fc_node_test.cpp settings_test.cpp supervisor_test.cpp
+  LIBS windhover_app windhover_hal_memory windhover_compiled_settings windhover_sim windhover_dronecan
   LABELS app)
 
 # Zero allocation: this binary replaces malloc and operator new, and compiles the control library

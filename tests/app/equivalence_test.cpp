@@ -14,22 +14,6 @@ namespace {
 
 using Board = hal::memory::MemoryBoard<TelemetryRecord>;
 
-hal::StateSample to_sample(const control::VehicleState& v, std::uint64_t now_us) {
-  hal::StateSample s;
-  s.timestamp_us = now_us;
-  s.valid = true;
-  for (int i = 0; i < 3; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    s.attitude_rad[k] = v.attitude_rad(i);
-    s.body_rate_rad_s[k] = v.body_rate_rad_s(i);
-    s.position_m[k] = v.position_m(i);
-    s.velocity_m_s[k] = v.velocity_m_s(i);
-  }
-  s.rotor_speed_rad_s = v.rotor_speed_rad_s;
-  s.rotor_speed_valid = v.rotor_speed_valid;
-  return s;
-}
-
 TEST(FlightLoopEquivalence, CommandsEqualTheControlLibraryCalledDirectly) {
   const sil::Airframe airframe = sil::load_airframe_by_name("iris");
   const control::VehicleParams<float> nominal = airframe.params.cast<float>();
@@ -52,7 +36,7 @@ TEST(FlightLoopEquivalence, CommandsEqualTheControlLibraryCalledDirectly) {
   int compared = 0;
   for (int k = 0; k < 3000; ++k) {
     const control::VehicleState v = sensors.measure(plant.state());
-    board.state.publish(to_sample(v, board.clock.now_ns() / 1000U));
+    board.state.publish(to_state_sample(v, board.clock.now_ns() / 1000U));
     loop.step(board.clock.now_ns());
     board.clock.advance_ns(config.period_ns());
     ASSERT_EQ(loop.safety().mode(), FlightMode::kArmed) << k;

@@ -102,7 +102,7 @@ TEST(GainFile, ShippedSetsLoad) {
     (void)find_gains("nope");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("available gain sets: iris, os4, paper"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("available: iris, os4, paper"), std::string::npos) << e.what();
   }
 }
 

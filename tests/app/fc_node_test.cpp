@@ -1,0 +1,202 @@
+// The flight controller's DroneCAN node on a memory CAN port: what it accepts, from whom, and what
+// it sends when.
+#include "firmware/app/fc_node.hpp"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "firmware/protocol/messages/message_tx.hpp"
+#include "firmware/protocol/receiver.hpp"
+#include "hal/memory/memory_hal.hpp"
+
+namespace windhover::app {
+namespace {
+
+using Port = hal::memory::MemoryCanPort<>;
+
+template <typename Message>
+void inject(Port& port, const Message& m, std::uint8_t source, std::uint8_t transfer_id, std::uint64_t t_us) {
+  std::array<hal::CanFrame, 16> frames{};
+  dronecan::TxHeader h;
+  h.priority = 8;
+  h.source_node_id = source;
+  h.transfer_id = transfer_id;
+  const dronecan::TxResult r = dronecan::make_message_frames(m, h, frames);
+  ASSERT_TRUE(r.ok());
+  for (std::size_t i = 0; i < r.frame_count; ++i) {
+    frames[i].timestamp_us = t_us;
+    ASSERT_TRUE(port.inject(frames[i]));
+  }
+}
+
+dronecan::VehicleState state_message(std::uint32_t seq) {
+  dronecan::VehicleState m;
+  m.sequence = seq;
+  m.position_m = {1.0F, 2.0F, 3.0F};
+  m.attitude_rad = {0.1F, -0.1F, 0.5F};
+  m.body_rate_rad_s = {0.5F, 0.25F, -0.125F};
+  m.flags = dronecan::VehicleState::kFlagValid;
+  return m;
+}
+
+// Decodes every transfer the node sent, with a receiver like any other node's.
+struct Sent {
+  int raw_commands{0};
+  int arming_status{0};
+  int node_status{0};
+  int node_info_responses{0};
+  dronecan::EscRawCommand last_raw{};
+  dronecan::ArmingStatus last_arming{};
+};
+
+Sent decode_sent(const Port& port) {
+  static constexpr std::array kTypes{dronecan::accepted_type_of<dronecan::EscRawCommand>(),
+                                     dronecan::accepted_type_of<dronecan::ArmingStatus>(),
+                                     dronecan::accepted_type_of<dronecan::NodeStatus>(),
+                                     dronecan::accepted_type_of<dronecan::GetNodeInfoResponse>()};
+  dronecan::ReceiverConfig c;
+  c.accepted_types = kTypes;
+  auto rx = std::make_unique<dronecan::Receiver<8, 400>>(c);
+  Sent s;
+  for (std::size_t i = 0; i < port.sent_count(); ++i) {
+    const dronecan::RxResult r = rx->receive(port.sent(i), 1000 + i);
+    if (r.status != dronecan::RxStatus::kDelivered) {
+      EXPECT_NE(r.status, dronecan::RxStatus::kRejected) << dronecan::rx_error_name(r.error);
+      continue;
+    }
+    switch (r.transfer.data_type_id) {
+      case dronecan::EscRawCommand::kDataTypeId:
+        ++s.raw_commands;
+        EXPECT_EQ(decode(r.transfer.payload, s.last_raw), dronecan::CodecError::kNone);
+        EXPECT_EQ(r.transfer.priority, kPriorityEscCommand);
+        break;
+      case dronecan::ArmingStatus::kDataTypeId:
+        ++s.arming_status;
+        EXPECT_EQ(decode(r.transfer.payload, s.last_arming), dronecan::CodecError::kNone);
+        break;
+      case dronecan::NodeStatus::kDataTypeId:
+        ++s.node_status;
+        break;
+      default:
+        ++s.node_info_responses;
+    }
+  }
+  return s;
+}
+
+class FcNodeTest : public ::testing::Test {
+ protected:
+  FcNodeConfig config() const {
+    FcNodeConfig c;
+    c.esc_rate_hz = 400.0F;
+    return c;
+  }
+  Port port_;
+  std::unique_ptr<FcNode<Port>> node_ = std::make_unique<FcNode<Port>>(port_, config());
+};
+
+TEST_F(FcNodeTest, StateFromThePlantBecomesTheSampleWithItsReceptionTime) {
+  inject(port_, state_message(42), 20, 0, 5000);
+  node_->service(6000);
+  hal::StateSample s;
+  ASSERT_TRUE(node_->latest(s));
+  EXPECT_EQ(s.sequence, 42U);
+  EXPECT_EQ(s.timestamp_us, 5000U);
+  EXPECT_TRUE(s.valid);
+  EXPECT_EQ(s.position_m[2], 3.0F);
+  EXPECT_EQ(s.body_rate_rad_s[2], -0.125F);
+  EXPECT_FALSE(s.rotor_speed_valid);  // no ESC telemetry yet
+}
+
+TEST_F(FcNodeTest, StateAndTelemetryFromAnotherNodeAreCountedAndDropped) {
+  inject(port_, state_message(7), 33, 0, 5000);
+  dronecan::EscStatus esc;
+  esc.rpm = 6000;
+  inject(port_, esc, 33, 0, 5000);
+  node_->service(6000);
+  hal::StateSample s;
+  EXPECT_FALSE(node_->latest(s));
+  EXPECT_EQ(node_->counters().untrusted, 2U);
+}
+
+TEST_F(FcNodeTest, RotorSpeedsComeFromEscRpmAndExpire) {
+  for (std::uint8_t i = 0; i < 4; ++i) {
+    dronecan::EscStatus esc;
+    esc.esc_index = i;
+    esc.rpm = 6000 + 100 * i;
+    inject(port_, esc, 20, i, 10'000);
+  }
+  inject(port_, state_message(1), 20, 0, 10'000);
+  node_->service(10'500);
+  hal::StateSample s;
+  ASSERT_TRUE(node_->latest(s));
+  ASSERT_TRUE(s.rotor_speed_valid);
+  EXPECT_NEAR(s.rotor_speed_rad_s[3], 6300.0F * 6.2831853F / 60.0F, 1e-3F);
+  node_->service(10'000 + 100'001);  // older than the 100 ms telemetry timeout
+  ASSERT_TRUE(node_->latest(s));
+  EXPECT_FALSE(s.rotor_speed_valid);
+}
+
+TEST_F(FcNodeTest, RawCommandGoesOutAtTheEscRateAndArmingChangesAtOnce) {
+  hal::EscCommand armed;
+  armed.armed = true;
+  armed.raw = {1000, 2000, 3000, 4000};
+  // A 1 kHz loop writing every step for 100 ms with RawCommand at 400 Hz.
+  for (std::uint64_t t = 0; t < 100'000; t += 1000) {
+    node_->service(t);
+    node_->write(armed);
+  }
+  Sent s = decode_sent(port_);
+  EXPECT_NEAR(s.raw_commands, 40, 1);
+  EXPECT_EQ(s.last_raw.cmd.size(), 4U);
+  EXPECT_EQ(s.last_raw.cmd[3], 4000);
+  EXPECT_EQ(s.last_arming.status, dronecan::ArmingStatus::kStatusFullyArmed);
+  EXPECT_GE(s.node_status, 1);
+  // Disarming sends ArmingStatus and a zero RawCommand in the same step, without waiting.
+  port_.clear_sent();
+  node_->service(100'100);
+  node_->write(hal::EscCommand{});
+  s = decode_sent(port_);
+  EXPECT_EQ(s.raw_commands, 1);
+  EXPECT_EQ(s.last_raw.cmd[0], 0);
+  EXPECT_EQ(s.arming_status, 1);
+  EXPECT_EQ(s.last_arming.status, dronecan::ArmingStatus::kStatusDisarmed);
+}
+
+TEST_F(FcNodeTest, AnswersGetNodeInfoWithItsName) {
+  std::array<hal::CanFrame, 2> frames{};
+  dronecan::TxTransfer t;
+  t.kind = dronecan::TransferKind::kServiceRequest;
+  t.data_type_id = dronecan::GetNodeInfoRequest::kDataTypeId;
+  t.data_type_signature = dronecan::GetNodeInfoRequest::kSignature;
+  t.source_node_id = 100;
+  t.destination_node_id = 10;
+  t.transfer_id = 5;
+  const dronecan::TxResult r = dronecan::make_frames(t, frames);
+  ASSERT_TRUE(r.ok());
+  port_.inject(frames[0]);
+  node_->service(1000);
+  static constexpr std::array kTypes{dronecan::accepted_type_of<dronecan::GetNodeInfoResponse>(),
+                                     dronecan::accepted_type_of<dronecan::NodeStatus>(),
+                                     dronecan::accepted_type_of<dronecan::ArmingStatus>()};
+  dronecan::ReceiverConfig c;
+  c.accepted_types = kTypes;
+  c.local_node_id = 100;
+  auto rx = std::make_unique<dronecan::Receiver<4, 400>>(c);
+  bool answered = false;
+  for (std::size_t i = 0; i < port_.sent_count(); ++i) {
+    const dronecan::RxResult res = rx->receive(port_.sent(i), 2000);
+    if (res.status == dronecan::RxStatus::kDelivered && res.transfer.kind == dronecan::TransferKind::kServiceResponse) {
+      dronecan::GetNodeInfoResponse info;
+      ASSERT_EQ(decode(res.transfer.payload, info), dronecan::CodecError::kNone);
+      EXPECT_EQ(std::string(info.name.view()), "org.windhover.fc");
+      EXPECT_EQ(res.transfer.transfer_id, 5);
+      answered = true;
+    }
+  }
+  EXPECT_TRUE(answered);
+}
+
+}  // namespace
+}  // namespace windhover::app
