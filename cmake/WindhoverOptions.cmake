@@ -37,10 +37,38 @@ function(windhover_enable_sanitizers)
     # Coverage instrumentation for every object; only the fuzz executables link libFuzzer's main.
     list(APPEND flags -fsanitize=fuzzer-no-link)
   endif()
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # With -fsanitize=address, gcc 12 inlines the tests' own replacement operator new/delete (they
+    # count allocations) and then warns that free() gets a pointer from operator new: true of a
+    # replacement operator by construction, so not an error here.
+    list(APPEND flags -Wno-mismatched-new-delete)
+  endif()
   add_compile_options(${flags})
   add_link_options(-fsanitize=address,undefined)
 endfunction()
 
+# Tests that replace malloc/free themselves (to count allocations) cannot share the process with
+# AddressSanitizer, which replaces them too (app_no_alloc_test segfaults at start-up). In a
+# sanitized build they are not built, and a test of the same name prefix says so (skipped); the
+# normal build runs them. Called once the whole tree is configured (cmake_language DEFER).
+set(WINDHOVER_SANITIZER_INCOMPATIBLE_TESTS app_no_alloc_test)
+function(windhover_sanitizer_exclusions)
+  foreach(target IN LISTS WINDHOVER_SANITIZER_INCOMPATIBLE_TESTS)
+    if(NOT TARGET ${target})
+      continue()
+    endif()
+    set_target_properties(${target} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+    get_target_property(dir ${target} SOURCE_DIR)
+    get_property(includes DIRECTORY ${dir} PROPERTY TEST_INCLUDE_FILES)
+    list(FILTER includes EXCLUDE REGEX "/${target}\\[[0-9]+\\]_include\\.cmake$")
+    set_property(DIRECTORY ${dir} PROPERTY TEST_INCLUDE_FILES "${includes}")
+    add_test(NAME ${target}.not_under_sanitizers
+      COMMAND ${CMAKE_COMMAND} -E echo "${target} replaces malloc and free, which AddressSanitizer owns: skipped here, run in the normal build")
+    set_tests_properties(${target}.not_under_sanitizers PROPERTIES SKIP_REGULAR_EXPRESSION "skipped here")
+  endforeach()
+endfunction()
+
 if(WINDHOVER_SANITIZE OR WINDHOVER_FUZZ)
   windhover_enable_sanitizers()
+  cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL windhover_sanitizer_exclusions)
 endif()

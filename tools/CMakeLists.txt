@@ -2,3 +2,4 @@
 add_subdirectory(candump)
 add_subdirectory(canping)
 add_subdirectory(jitter)
+add_subdirectory(faultbridge)

@@ -27,19 +27,59 @@ except ImportError:
     sys.exit(2)
 
 
+class InputError(Exception):
+    """A run folder this script cannot draw from; the message says what and how to fix it."""
+
+
+# Every column the figures read.
+REQUIRED_COLUMNS = ["t_s", "F1_Nm", "F1_hat_Nm", "F2_Nm", "F2_hat_Nm", "F3_Nm", "F3_hat_Nm", "F4_N", "F4_hat_N",
+                    "F5_N", "F5_hat_N", "F6_N", "F6_hat_N", "roll_rad", "roll_ref_rad", "pitch_rad", "pitch_ref_rad",
+                    "yaw_rad", "yaw_ref_rad", "z_m", "z_ref_m", "x_m", "x_ref_m", "y_m", "y_ref_m"]
+
+
 def read_log(path):
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        columns = {name: [] for name in header}
-        for line_no, row in enumerate(reader, start=2):
-            if len(row) != len(header):
-                sys.stderr.write(f"plot_figures.py: {path}:{line_no}: {len(row)} fields, expected "
-                                 f"{len(header)}; the row is skipped\n")
-                continue
-            for name, value in zip(header, row):
-                columns[name].append(float(value))
+    try:
+        with open(path, newline="") as f:
+            reader = csv.reader(f)
+            header = next(reader, None)
+            if not header:
+                raise InputError(f"{path} is empty; run windhover-sim again (was it stopped before it wrote anything?)")
+            missing = [c for c in REQUIRED_COLUMNS if c not in header]
+            if missing:
+                raise InputError(f"{path} lacks the column(s) {', '.join(missing)}: is it a windhover-sim "
+                                 "log.csv (or windhover-sil-report's)?")
+            columns = {name: [] for name in header}
+            for line_no, row in enumerate(reader, start=2):
+                if len(row) != len(header):
+                    sys.stderr.write(f"plot_figures.py: {path}:{line_no}: {len(row)} fields, expected "
+                                     f"{len(header)}; the row is skipped\n")
+                    continue
+                try:
+                    values = [float(value) for value in row]
+                except ValueError:
+                    raise InputError(f"{path}:{line_no}: a field is not a number; the file is damaged, "
+                                     "write it again with windhover-sim") from None
+                for name, value in zip(header, values):
+                    columns[name].append(value)
+    except OSError as e:
+        raise InputError(f"cannot read {path}: {e.strerror}") from None
+    except UnicodeDecodeError:
+        raise InputError(f"{path} is not a text file; give the folder windhover-sim --out wrote") from None
     return columns
+
+
+def read_summary(path):
+    if not os.path.isfile(path):
+        return None
+    try:
+        with open(path) as f:
+            summary = json.load(f)
+    except (OSError, ValueError) as e:
+        raise InputError(f"cannot read {path}: {e}; remove it or run windhover-sim again") from None
+    keys = ("scenario", "airframe", "gains", "fidelity", "control_rate_hz")
+    if not isinstance(summary, dict) or any(k not in summary for k in keys):
+        raise InputError(f"{path} is not a windhover-sim summary (it needs {', '.join(keys)})")
+    return summary
 
 
 def title_suffix(summary):
@@ -84,21 +124,33 @@ def main():
     parser.add_argument("run_dir", help="folder with log.csv (and summary.json) written by windhover-sim")
     parser.add_argument("--out", help="folder for the PNG files (default: RUN_DIR)")
     args = parser.parse_args()
+    try:
+        return draw(args)
+    except InputError as e:
+        sys.stderr.write(f"plot_figures.py: {e}\n")
+        return 2
+
+
+def draw(args):
+    if not os.path.isdir(args.run_dir):
+        raise InputError(f"{args.run_dir} is not a folder; give the folder windhover-sim --out wrote")
     log_path = os.path.join(args.run_dir, "log.csv")
     if not os.path.isfile(log_path):
-        sys.stderr.write(f"plot_figures.py: {log_path} not found; run windhover-sim --out {args.run_dir} first\n")
-        return 2
-    summary = None
-    summary_path = os.path.join(args.run_dir, "summary.json")
-    if os.path.isfile(summary_path):
-        with open(summary_path) as f:
-            summary = json.load(f)
+        raise InputError(f"{log_path} not found; run windhover-sim --out {args.run_dir} first "
+                         "(with --log-rate-hz above 0)")
+    summary = read_summary(os.path.join(args.run_dir, "summary.json"))
     log = read_log(log_path)
     if not log["t_s"]:
-        sys.stderr.write(f"plot_figures.py: {log_path} has no rows\n")
-        return 2
+        raise InputError(f"{log_path} has no rows")
     out = args.out or args.run_dir
-    os.makedirs(out, exist_ok=True)
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise InputError(f"--out {out} exists and is not a folder")
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        raise InputError(f"cannot create --out {out}: {e.strerror}") from None
+    if not os.access(out, os.W_OK):
+        raise InputError(f"cannot write to {out}; give --out a folder you can write to")
     s = title_suffix(summary)
     figures = [
         ("fig02_roll_disturbance.png", "Fig. 2: disturbance estimation of roll", "F1_Nm", "F1_hat_Nm",

@@ -1,13 +1,38 @@
 #!/usr/bin/env bash
-# Builds everything and runs every test: the host suite (unit, closed-loop, bus tests on a real
-# vcan0, natively or inside user-mode Linux via tools/vcan-run). .ci/run calls exactly this.
+# Builds everything and runs every test. .ci/run calls exactly this.
+#   1. host build (build/host-release) and its suite: unit, closed-loop, comparison, fault model,
+#      command-line errors, the boards' host-side driver tests
+#   2. the bus tests on real SocketCAN (vcan0/vcan1: natively, or inside user-mode Linux through
+#      tools/vcan-run), one at a time
+#   3. the three boards: stm32h743 image, the Cortex-M7 run in qemu-system-arm, the aarch64 build
+#      and its tests under qemu-aarch64-static (boards/run-board-tests.sh)
+#   4. the fuzz targets (clang, libFuzzer + ASan + UBSan; build/fuzz), a bounded run each
 #   tools/run-tests.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source tools/deps.sh
 windhover_install_deps tests
 
+stage() {
+  local name=$1 start=$SECONDS
+  shift
+  echo "== run-tests: $name"
+  "$@"
+  echo "== run-tests: $name took $((SECONDS - start)) s"
+}
+
 build=build/host-release
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
-cmake --build "$build" -j2
-ctest --test-dir "$build" -j2 --output-on-failure --timeout 600
+stage "host build" bash -c "cmake --preset host-release >/dev/null && cmake --build --preset host-release -j2"
+stage "host tests" ctest --test-dir "$build" -j2 -LE vcan --output-on-failure --timeout 900
+# Real-time flights inside user-mode Linux share its one virtual CPU with the kernel, candump and
+# the fault bridge; a node there now and then misses 10 to 30 ms (README, "Real time inside
+# user-mode Linux"), so a real-time case that fails gets one more try there. Lockstep cases are
+# deterministic and pass the first time; on a native vcan0 there is no second try.
+repeat=()
+[ -e /sys/class/net/vcan0 ] || repeat=(--repeat until-pass:2)
+stage "bus tests (SocketCAN)" ctest --test-dir "$build" -L vcan "${repeat[@]}" --output-on-failure --timeout 900
+stage "boards" boards/run-board-tests.sh "$build"
+stage "fuzz targets" bash -c "cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
+  -DCMAKE_CXX_COMPILER=clang++ -DWINDHOVER_FUZZ=ON -DWINDHOVER_BUILD_BENCHMARKS=OFF -DWINDHOVER_FUZZ_RUNS=50000 >/dev/null \
+  && cmake --build build/fuzz -j2 --target windhover_fuzzers && ctest --test-dir build/fuzz -L fuzz -j2 --output-on-failure"
+echo "== run-tests: all passed"

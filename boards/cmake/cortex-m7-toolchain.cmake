@@ -24,11 +24,13 @@ set(WINDHOVER_CPU_FLAGS "-mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard
 # setting as the test image, so the test covers the code that flies.
 set(WINDHOVER_FP_CONTRACT "off" CACHE STRING "-ffp-contract= for the Cortex-M7 boards (off or fast)")
 
+# -Wno-psabi: GCC notes that passing std::span changed ABI in GCC 7.1; every object of an image is
+# built by this one compiler, so the note is noise.
 # -fstack-usage and -fcallgraph-info=su write <object>.su and <object>.ci next to each object;
 # boards/cmake/stack_report.py reads them for the worst stack depth of the loop.
 set(_windhover_common "${WINDHOVER_CPU_FLAGS} -ffunction-sections -fdata-sections -ffp-contract=${WINDHOVER_FP_CONTRACT} -fstack-usage -fcallgraph-info=su")
 set(CMAKE_C_FLAGS_INIT "${_windhover_common}")
-set(CMAKE_CXX_FLAGS_INIT "${_windhover_common} -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-unwind-tables -fno-asynchronous-unwind-tables")
+set(CMAKE_CXX_FLAGS_INIT "${_windhover_common} -Wno-psabi -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-unwind-tables -fno-asynchronous-unwind-tables")
 set(CMAKE_ASM_FLAGS_INIT "${WINDHOVER_CPU_FLAGS}")
 # -O2: -O3 of the host's Release grows the image by unrolling for little gain on an in-order M7.
 set(CMAKE_C_FLAGS_RELEASE_INIT "-O2 -DNDEBUG")

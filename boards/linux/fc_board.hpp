@@ -64,15 +64,28 @@ class LockstepClock {
     const std::uint32_t seen = node_->last_state_sequence();
     const bool had_state = node_->has_state();
     // The timeout counts idle 10 ms waits rather than reading the clock: inside user-mode Linux
-    // a clock read is a system call of tens of microseconds, and this runs every step.
+    // a clock read is a system call of tens of microseconds, and this runs every step. Frames
+    // that wake the wait without bringing the new state (other nodes' traffic, a babbling node)
+    // must not hold the timeout off, or the loop would wait for as long as they keep coming
+    // (tests/faults: lockstep_babble): from the first such wake-up on, the clock measures it.
     std::int64_t idle_ms = 0;
-    while (idle_ms < timeout_ms_) {
+    std::uint64_t busy_since_ns = 0;
+    while (true) {
       node_->service(deadline_ns / 1000U);
       if (node_->has_state() && (!had_state || node_->last_state_sequence() != seen)) {
         break;
       }
       if (!can_->wait_readable(10'000)) {
         idle_ms += 10;
+      } else {
+        const std::uint64_t now_ns = wall_.now_ns();
+        busy_since_ns = busy_since_ns == 0 ? now_ns : busy_since_ns;
+        if (idle_ms + static_cast<std::int64_t>((now_ns - busy_since_ns) / 1'000'000U) >= timeout_ms_) {
+          break;
+        }
+      }
+      if (idle_ms >= timeout_ms_) {
+        break;
       }
     }
     now_ns_ = deadline_ns;
@@ -82,6 +95,7 @@ class LockstepClock {
   SocketCanPort* can_;
   Node* node_;
   std::int64_t timeout_ms_;
+  hal::posix::MonotonicClock wall_{};
   std::uint64_t now_ns_{1'000'000'000ULL};
 };
 

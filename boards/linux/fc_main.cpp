@@ -4,6 +4,7 @@
 //
 //   windhover-fc [--iface vcan0] [--airframe iris] [--gains NAME] [--rate-hz 400] [--esc-rate-hz 400]
 //                [--mission hold|step|figure8|paper] [--lockstep] [--duration-s S] [--log FILE] ...
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -76,6 +77,13 @@ class StepLog {
     std::fprintf(out_, ",%d,%d,%d,%d,%d", s.roll, s.pitch, s.yaw, s.thrust, st.tilt_limited);
     for (std::int16_t e : loop.command().raw) std::fprintf(out_, ",%d", e);
     std::fputc('\n', out_);
+    // Flush on a row boundary well before the 1 MiB buffer fills (a row is under 1 KiB): stdio
+    // never writes half a row by itself, so a process killed outright (SIGKILL, a crash) leaves
+    // every row but at most the one being written whole, and loses only the rows since the last
+    // flush. SIGINT/SIGTERM end the loop instead and the log is closed whole.
+    if (++rows_ % kRowsPerFlush == 0) {
+      std::fflush(out_);
+    }
   }
   void close() {
     if (out_ != nullptr) {
@@ -85,12 +93,14 @@ class StepLog {
   }
 
  private:
+  static constexpr std::uint64_t kRowsPerFlush = 512;
   std::FILE* out_;
+  std::uint64_t rows_{0};
 };
 
 template <typename Clock>
 int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, const control::VehicleParams<float>& airframe,
-        const control::ControllerConfig& gains) {
+        const control::ControllerConfig& gains, std::FILE* log_file) {
   hal::posix::StreamTelemetry<app::TelemetryRecord> telemetry(stderr, &print_record);
   using Board = FcBoard<Clock>;
   static_assert(hal::FlightBoard<Board, app::TelemetryRecord>);
@@ -106,9 +116,13 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, const c
   if (!issue.ok()) {
     std::fprintf(stderr, "windhover-fc: configuration rejected: key '%s' = %g outside [%g, %g]%s%s\n", issue.key,
                  issue.value, issue.min, issue.max, issue.reason ? ": " : "", issue.reason ? issue.reason : "");
+    if (log_file != nullptr) {
+      std::fclose(log_file);
+      std::remove(o.log_file.c_str());  // nothing half-written: the log was created for this run
+    }
     return 2;
   }
-  StepLog log(o.log_file.empty() ? nullptr : std::fopen(o.log_file.c_str(), "w"));
+  StepLog log(log_file);
   const std::uint64_t max_steps = o.duration_s > 0.0 ? static_cast<std::uint64_t>(o.duration_s * o.rate_hz + 0.5) : 0;
   loop->run(g_stop, max_steps, [&] {
     board.armed_seen = board.armed_seen || loop->safety().mode() == app::FlightMode::kArmed;
@@ -147,6 +161,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "windhover-fc: %s\n", hal::posix::describe(opened, o.iface).c_str());
     return 2;
   }
+  // The log only once the bus is open, so that a bad interface leaves no file behind.
+  std::FILE* log_file = nullptr;
+  if (!o.log_file.empty()) {
+    log_file = std::fopen(o.log_file.c_str(), "w");
+    if (log_file == nullptr) {
+      std::fprintf(stderr, "windhover-fc: cannot create the log %s: %s; check that its folder exists and is writable\n",
+                   o.log_file.c_str(), std::strerror(errno));
+      return 2;
+    }
+  }
+  // SIGINT/SIGTERM end the loop after the current step; the log is then closed whole and the
+  // exit report printed.
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   if (!o.lockstep) {
@@ -164,7 +190,7 @@ int main(int argc, char** argv) {
                o.node_id, o.iface.c_str(), o.airframe.c_str(), o.gains.c_str(), o.lockstep ? "lockstep" : "real time",
                o.rate_hz, static_cast<double>(node_config.esc_rate_hz), mission_name(o.mission));
   if (o.lockstep) {
-    return fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), airframe, gains);
+    return fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), airframe, gains, log_file);
   }
-  return fly(o, can, node, hal::posix::MonotonicClock{}, airframe, gains);
+  return fly(o, can, node, hal::posix::MonotonicClock{}, airframe, gains, log_file);
 }

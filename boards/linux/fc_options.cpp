@@ -152,7 +152,10 @@ FcOptions parse_fc_options(const std::vector<std::string>& args) {
     o.esc_rate_hz = std::min(o.esc_rate_hz, o.rate_hz);
   }
   if (o.esc_rate_hz > o.rate_hz) {
-    throw FcUsageError("--esc-rate-hz must not exceed --rate-hz (" + std::to_string(o.rate_hz) + ")");
+    char rates[96];
+    std::snprintf(rates, sizeof rates, "(%g Hz > %g Hz)", o.esc_rate_hz, o.rate_hz);
+    throw FcUsageError(std::string("--esc-rate-hz must not exceed --rate-hz ") + rates +
+                       ": RawCommand goes out at most once per control step");
   }
   if (o.node_id == o.plant_node_id) {
     throw FcUsageError("--node-id and --plant-node-id must differ (both " + std::to_string(o.node_id) + ")");

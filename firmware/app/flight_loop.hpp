@@ -78,8 +78,8 @@ class FlightLoop {
   }
 
   // One step, started at deadline_ns (the time it was scheduled for; the supervisor measures how
-  // late it actually began).
-  void step(std::uint64_t deadline_ns) {
+  // late it actually began). Returns the clock at its end.
+  std::uint64_t step(std::uint64_t deadline_ns) {
     const std::uint64_t start_ns = board_.clock.now_ns();
     const std::uint64_t now_us = start_ns / 1000U;
     board_.service(now_us);
@@ -121,7 +121,9 @@ class FlightLoop {
     if (config_.telemetry_every_steps != 0 && steps_ % config_.telemetry_every_steps == 0) {
       publish(now_us, sample);
     }
-    supervisor_.record(deadline_ns, start_ns, board_.clock.now_ns());
+    const std::uint64_t end_ns = board_.clock.now_ns();
+    supervisor_.record(deadline_ns, start_ns, end_ns);
+    return end_ns;
   }
 
   // Runs at the configured rate on absolute deadlines until `stop` becomes true or max_steps
@@ -133,10 +135,9 @@ class FlightLoop {
     std::uint64_t deadline = board_.clock.now_ns() + period_ns_;
     for (std::uint64_t n = 0; !stop && (max_steps == 0 || n < max_steps); ++n) {
       board_.clock.sleep_until_ns(deadline);
-      step(deadline);
+      const std::uint64_t now = step(deadline);
       after_step();
       deadline += period_ns_;
-      const std::uint64_t now = board_.clock.now_ns();
       if (now > deadline + period_ns_) {
         deadline = now + period_ns_;
       }

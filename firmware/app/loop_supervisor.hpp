@@ -72,17 +72,19 @@ struct TimingStats {
   std::uint64_t count{0};
   std::uint64_t min_ns{std::numeric_limits<std::uint64_t>::max()};
   std::uint64_t max_ns{0};
-  double sum_ns{0.0};
+  std::uint64_t sum_ns{0};  // integer: no double arithmetic on the flight CPU (584 years to overflow)
   TimeHistogram histogram{};
 
   void add(std::uint64_t v_ns) {
     ++count;
     min_ns = std::min(min_ns, v_ns);
     max_ns = std::max(max_ns, v_ns);
-    sum_ns += static_cast<double>(v_ns);
+    sum_ns += v_ns;
     histogram.add(v_ns);
   }
-  [[nodiscard]] double mean_ns() const { return count > 0 ? sum_ns / static_cast<double>(count) : 0.0; }
+  [[nodiscard]] double mean_ns() const {
+    return count > 0 ? static_cast<double>(sum_ns) / static_cast<double>(count) : 0.0;
+  }
 };
 
 class LoopSupervisor {

@@ -192,9 +192,14 @@ bool StampToMonotonic::stale(std::int64_t stamp_ns) const {
   return !measured_ || distance > kRefreshNs || distance < -kRefreshNs;
 }
 
+bool StampToMonotonic::due(std::int64_t monotonic_now_ns) const {
+  return !measured_ || monotonic_now_ns - measured_monotonic_ns_ > kRefreshNs;
+}
+
 void StampToMonotonic::measure(std::int64_t realtime_ns, std::int64_t monotonic_ns) {
   measured_ = true;
   measured_at_ns_ = realtime_ns;
+  measured_monotonic_ns_ = monotonic_ns;
   offset_ns_ = monotonic_ns - realtime_ns;
 }
 
@@ -440,6 +445,11 @@ bool SocketCan::refill() {
       }
       return false;
     }
+    // The offset between the clocks is refreshed every kRefreshNs of monotonic time, checked once
+    // per batch: per frame would cost clock reads for every frame of a backlog read late.
+    if (got > 0 && kernel_timestamps_ && stamp_clock_.due(to_ns(now(CLOCK_MONOTONIC)))) {
+      stamp_clock_.measure_now();
+    }
     for (std::size_t m = 0; m < static_cast<std::size_t>(got); ++m) {
       msghdr& message = messages[m].msg_hdr;
       const auto length = static_cast<ssize_t>(messages[m].msg_len);
@@ -476,9 +486,7 @@ bool SocketCan::refill() {
       frame.data = {};
       std::memcpy(frame.data.data(), r.data, r.len);
       if (stamped) {
-        const std::int64_t stamp_ns = to_ns(stamp);
-        if (stamp_clock_.stale(stamp_ns)) stamp_clock_.measure_now();
-        frame.timestamp_us = stamp_clock_.to_monotonic_us(stamp_ns);
+        frame.timestamp_us = stamp_clock_.to_monotonic_us(to_ns(stamp));
       } else {
         frame.timestamp_us = monotonic_now_us();
       }

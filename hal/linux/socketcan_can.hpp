@@ -70,8 +70,8 @@ struct CanOpenResult {
 
 /// Turns kernel receive stamps (CLOCK_REALTIME: all that SO_TIMESTAMPNS gives) into
 /// CLOCK_MONOTONIC by adding the offset between the two clocks. The offset is measured when the
-/// first stamp comes and again whenever a stamp is more than kRefreshNs away from the last
-/// measurement, so most frames cost no clock read (in user-mode Linux a clock read is a system
+/// first stamps come and again once kRefreshNs of monotonic time has passed (SocketCan checks
+/// that once per batch of frames read, due()), so most frames cost no clock read (in user-mode Linux a clock read is a system
 /// call of tens of microseconds). A step of the wall clock can show in the timestamps for at
 /// most kRefreshNs; NTP slewing (at most 500 ppm) moves them by at most 50 us.
 class StampToMonotonic {
@@ -80,6 +80,8 @@ class StampToMonotonic {
 
   /// True when the offset must be measured before converting `stamp_ns`.
   [[nodiscard]] bool stale(std::int64_t stamp_ns) const;
+  /// True when the last measurement is more than kRefreshNs of monotonic time old.
+  [[nodiscard]] bool due(std::int64_t monotonic_now_ns) const;
   /// Records the offset from both clocks, read back to back.
   void measure(std::int64_t realtime_ns, std::int64_t monotonic_ns);
   /// Reads the clocks (monotonic, wall, monotonic; best of three) and measure()s.
@@ -91,6 +93,7 @@ class StampToMonotonic {
   bool measured_{false};
   std::int64_t measured_at_ns_{0};  // CLOCK_REALTIME of the last measurement
   std::int64_t offset_ns_{0};       // CLOCK_MONOTONIC - CLOCK_REALTIME
+  std::int64_t measured_monotonic_ns_{0};  // CLOCK_MONOTONIC of the last measurement
 };
 
 struct SocketCanOptions {

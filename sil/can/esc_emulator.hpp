@@ -83,7 +83,11 @@ class EscEmulator {
   // Status of ESC i for rotor speed omega, updating its thermal model over dt.
   [[nodiscard]] dronecan::EscStatus status(std::size_t i, double omega_rad_s, double dt_s) {
     const double u = last_throttle_[i] * motor_.battery_voltage_V;
-    const double current_A = (u - motor_.motor_ke_V_s_rad * omega_rad_s) / motor_.motor_resistance_ohm;
+    // Winding current (u - ke omega) / R. A hobby ESC does not brake regeneratively: when the
+    // back-EMF exceeds the applied voltage (throttle cut on a spinning rotor) the phases float and
+    // no current flows, so the reported current is never negative.
+    const double current_A =
+        std::max(0.0, (u - motor_.motor_ke_V_s_rad * omega_rad_s) / motor_.motor_resistance_ohm);
     const double loss_W = current_A * current_A * motor_.motor_resistance_ohm;
     const double target_K = config_.ambient_K + config_.thermal_resistance_K_W * loss_W;
     temperature_K_[i] += (target_K - temperature_K_[i]) * std::min(1.0, dt_s / config_.thermal_time_constant_s);

@@ -3,9 +3,11 @@
 // (uavcan.equipment.esc.RawCommand in, esc.Status out, motors stopped when commands stop) and the
 // state sensors (windhover.sil.VehicleState out). Real time, or lockstep (one plant step per
 // RawCommand: deterministic, as fast as the bus allows).
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -228,6 +230,13 @@ void write_log_header(std::FILE* f) {
                "throttle1,throttle2,throttle3,throttle4\n");
 }
 
+// Rows between flushes: a row is under 600 bytes, so 512 of them stay well inside the 1 MiB stdio
+// buffer and stdio never writes half a row by itself. A plant killed outright (SIGKILL) leaves
+// every row but at most the one being written whole (windhover-sil-report skips a cut last line)
+// and loses only the rows since the last flush; SIGINT/SIGTERM close the log whole.
+constexpr std::uint64_t kRowsPerFlush = 512;
+std::uint64_t g_log_rows = 0;
+
 void write_log_row(std::FILE* f, std::uint32_t seq, const PlantHarness& h, const std::array<double, 4>& throttle) {
   const PlantState& x = h.state();
   std::fprintf(f, "%u,%.6f", seq, x.time_s);
@@ -239,6 +248,9 @@ void write_log_row(std::FILE* f, std::uint32_t seq, const PlantHarness& h, const
   for (double w : x.rotor_speed_rad_s) std::fprintf(f, ",%.9g", w);
   for (double t : throttle) std::fprintf(f, ",%.6g", t);
   std::fputc('\n', f);
+  if (++g_log_rows % kRowsPerFlush == 0) {
+    std::fflush(f);
+  }
 }
 
 }  // namespace
@@ -273,23 +285,26 @@ int main(int argc, char** argv) {
                  cfg.scenario.name.c_str());
     return 2;
   }
-  std::FILE* log = nullptr;
-  if (!o.log_file.empty()) {
-    log = std::fopen(o.log_file.c_str(), "w");
-    if (log == nullptr) {
-      std::fprintf(stderr, "windhover-plant: cannot create %s; check that its folder exists and is writable\n",
-                   o.log_file.c_str());
-      return 2;
-    }
-    std::setvbuf(log, nullptr, _IOFBF, 1 << 20);
-    write_log_header(log);
-  }
   Can can;
   const hal::posix::CanOpenResult opened = can.open(o.iface.c_str());
   if (!opened.ok()) {
     std::fprintf(stderr, "windhover-plant: %s\n", hal::posix::describe(opened, o.iface).c_str());
     return 2;
   }
+  // The log only once the bus is open, so that a bad interface leaves no file behind.
+  std::FILE* log = nullptr;
+  if (!o.log_file.empty()) {
+    log = std::fopen(o.log_file.c_str(), "w");
+    if (log == nullptr) {
+      std::fprintf(stderr, "windhover-plant: cannot create the log %s: %s; check that its folder exists and is writable\n",
+                   o.log_file.c_str(), std::strerror(errno));
+      return 2;
+    }
+    std::setvbuf(log, nullptr, _IOFBF, 1 << 20);
+    write_log_header(log);
+  }
+  // SIGINT/SIGTERM end the loop after the current step; the log is then closed whole and the
+  // exit line printed.
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
@@ -332,10 +347,19 @@ int main(int argc, char** argv) {
     if (o.lockstep) {
       // Wait for the controller's command for this step (the timeout counts idle 10 ms waits:
       // no clock reads, which cost a system call each inside user-mode Linux).
+      // Frames that wake the wait but are not a command (other nodes' traffic, a babbling node)
+      // must not hold the timeout off: from the first such wake-up on, the clock measures it.
       bool got = node->service(bus_time_us(k));
+      std::uint64_t busy_since_ns = 0;
       for (double idle_s = 0.0; !got && !g_stop && idle_s < o.fc_timeout_s;) {
         if (!can.wait_readable(10'000)) {
           idle_s += 0.01;
+        } else {
+          const std::uint64_t now_ns = wall.now_ns();
+          busy_since_ns = busy_since_ns == 0 ? now_ns : busy_since_ns;
+          if (idle_s + static_cast<double>(now_ns - busy_since_ns) * 1e-9 >= o.fc_timeout_s) {
+            break;
+          }
         }
         got = node->service(bus_time_us(k));
       }

@@ -3,7 +3,11 @@
 // truth at the time of state n, controller row n what the controller computed from state n. The
 // records, metrics and columns are windhover-sim's (sil/sim/step_record.hpp), so the two
 // summaries mean the same thing and can be compared number by number.
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -36,7 +40,7 @@ struct Table {
 Table read_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) {
-    throw std::runtime_error("cannot open " + path);
+    throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
   }
   Table t;
   std::string line;
@@ -67,24 +71,53 @@ Table read_csv(const std::string& path) {
   return t;
 }
 
+constexpr const char* kUsage =
+    "usage: windhover-sil-report --plant-log FILE --fc-log FILE --out DIR --scenario NAME --airframe NAME "
+    "--gains NAME --rate-hz HZ [--mode lockstep|realtime] [--wall-time-s S] [--log-rate-hz HZ] [--interrupted]\n"
+    "Joins a SIL flight's plant and controller logs (windhover-plant --log, windhover-fc --log) on the state\n"
+    "sequence into DIR/log.csv and DIR/summary.json, as windhover-sim writes them. --interrupted marks a\n"
+    "flight that was stopped early (summary.json: \"interrupted\": true).\n";
+
 int usage(const std::string& why) {
-  std::cerr << "windhover-sil-report: " << why
-            << "\nusage: windhover-sil-report --plant-log FILE --fc-log FILE --out DIR --scenario NAME --airframe NAME "
-               "--gains NAME --rate-hz HZ [--mode lockstep|realtime] [--wall-time-s S] [--log-rate-hz HZ]\n";
+  std::cerr << "windhover-sil-report: " << why << "\n" << kUsage;
   return 2;
+}
+
+// A number option in [min, max]; throws std::invalid_argument with the message.
+double number(const std::string& option, const std::string& text, double min, double max) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v) || v < min || v > max) {
+    std::ostringstream m;
+    m << "--" << option << " = '" << text << "' is not a number in [" << min << ", " << max << "]";
+    throw std::invalid_argument(m.str());
+  }
+  return v;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::map<std::string, std::string> opt;
+  bool interrupted = false;
+  const std::vector<std::string> known{"plant-log", "fc-log",      "out",         "scenario", "airframe",
+                                       "gains",     "rate-hz",     "mode",        "wall-time-s", "log-rate-hz"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--help") {
-      return usage("joins a SIL flight's plant and controller logs into log.csv and summary.json") == 2 ? 0 : 0;
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
     }
-    if (a.rfind("--", 0) != 0 || i + 1 >= argc) {
-      return usage("bad argument '" + a + "'");
+    if (a == "--interrupted") {
+      interrupted = true;
+      continue;
+    }
+    if (a.rfind("--", 0) != 0 || std::find(known.begin(), known.end(), a.substr(2)) == known.end()) {
+      return usage("unknown argument '" + a + "'; see --help");
+    }
+    if (i + 1 >= argc) {
+      return usage(a + " needs a value");
     }
     opt[a.substr(2)] = argv[++i];
   }
@@ -93,10 +126,38 @@ int main(int argc, char** argv) {
       return usage(std::string("--") + required + " is required");
     }
   }
+  double rate_hz = 0.0;
+  double log_rate_hz = 500.0;
+  double wall_time_s = -1.0;
+  try {
+    rate_hz = number("rate-hz", opt["rate-hz"], 10.0, 1e6);
+    if (opt.count("log-rate-hz")) {
+      log_rate_hz = number("log-rate-hz", opt["log-rate-hz"], 1e-3, 1e6);
+    }
+    if (opt.count("wall-time-s")) {
+      wall_time_s = number("wall-time-s", opt["wall-time-s"], 0.0, 1e7);
+    }
+    if (opt.count("mode") && opt["mode"] != "lockstep" && opt["mode"] != "realtime") {
+      throw std::invalid_argument("--mode = '" + opt["mode"] + "' is not one of: lockstep, realtime");
+    }
+  } catch (const std::invalid_argument& e) {
+    return usage(e.what());
+  }
+  const std::filesystem::path out_dir(opt["out"]);
+  std::error_code exists_ec;
+  const bool out_existed = std::filesystem::is_directory(out_dir, exists_ec);
+  // On failure the output folder is left as it was found: no .partial files, and no folder
+  // if this run created it.
+  auto clean_up = [&] {
+    std::error_code ec;
+    std::filesystem::remove(out_dir / "log.csv.partial", ec);
+    std::filesystem::remove(out_dir / "summary.json.partial", ec);
+    if (!out_existed && std::filesystem::is_empty(out_dir, ec)) {
+      std::filesystem::remove(out_dir, ec);
+    }
+  };
   try {
     const ScenarioSpec spec = find_scenario(opt["scenario"]);
-    const double rate_hz = std::stod(opt["rate-hz"]);
-    const double log_rate_hz = opt.count("log-rate-hz") ? std::stod(opt["log-rate-hz"]) : 500.0;
     const Table plant = read_csv(opt["plant-log"]);
     const Table fc = read_csv(opt["fc-log"]);
     const std::string& pf = opt["plant-log"];
@@ -123,12 +184,23 @@ int main(int argc, char** argv) {
     summary.control_rate_hz = rate_hz;
     summary.settle_s = spec.settle_s;
     Metrics metrics(spec.settle_s);
-    const std::filesystem::path out_dir(opt["out"]);
-    std::filesystem::create_directories(out_dir);
+    {
+      bool any = false;
+      for (const std::vector<double>& row : plant.rows) {
+        any = any || fc_by_seq.count(static_cast<std::uint32_t>(row[p_seq])) != 0;
+      }
+      if (!any) {
+        throw std::runtime_error("no step of " + ff + " matches a state of " + pf + ": did the controller fly at all?");
+      }
+    }
+    std::error_code ec;
+    if (!out_existed && !std::filesystem::create_directories(out_dir, ec)) {
+      throw std::runtime_error("cannot create the output folder " + out_dir.string() + ": " + ec.message());
+    }
     const std::filesystem::path log_tmp = out_dir / "log.csv.partial";
     std::FILE* log = std::fopen(log_tmp.c_str(), "w");
     if (log == nullptr) {
-      return usage("cannot create " + log_tmp.string());
+      throw std::runtime_error("cannot create " + log_tmp.string() + ": " + std::strerror(errno));
     }
     std::fprintf(log, "%s\n", log_header().c_str());
     const auto log_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(rate_hz / log_rate_hz)));
@@ -206,11 +278,12 @@ int main(int argc, char** argv) {
       summary.theta_hat_final[i] = last[f_th + i];
     }
     summary.duration_s = last_t;
-    if (opt.count("wall-time-s")) {
-      summary.wall_time_s = std::stod(opt["wall-time-s"]);
+    if (wall_time_s >= 0.0) {
+      summary.wall_time_s = wall_time_s;
       summary.realtime_factor = summary.wall_time_s > 0 ? last_t / summary.wall_time_s : 0.0;
     }
     nlohmann::json j = summary_to_json(summary);
+    j["interrupted"] = interrupted;
     j["sil"] = {{"mode", opt.count("mode") ? opt["mode"] : "unknown"},
                 {"plant_steps", plant.rows.size()},
                 {"controller_steps", fc.rows.size()},
@@ -227,6 +300,7 @@ int main(int argc, char** argv) {
               << (out_dir / "summary.json").string() << "\n";
     return summary.diverged ? 1 : 0;
   } catch (const std::exception& e) {
+    clean_up();
     std::cerr << "windhover-sil-report: " << e.what() << "\n";
     return 2;
   }

@@ -2,6 +2,7 @@
 // over a Monte Carlo campaign (sil/compare/campaign.hpp). See --help.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <unistd.h>
@@ -42,6 +43,24 @@ void finish(const std::filesystem::path& out, const std::string& table, bool plo
   }
   std::cout << "wrote " << (out / "results.csv").string() << ", summary.csv, table.md, campaign.json"
             << (plots ? " and figures/" : "") << " in " << out.string() << "\n";
+}
+
+// --out is created when the results are written, after the flights; check first that it can be,
+// so that a typo does not cost a whole campaign (and nothing is created before the check).
+void check_output_folder(const std::filesystem::path& out) {
+  std::error_code ec;
+  if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec)) {
+    throw UsageError("--out " + out.string() + " exists and is not a folder");
+  }
+  std::filesystem::path ancestor = out;
+  while (!ancestor.empty() && !std::filesystem::exists(ancestor, ec)) {
+    ancestor = ancestor.has_parent_path() && ancestor.parent_path() != ancestor ? ancestor.parent_path()
+                                                                                 : std::filesystem::path(".");
+  }
+  if (!std::filesystem::is_directory(ancestor, ec) || access(ancestor.c_str(), W_OK) != 0) {
+    throw UsageError("cannot create --out " + out.string() + ": " + ancestor.string() +
+                     " is not a folder you can write to");
+  }
 }
 
 int run(const CompareOptions& o) {
@@ -91,6 +110,14 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   try {
+    if (options.mode == CompareMode::kRun || options.mode == CompareMode::kMerge) {
+      check_output_folder(options.out_dir);
+    }
+  } catch (const UsageError& e) {
+    std::cerr << "windhover-compare: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  try {
     switch (options.mode) {
       case CompareMode::kHelp:
         std::cout << compare_usage();
@@ -111,6 +138,10 @@ int main(int argc, char** argv) {
     return kExitUsage;
   } catch (const std::invalid_argument& e) {
     std::cerr << "windhover-compare: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "windhover-compare: cannot write the results: " << e.code().message() << " (" << e.path1().string()
+              << "); give --out a folder you can write to\n";
     return kExitUsage;
   } catch (const std::exception& e) {
     std::cerr << "windhover-compare: " << e.what() << "\n";

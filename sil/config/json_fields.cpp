@@ -118,6 +118,14 @@ json parse_json_text(const std::string& text, const std::string& context) {
     const auto [line, column] = line_column(text, index);
     throw ConfigError(context + ": JSON syntax error at line " + std::to_string(line) + ", column " +
                       std::to_string(column) + ": " + parser_detail(e.what()));
+  } catch (const json::exception& e) {
+    // Not a parse_error: out_of_range 406, "number overflow parsing '1e999'", a number no double
+    // holds (found by tests/fuzz/fuzz_config_*; it used to escape as an unhandled exception).
+    const std::string what = e.what();
+    const std::size_t bracket = what.find("] ");
+    throw ConfigError(context + ": JSON number out of range: " +
+                      (bracket == std::string::npos ? what : what.substr(bracket + 2)) +
+                      " (numbers must be within +-1.8e308)");
   }
 }
 

@@ -102,6 +102,9 @@ Summary run_closed_loop(const RunConfig& cfg, std::FILE* log_csv) {
   const auto start = std::chrono::steady_clock::now();
   std::uint64_t k = 0;
   for (; k < steps; ++k) {
+    if (cfg.stop_requested && cfg.stop_requested()) {
+      break;
+    }
     const double t = static_cast<double>(k) * dt_s;
     const control::Setpoint sp = app::mission_setpoint(sc.mission, static_cast<float>(t));
     const control::CascadeOutput& out = controller->step(vehicle.measure(), sp);

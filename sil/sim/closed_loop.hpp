@@ -54,6 +54,10 @@ struct RunConfig {
   // Called once per control step after the metrics are recorded and before the plant advances (also
   // on the step that diverges); empty: never called. For metrics Summary lacks (windhover-compare).
   std::function<void(const StepSample&)> on_step;
+  // Polled before every control step; returning true ends the run there, as if its duration had
+  // been reached (Summary::steps says how far it got). Empty: never stops early. windhover-sim
+  // uses it for SIGINT/SIGTERM, so that an interrupted run still writes whole files.
+  std::function<bool()> stop_requested;
 };
 
 // Everything summary.json reports. All metrics are taken over [settle_s, end of run].

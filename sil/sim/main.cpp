@@ -1,4 +1,7 @@
 // windhover-sim: the paper's controller against the simulated plant, in one process.
+#include <signal.h>
+
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +20,48 @@ namespace {
 using namespace windhover::sil;
 
 constexpr int kExitUsage = 2;
+
+// SIGINT / SIGTERM end the run after the current step: log.csv is closed whole and summary.json
+// says "interrupted": true. A second signal of the same kind kills at once (SA_RESETHAND).
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int signal) { g_signal = signal; }
+
+void catch_stop_signals() {
+  struct sigaction action {};
+  action.sa_handler = on_signal;
+  action.sa_flags = static_cast<int>(SA_RESETHAND | SA_RESTART);  // SA_RESTART: no write is cut by EINTR
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+// The output folder, created on demand; on failure it is left as it was found: the .partial
+// files removed, and the folder itself if this run created it and nothing else is in it.
+class OutputFolder {
+ public:
+  explicit OutputFolder(std::filesystem::path dir) : dir_(std::move(dir)) {}
+  void create() {
+    std::error_code ec;
+    existed_ = std::filesystem::is_directory(dir_, ec);
+    if (!existed_ && !std::filesystem::create_directories(dir_, ec)) {
+      throw std::runtime_error("cannot create the output folder " + dir_.string() + ": " + ec.message() +
+                               "; give --out a folder you can write to");
+    }
+  }
+  void clean_up() const {
+    std::error_code ec;
+    std::filesystem::remove(dir_ / "log.csv.partial", ec);
+    std::filesystem::remove(dir_ / "summary.json.partial", ec);
+    if (!existed_ && std::filesystem::is_empty(dir_, ec)) {
+      std::filesystem::remove(dir_, ec);
+    }
+  }
+  [[nodiscard]] const std::filesystem::path& path() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+  bool existed_{true};
+};
 
 // Writes `text` to `path` through a temporary file, so a reader never sees half a file.
 void write_atomically(const std::filesystem::path& path, const std::string& text) {
@@ -58,27 +103,57 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
 
+  OutputFolder out(options.out_dir);
+  std::FILE* log = nullptr;
   try {
-    const std::filesystem::path out_dir(options.out_dir);
-    std::filesystem::create_directories(out_dir);
+    out.create();
+    const std::filesystem::path& out_dir = out.path();
     const std::filesystem::path log_path = out_dir / "log.csv";
     const std::filesystem::path log_tmp = out_dir / "log.csv.partial";
-    std::FILE* log = config.log_rate_hz > 0.0 ? std::fopen(log_tmp.c_str(), "w") : nullptr;
+    log = config.log_rate_hz > 0.0 ? std::fopen(log_tmp.c_str(), "w") : nullptr;
     if (config.log_rate_hz > 0.0 && log == nullptr) {
       std::cerr << "windhover-sim: cannot create " << log_tmp << "; check that the folder is writable\n";
+      out.clean_up();
       return kExitUsage;
     }
+    catch_stop_signals();
+    config.stop_requested = [] { return g_signal != 0; };
     const Summary summary = run_closed_loop(config, log);
+    const bool wrote_log = log != nullptr;
     if (log != nullptr) {
-      std::fclose(log);
+      const bool written = std::ferror(log) == 0;
+      const bool closed = std::fclose(log) == 0;
+      log = nullptr;
+      if (!written || !closed) {
+        throw std::runtime_error("cannot write " + log_tmp.string() + " (disk full?)");
+      }
       std::filesystem::rename(log_tmp, log_path);
     }
-    write_atomically(out_dir / "summary.json", summary_to_json(summary).dump(2) + "\n");
+    const int signal = g_signal;
+    nlohmann::json j = summary_to_json(summary);
+    j["interrupted"] = signal != 0;
+    if (signal != 0) {
+      j["interrupted_by"] = signal == SIGINT ? "SIGINT" : "SIGTERM";
+      j["interrupted_at_s"] = static_cast<double>(summary.steps) / config.rate_hz;
+    }
+    write_atomically(out_dir / "summary.json", j.dump(2) + "\n");
     std::cout << summary_table(summary);
-    std::cout << "wrote " << (log != nullptr ? log_path.string() + " and " : std::string()) << (out_dir / "summary.json").string()
-              << "\n";
+    if (signal != 0) {
+      std::cout << "interrupted by " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << " after "
+                << static_cast<double>(summary.steps) / config.rate_hz << " s of " << config.duration_s
+                << " s; the files cover the flight up to there\n";
+    }
+    std::cout << "wrote " << (wrote_log ? log_path.string() + " and " : std::string())
+              << (out_dir / "summary.json").string() << "\n";
+    if (signal != 0) {
+      return 128 + signal;  // as a shell reports a program stopped by that signal
+    }
     return summary.diverged ? 1 : 0;
   } catch (const std::exception& e) {
+    if (log != nullptr) {
+      std::fclose(log);
+    }
+    out.clean_up();
     std::cerr << "windhover-sim: " << e.what() << "\n";
     return kExitUsage;
   }

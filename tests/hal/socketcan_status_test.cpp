@@ -117,6 +117,16 @@ TEST(SocketCanTimestamp, StampsMoveToTheMonotonicClockByTheMeasuredOffset) {
   EXPECT_EQ(clock.to_monotonic_us(kReal - kMono - 1), 0U);  // before the monotonic epoch
 }
 
+TEST(SocketCanTimestamp, OffsetIsDueForRefreshByMonotonicTimeNotByOldStamps) {
+  // A backlog of frames stamped long before the measurement must not force a measurement per
+  // frame (nine clock reads each); the refresh follows monotonic time, checked once per batch.
+  StampToMonotonic clock;
+  EXPECT_TRUE(clock.due(1'000'000'000));  // nothing measured yet
+  clock.measure(1'700'000'000'000'000'000, 5'000'000'000);
+  EXPECT_FALSE(clock.due(5'000'000'000 + StampToMonotonic::kRefreshNs));
+  EXPECT_TRUE(clock.due(5'000'000'000 + StampToMonotonic::kRefreshNs + 1));
+}
+
 TEST(SocketCanTimestamp, OffsetIsMeasuredAgainWhenStampsMoveAway) {
   StampToMonotonic clock;
   constexpr std::int64_t kReal = 1'700'000'000'000'000'000;

@@ -59,7 +59,7 @@ PY
     rate=$(awk -v n="$n" -v s="$span" 'BEGIN {printf "%.1f", (n-1)/s}')
     echo "RawCommand: $n frames over $span s = $rate Hz"
     awk -v r="$rate" 'BEGIN {exit !(r > 380 && r < 420)}' || fail "RawCommand rate $rate Hz, expected 400 +- 5%"
-    decoded=$("$build/tools/candump/windhover-candump" "$out/candump.log" | grep -c "RawCommand cmd=\[")
+    decoded=$("$build/tools/candump/windhover-candump" "$out/candump.log" | grep -cE "RawCommand (tid=[0-9]+ )?cmd=\[")
     [ "$decoded" -ge "$n" ] || fail "only $decoded of $n RawCommand frames decoded"
     ;;
   esc-stop)

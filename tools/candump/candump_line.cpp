@@ -125,6 +125,11 @@ ParsedLine parse_candump_line(std::string_view line) {
   if (!extended && id > 0x7FFU) {
     return malformed("standard CAN ID above 0x7FF: '" + std::string(id_text) + "'");
   }
+  // Eight digits hold 32 bits; an extended identifier has 29 (found by tests/fuzz/fuzz_candump:
+  // such a line used to pass as a frame that the receiver then called malformed).
+  if (extended && id > hal::CanFrame::kExtendedIdMask) {
+    return malformed("extended CAN ID above 0x1FFFFFFF: '" + std::string(id_text) + "'");
+  }
 
   ParsedLine parsed;
   parsed.frame.timestamp_us = *timestamp_us;

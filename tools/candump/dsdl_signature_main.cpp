@@ -52,7 +52,11 @@ int main(int argc, char** argv) {
       std::cout << kUsage;
       return 0;
     }
-    if ((argument == "--dsdl-dir" || argument == "--root") && i + 1 < argc) {
+    if ((argument == "--dsdl-dir" || argument == "--root") && i + 1 >= argc) {
+      std::cerr << "windhover-dsdl-signature: " << argument << " needs a directory\n" << kUsage;
+      return 2;
+    }
+    if (argument == "--dsdl-dir" || argument == "--root") {
       if (argument == "--root") {
         roots.emplace_back(argv[i + 1]);
       } else {
@@ -62,14 +66,14 @@ int main(int argc, char** argv) {
     } else if (argument == "--normalized") {
       print_normalized = true;
     } else if (!argument.empty() && argument[0] == '-') {
-      std::cerr << "unknown option " << argument << "\n" << kUsage;
+      std::cerr << "windhover-dsdl-signature: unknown option '" << argument << "'\n" << kUsage;
       return 2;
     } else {
       types.push_back(argument);
     }
   }
   if (types.empty()) {
-    std::cerr << kUsage;
+    std::cerr << "windhover-dsdl-signature: no TYPE given (e.g. uavcan.equipment.esc.Status)\n" << kUsage;
     return 2;
   }
   try {
@@ -102,8 +106,12 @@ int main(int argc, char** argv) {
       }
     }
   } catch (const std::exception& error) {
-    std::cerr << "windhover-dsdl-signature: " << error.what() << "\n";
-    return 1;
+    // Every failure here comes from the input: an unknown type, a missing file or folder, a
+    // .uavcan file that does not parse.
+    std::cerr << "windhover-dsdl-signature: " << error.what()
+              << " (TYPE is a full name under the DSDL folder, e.g. uavcan.equipment.esc.Status, or the path of a "
+                 ".uavcan file; --dsdl-dir and --root say where to look)\n";
+    return 2;
   }
   return 0;
 }

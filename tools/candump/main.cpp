@@ -3,6 +3,9 @@
 //   windhover-candump flight.log
 // One line per decoded transfer, per rejected frame (with the receiver counter that rejected it)
 // and per malformed input line; a summary of counts at the end of input.
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -42,7 +45,9 @@ int run(std::istream& input) {
 
 int main(int argc, char** argv) {
   if (argc > 2) {
-    std::cerr << kUsage;
+    std::cerr << "windhover-candump: expected at most one FILE, got " << argc - 1
+              << " arguments (decode several logs one after the other, or cat them into standard input)\n"
+              << kUsage;
     return 2;
   }
   const std::string argument = argc == 2 ? argv[1] : "-";
@@ -54,13 +59,19 @@ int main(int argc, char** argv) {
     return run(std::cin);
   }
   if (!argument.empty() && argument[0] == '-') {
-    std::cerr << "unknown option " << argument << "\n" << kUsage;
+    std::cerr << "windhover-candump: unknown option '" << argument << "'\n" << kUsage;
+    return 2;
+  }
+  std::error_code ec;
+  if (std::filesystem::is_directory(argument, ec)) {
+    std::cerr << "windhover-candump: " << argument << " is a folder; give a candump -L log file\n";
     return 2;
   }
   std::ifstream file(argument);
   if (!file) {
-    std::cerr << "windhover-candump: cannot open " << argument << "\n";
-    return 1;
+    std::cerr << "windhover-candump: cannot open " << argument << ": " << std::strerror(errno)
+              << " (record one with: candump -L vcan0 > " << argument << ")\n";
+    return 2;
   }
   return run(file);
 }

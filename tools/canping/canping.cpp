@@ -6,7 +6,7 @@
 // (two processes on one interface); --responder and --pinger run the halves separately, e.g. on
 // two machines on one bus. Inside user-mode Linux: tools/vcan-run -- windhover-canping
 //
-// Exit status: 0 with every echo back, 1 when some were lost, 2 on bad arguments, 3 when the
+// Exit status: 0 with every echo back, 1 when some were lost, 2 on bad arguments or when the
 // CAN interface cannot be opened (the message says how to fix it).
 #include <signal.h>
 #include <sys/wait.h>
@@ -98,13 +98,20 @@ int parse(int argc, char** argv, Config& config) {
       ok = parse_id(argv[++i], config.ping_id);
     } else if (arg == "--echo-id" && has_value) {
       ok = parse_id(argv[++i], config.echo_id);
+    } else if (!has_value && (arg == "--iface" || arg == "--count" || arg == "--warmup" || arg == "--timeout-ms" ||
+                              arg == "--id" || arg == "--echo-id")) {
+      std::fprintf(stderr, "windhover-canping: %s needs a value; see --help\n", arg.c_str());
+      return 2;
     } else {
-      std::fprintf(stderr, "windhover-canping: unknown or incomplete option '%s'\n", arg.c_str());
+      std::fprintf(stderr, "windhover-canping: unknown option '%s'\n", arg.c_str());
       usage(stderr);
       return 2;
     }
     if (!ok) {
-      std::fprintf(stderr, "windhover-canping: bad value '%s' for %s\n", argv[i], arg.c_str());
+      const char* allowed = arg == "--timeout-ms"                  ? "a whole number of milliseconds, at least 1"
+                            : (arg == "--id" || arg == "--echo-id") ? "a 29-bit hexadecimal CAN id, 0 to 1FFFFFFF"
+                                                                    : "a whole number, at least 0";
+      std::fprintf(stderr, "windhover-canping: bad value '%s' for %s: expected %s\n", argv[i], arg.c_str(), allowed);
       return 2;
     }
   }
@@ -139,7 +146,7 @@ bool open_or_explain(SocketCan& can, const std::string& iface) {
 // system calls per echo (ppoll, recvmsg, send): in user-mode Linux each costs tens of us.
 int respond(const Config& config, int ready_fd) {
   SocketCan can;
-  if (!open_or_explain(can, config.iface)) return 3;
+  if (!open_or_explain(can, config.iface)) return 2;
   if (ready_fd >= 0) {
     const char byte = 'r';
     (void)!write(ready_fd, &byte, 1);
@@ -164,7 +171,7 @@ double percentile_us(const std::vector<std::int64_t>& sorted_ns, double fraction
 
 int ping(const Config& config) {
   SocketCan can;
-  if (!open_or_explain(can, config.iface)) return 3;
+  if (!open_or_explain(can, config.iface)) return 2;
 
   const long total = config.warmup + config.count;
   std::vector<std::int64_t> rtt_ns;
@@ -245,7 +252,7 @@ int ping_with_own_responder(const Config& config) {
   char byte = 0;
   const bool responder_ready = read(ready[0], &byte, 1) == 1;
   ::close(ready[0]);
-  const int status = responder_ready ? ping(config) : 3;  // the child said why on stderr
+  const int status = responder_ready ? ping(config) : 2;  // the child said why on stderr
   kill(child, SIGTERM);
   int child_status = 0;
   waitpid(child, &child_status, 0);

@@ -90,6 +90,9 @@ int main(int argc, char** argv) {
                   "at the same rate, and prints the period-error percentiles of both and their ratio.\n");
       return 0;
     }
+    if (a != "--seconds" && a != "--rates") {
+      return usage(("unknown option '" + a + "'").c_str());
+    }
     if (i + 1 >= argc) {
       return usage((a + " needs a value").c_str());
     }
@@ -97,7 +100,7 @@ int main(int argc, char** argv) {
     if (a == "--seconds") {
       char* end = nullptr;
       seconds = std::strtod(v.c_str(), &end);
-      if (*end != '\0' || !(seconds >= 0.1 && seconds <= 600)) {
+      if (v.empty() || *end != '\0' || !(seconds >= 0.1 && seconds <= 600)) {
         return usage(("--seconds = '" + v + "' is not a number in [0.1, 600]").c_str());
       }
     } else if (a == "--rates") {

@@ -1,0 +1,479 @@
+#!/usr/bin/env bash
+# Fault-injection SIL tests (issue 7, ctest label vcan): windhover-fc on vcan0, windhover-plant on
+# vcan1, windhover-faultbridge between them injecting seeded faults, real SocketCAN inside
+# tools/vcan-run (user-mode Linux where the kernel has no CAN), can-utils' cangen for spoofing and
+# babbling. One case = one boot of user-mode Linux, several flights.
+#
+#   faults_test.sh BUILD_DIR CASE     CASE: loss | corrupt | silence | spoof | babble | restart | signals
+#
+# Every flight is hover on iris at 400 Hz. Lockstep flights (deterministic: one plant step per
+# RawCommand) give the controller --plant-timeout-ms 20, so that a lost state or command costs it
+# one period (it steps on with the last state, as in real time) instead of a second. Real-time
+# flights inside UML allow 12 periods of state age (its scheduling jitter, tools/vcan/README.md),
+# as tools/sil-flight does. Each flight's figures (tests/faults/flight_figures.py) are printed as
+# one line and kept in FIGURES_DIR if WINDHOVER_FAULTS_KEEP=DIR is set (for the README's table).
+set -u -o pipefail
+build=$(cd "$1" && pwd)
+case=$2
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+
+if [ -z "${WINDHOVER_VCAN_RUN:-}" ] && [ "$case" = signals ]; then
+  # First from here: tools/sil-flight runs itself inside tools/vcan-run, and a SIGINT to it must
+  # still reach the nodes inside as a clean stop (its stop file), not kill the virtual machine.
+  if command -v linux.uml >/dev/null || [ -e /sys/class/net/vcan0 ]; then
+    outer=$(mktemp -d "${TMPDIR:-/tmp}/windhover-faults-outer.XXXXXX")
+    # (env --default-signal: a background job of a script starts with SIGINT ignored, which bash
+    # cannot trap; a terminal's Ctrl-C reaches a foreground sil-flight with SIGINT as it is.)
+    env --default-signal=INT "$root/tools/sil-flight" --build "$build" --scenario hover --rate-hz 400 --duration-s 30 --out "$outer/flight" \
+      --no-plots >"$outer/sil-flight.txt" 2>&1 &
+    pid=$!
+    sleep 12  # user-mode Linux boots (about 3 s), the lockstep flight gets going
+    kill -INT "$pid"
+    wait "$pid"
+    status=$?
+    grep -q '"interrupted": true' "$outer/flight/summary.json" 2>/dev/null && [ $status = 130 ] ||
+      { cat "$outer/sil-flight.txt"; echo "FAIL: sil-flight through vcan-run after SIGINT: exit $status, summary:"; \
+        cat "$outer/flight/summary.json" 2>/dev/null | head -5; echo "(files kept in $outer)"; exit 1; }
+    echo "[outer] sil-flight (inside vcan-run) after SIGINT: exit $status, summary interrupted, $(grep -c . "$outer/flight/fc_log.csv") controller rows"
+    rm -rf "$outer"
+  fi
+fi
+if [ -z "${WINDHOVER_VCAN_RUN:-}" ]; then
+  "$root/tools/vcan-run" --iface vcan0 --iface vcan1 --timeout 900 -- "$0" "$@"
+  status=$?
+  if [ $status -eq 125 ] && [ "${CI:-}" != true ]; then
+    echo "no CAN bus on this machine, skipped (under CI=true this fails)"; exit 77
+  fi
+  exit $status
+fi
+
+out=$(mktemp -d "${TMPDIR:-/tmp}/windhover-faults-$case.XXXXXX")
+# WINDHOVER_FAULTS_FULL=1: also the flights that only add figures (5 % and 30 % state loss,
+# duplicates and reordering apart); the README's table comes from a full run.
+full=${WINDHOVER_FAULTS_FULL:-}
+# Debian's own interpreter: a version manager's shim (pyenv) costs seconds per start inside UML.
+py=/usr/bin/python3
+[ -x "$py" ] || py=$(command -v python3)
+fail() { echo "FAIL: $*"; echo "(files kept in $out)"; exit 1; }
+plant_bin=$build/sil/can/windhover-plant
+fc_bin=$build/boards/linux/windhover-fc
+bridge_bin=$build/tools/faultbridge/windhover-faultbridge
+for x in "$plant_bin" "$fc_bin" "$bridge_bin" "$build/sil/can/windhover-sil-report"; do
+  [ -x "$x" ] || fail "$x is not built"
+done
+command -v cangen >/dev/null && command -v candump >/dev/null || fail "can-utils missing (apt-get install -y can-utils)"
+
+# fly NAME MODE DURATION_S BRIDGE_ARGS FC_ARGS [PLANT_ARGS [DURING]]
+#   MODE lockstep or realtime; BRIDGE_ARGS 'none': no bridge, both nodes on vcan0. DURING: a
+#   function run in the background once both nodes are up (it sees $plant_pid, $fc_pid, $d).
+#   The plant flies DURATION_S; the controller runs until the plant is done, then gets SIGINT.
+fly() {
+  local name=$1 mode=$2 duration=$3 bridge=$4 fc_args=$5 plant_args=${6:-} during=${7:-}
+  d=$out/$name
+  mkdir -p "$d"
+  local plant_iface=vcan1 bridge_pid="" during_pid="" candump_pid
+  candump -L vcan0 >"$d/bus0.log" 2>/dev/null &
+  candump_pid=$!
+  if [ "$bridge" = none ]; then
+    plant_iface=vcan0
+  else
+    # shellcheck disable=SC2086
+    ${bridge_chrt:-} "$bridge_bin" --a vcan0 --b vcan1 --stats "$d/bridge.json" --events "$d/events.txt" $bridge 2>"$d/bridge.txt" &
+    bridge_pid=$!
+  fi
+  sleep 0.3
+  local lock=() timing=(--stale-limit-periods "$realtime_stale_periods")
+  if [ "$mode" = lockstep ]; then
+    lock=(--lockstep)
+    timing=(--plant-timeout-ms 20)
+  fi
+  local start end
+  start=$(date +%s.%N)
+  # shellcheck disable=SC2086
+  ${plant_chrt:-} "$plant_bin" --iface "$plant_iface" --scenario hover --rate-hz 400 --duration-s "$duration" --seed 1 \
+    --log "$d/plant_log.csv" "${lock[@]}" $plant_args 2>"$d/plant.txt" &
+  plant_pid=$!
+  # shellcheck disable=SC2086
+  "$fc_bin" --iface vcan0 --rate-hz 400 --telemetry-every 0 --log "$d/fc_log.csv" "${lock[@]}" "${timing[@]}" \
+    $fc_args 2>"$d/fc.txt" &
+  fc_pid=$!
+  if [ -n "$during" ]; then
+    "$during" &
+    during_pid=$!
+  fi
+  wait "$plant_pid"
+  plant_status=$?
+  [ -n "$during_pid" ] && wait "$during_pid"
+  wait "$plant_pid" 2>/dev/null  # a DURING that restarted the plant leaves its last pid here
+  end=$(date +%s.%N)
+  kill -INT "$fc_pid" 2>/dev/null
+  wait "$fc_pid"
+  fc_status=$?
+  [ -n "$bridge_pid" ] && { kill -INT "$bridge_pid"; wait "$bridge_pid"; }
+  sleep 0.2
+  kill -INT "$candump_pid" 2>/dev/null
+  wait "$candump_pid" 2>/dev/null
+  wall=$(awk -v a="$start" -v b="$end" 'BEGIN {printf "%.1f", b - a}')
+  if [ "$(wc -l <"$d/fc_log.csv")" -gt 1 ]; then
+    "$build/sil/can/windhover-sil-report" --plant-log "$d/plant_log.csv" --fc-log "$d/fc_log.csv" --out "$d" \
+      --scenario hover --airframe iris --gains iris --rate-hz 400 --mode "$mode" --wall-time-s "$wall" \
+      >"$d/report.txt" 2>&1
+  fi
+  "$py" "$here/flight_figures.py" "$d" >"$d/figures.json" || fail "$name: the figures cannot be read"
+  "$py" - "$d/figures.json" "$name" "$wall" "$bridge" <<'PY'
+import json, sys
+f = json.load(open(sys.argv[1]))
+fc, pl, s = f["fc"], f["plant"], f.get("summary", {})
+rej = ", ".join(f"{v} {k}" for k, v in sorted(fc["rx_rejected"].items())) or "none"
+print(f"[{sys.argv[2]}] wall {sys.argv[3]} s; bridge: {sys.argv[4]}")
+print(f"  fc: {fc['steps']} steps, mode {fc['mode']} {fc['failsafe_reason']}, failsafes {fc['failsafes']}, "
+      f"states {fc['states']}, repeated {fc['repeated']}, rejected {fc['rejected']}, untrusted {fc['untrusted']}, "
+      f"overruns {fc['overruns']}, exec p99/max {fc['exec_p99_us']}/{fc['exec_max_us']} us; rx rejected: {rej}")
+print(f"  plant: {pl['steps']} steps, RawCommand {pl['raw_commands']}, untrusted {pl['untrusted']}, "
+      f"command timeouts {pl['command_timeouts']}, rx rejected {pl['rx_rejected']}, max throttle "
+      f"{f['plant_log']['max_throttle']:.3f}; fc log last seq {f['fc_log']['last_seq']}, plant log last seq "
+      f"{f['plant_log']['last_seq']}")
+if s:
+    t = f.get("tracking", {"position_rms_m": float("nan"), "max_error_m": float("nan")})
+    print(f"  flight: position RMS {t['position_rms_m']:.4f} m, max error {t['max_error_m']:.4f} m (after 1.5 s), "
+          f"diverged {s['diverged']}, joined {s['joined_steps']}/{s['plant_steps']}, steps without a new command "
+          f"{s['held_steps']}")
+if "bridge" in f:
+    for k in ("a2b", "b2a"):
+        b = f["bridge"][k]
+        c = b["corrupted"]
+        print(f"  bridge {k}: {b['received']} in, {b['lost']} lost ({b['transfers_lost']} transfers, "
+              f"{b['bursts']} bursts), {b['duplicated']} duplicated, {b['reordered']} reordered, corrupted "
+              f"{c['payload']}/{c['toggle']}/{c['truncate']}/{c['tid']} payload/toggle/truncate/tid")
+PY
+  if [ -n "${WINDHOVER_FAULTS_KEEP:-}" ]; then
+    mkdir -p "$WINDHOVER_FAULTS_KEEP"
+    cp "$d/figures.json" "$WINDHOVER_FAULTS_KEEP/$case.$name.json"
+  fi
+}
+
+# check FIGURES_NAME 'python expression over f (the figures)' 'what it means'
+check() {
+  "$py" - "$out/$1/figures.json" "$2" <<'PY' || fail "$1: $3"
+import json, sys
+f = json.load(open(sys.argv[1]))
+fc, pl, s, log, plog = f["fc"], f["plant"], f.get("summary", {}), f["fc_log"], f["plant_log"]
+br, t = f.get("bridge", {}), f.get("tracking", {})
+ok = eval(sys.argv[2])
+if not ok:
+    print("  figures:", json.dumps({k: f[k] for k in f if k not in ("plant_log",)})[:1500])
+sys.exit(0 if ok else 1)
+PY
+}
+
+# Real-time flights: inside user-mode Linux, with five processes on its one CPU, a node now and
+# then misses 10 to 30 ms (measured here; tools/sil-flight's 12 periods fail safe in about one
+# flight of three), so the fault flights allow 40 periods (100 ms) of state age there, and the
+# silence checks are against that limit. Natively the firmware's default is 3 periods.
+realtime_stale_periods=40
+[ "$WINDHOVER_VCAN_RUN" = uml ] || realtime_stale_periods=12
+stale_ms=$(awk -v p=$realtime_stale_periods 'BEGIN {print p * 2.5}')
+latency_min_ms=$(awk -v s="$stale_ms" 'BEGIN {print s - 1}')
+latency_max_ms=$(awk -v s="$stale_ms" 'BEGIN {print s + 15}')
+
+# The flight reached the plant's end with the controller flying: its last flown state is within a
+# few steps of the plant's last (failsafe is final, and the controller logs only flown steps), so
+# it did not fail safe on the way. (It does fail safe after the plant has stopped, before its
+# SIGINT arrives: that one failsafe at the end is not the flight's.)
+completed='log["last_seq"] >= plog["last_seq"] - 5 and not s["diverged"] and fc["failsafes"] <= 1'
+whole_logs='log["partial_lines"] == 0 and plog["partial_lines"] == 0'
+
+case "$case" in
+  loss)
+    # Random loss of the state messages (plant -> controller, whole transfers) and of every frame,
+    # and a burst: the controller flies on through isolated losses (each one is a held command
+    # for one period) and fails safe after 4 states in a row are lost (stale limit: 3 periods).
+    fly clean lockstep 3.5 "--seed 1" ""
+    check clean "$completed and $whole_logs and t['position_rms_m'] < 0.05 and br['b2a']['lost'] == 0" \
+      "through a clean bridge the flight must be the usual one"
+    for pct in $([ -n "$full" ] && echo 5) 10; do
+      fly "state_loss_$pct" lockstep 3.5 "--seed 2 --dir b2a --dtid 20100 --per-transfer --loss $pct" ""
+      check "state_loss_$pct" "$completed and t['position_rms_m'] < 0.10" \
+        "$pct % state message loss: the controller must fly on within 0.10 m RMS"
+      check "state_loss_$pct" "abs(br['b2a']['transfers_lost'] - $pct / 100 * 1400) < 0.4 * $pct / 100 * 1400 + 10 and fc['repeated'] >= br['b2a']['transfers_lost']" \
+        "$pct %: the bridge must drop about that share and the controller count each as a repeated state"
+    done
+    if [ -n "$full" ]; then
+      fly state_loss_30 lockstep 3 "--seed 2 --dir b2a --dtid 20100 --per-transfer --loss 30" ""
+      check state_loss_30 "fc['failsafes'] == 1 and fc['failsafe_reason'] == 'state stale' and plog['max_throttle'] > 0" \
+        "30 % state loss: 4 losses in a row come within the flight, the controller must fail safe (state stale)"
+    fi
+    fly frame_loss_1 lockstep 3.5 "--seed 3 --loss 1" ""
+    check frame_loss_1 "$completed and t['position_rms_m'] < 0.10 and fc['rx_rejected'].get('bad_crc', 0) + fc['rx_rejected'].get('missing_frame', 0) > 0" \
+      "1 % loss of every frame both ways: broken transfers are rejected (CRC, missing frames) and the flight goes on"
+    # Bursts: 3 states lost in a row are the most the stale limit (3 periods) rides out; a burst
+    # of 4 fails safe.
+    # (100 ms of patience here: a late frame taken for a lost one would make a burst of 3 look like 4.)
+    fly burst_3 lockstep 3.5 "--seed 4 --dir b2a --dtid 20100 --per-transfer --burst 1 --burst-length 3" "--plant-timeout-ms 100"
+    check burst_3 "$completed and br['b2a']['bursts'] > 5" "bursts of 3 lost states must not fail safe"
+    fly burst_4 lockstep 3.5 "--seed 4 --dir b2a --dtid 20100 --per-transfer --start-s 2 --stop-s 2.3 --burst 100 --burst-length 4" ""
+    check burst_4 "fc['failsafes'] == 1 and fc['failsafe_reason'] == 'state stale' and log['last_seq'] < plog['last_seq'] - 100" \
+      "a burst of 4 lost states must fail safe"
+    ;;
+  corrupt)
+    # Duplicated, reordered and corrupted frames, both ways: the receivers reject the damaged
+    # transfers by their documented kinds (toggle, transfer id, CRC, missing frames), nothing
+    # damaged is decoded, and the flight goes on.
+    if [ -n "$full" ]; then
+      fly duplicate lockstep 3.5 "--seed 5 --duplicate 5" ""
+      check duplicate "$completed and t['position_rms_m'] < 0.05 and fc['rx_rejected'].get('bad_toggle', 0) > 0 and fc['undecodable'] == 0" \
+        "5 % duplicated frames: a repeated continuation is dropped (bad_toggle) and its transfer completes"
+      fly reorder lockstep 3.5 "--seed 6 --reorder 1" ""
+      check reorder "$completed and t['position_rms_m'] < 0.10 and fc['undecodable'] == 0 and sum(fc['rx_rejected'].values()) > 0" \
+        "1 % reordered frames: the broken transfers are rejected, the flight goes on"
+    fi
+    fly duplicate_reorder lockstep 3.5 "--seed 5 --duplicate 5 --reorder 1" ""
+    check duplicate_reorder "$completed and t['position_rms_m'] < 0.10 and fc['undecodable'] == 0 and fc['rx_rejected'].get('bad_toggle', 0) > 0 and br['b2a']['duplicated'] > 0 and br['b2a']['reordered'] > 0" \
+      "5 % duplicated and 1 % reordered frames: the damaged transfers are rejected, the flight goes on"
+    fly corrupt lockstep 3.5 "--seed 7 --corrupt 1" ""
+    check corrupt "$completed and t['position_rms_m'] < 0.10 and fc['undecodable'] == 0 and all(fc['rx_rejected'].get(k, 0) > 0 for k in ('bad_crc', 'bad_toggle', 'wrong_transfer_id'))" \
+      "1 % corrupted frames of every kind: caught as bad_crc, bad_toggle and wrong_transfer_id"
+    # The commands are single-frame transfers, which have no transfer CRC (FACTS.md): a truncated
+    # one reaches the ESCs with fewer channels (counted short), a flipped payload bit as a wrong
+    # value, each for one period. Classic CAN's own frame CRC catches both on a real bus.
+    fly corrupt_commands lockstep 3.5 "--seed 8 --dir a2b --dtid 1030 --corrupt 5 --corrupt-kinds truncate,payload" ""
+    check corrupt_commands "$completed and pl['short_commands'] > 0 and t['position_rms_m'] < 0.10" \
+      "5 % corrupted RawCommand: applied for one period each (short commands counted), the flight goes on"
+    ;;
+  silence)
+    # Real time. The plant's side goes silent (everything plant -> controller dropped for 0.5 s):
+    # the controller must fail safe within its stale limit plus one period and the scheduling
+    # jitter; it stays in failsafe after the bus comes back (only a disarm leaves it) and the ESCs
+    # stop. A gap shorter than the stale limit is ridden out.
+    gap_end_s=$(awk -v ms="$stale_ms" 'BEGIN {printf "%.3f", 2 + 0.4 * ms / 1000}')
+    fly short_gap realtime 3.5 "--seed 9 --dir b2a --start-s 2 --stop-s $gap_end_s --loss 100" ""
+    check short_gap "$completed" "a gap of 40 % of the stale limit must not fail safe"
+    fly silence realtime 4 "--seed 9 --dir b2a --start-s 2 --stop-s 2.5 --loss 100" ""
+    check silence "fc['failsafes'] == 1 and fc['failsafe_reason'] == 'state stale' and fc['mode'] == 'failsafe' and plog['last_running_t_s'] < plog['end_t_s'] - 1.0" \
+      "0.5 s of silence: failsafe (state stale), and the ESCs stop for good"
+    # The stale limit after the last state's first frame (its end frame is up to 0.5 ms later on
+    # the bus), detected at the next step (2.5 ms), plus the scheduling jitter (up to 10 ms).
+    "$py" "$here/bus_latency.py" failsafe "$out/silence/bus0.log" "$latency_min_ms" "$latency_max_ms" \
+      >"$out/silence/latency.txt" ||
+      { cat "$out/silence/latency.txt"; fail "failsafe latency"; }
+    cat "$out/silence/latency.txt"
+    # Commands lost instead: the ESCs stop on their own after 100 ms (esc timeout) and run again
+    # when commands come back; the controller cannot see that its commands are lost.
+    fly command_silence realtime 4 "--seed 9 --dir a2b --start-s 2 --stop-s 2.3 --loss 100" ""
+    check command_silence "$completed and pl['command_timeouts'] >= 1" \
+      "0.3 s without commands: the ESCs time out (counted), the controller stays armed"
+    # Delay and jitter on the state: invisible to the stale check (the state carries no source
+    # time, it is stamped when its first frame arrives), they only add latency to the loop.
+    # (The bridge then sleeps between releases: it runs SCHED_FIFO, as the nodes do, so that its
+    # wake-ups are not queued behind them.)
+    bridge_chrt="chrt -f 70" fly delay realtime 3.5 "--seed 10 --dir b2a --delay-ms 4 --jitter-ms 2" ""
+    check delay "$completed and t['position_rms_m'] < 0.10" \
+      "4 ms + 0..2 ms delay of the state: the controller flies on"
+    ;;
+  spoof)
+    # A third node sends well-formed commands and telemetry from node 11 (not trusted) at 200 Hz.
+    # Control experiment first: the same spoofer as node 10 (the controller's id; none running)
+    # does drive the ESCs, so the frames are good and the test can fail.
+    # The spoofers start before the flight and wait for its go (spoof.py --wait-for), so that
+    # their interpreter's start-up does not eat into it.
+    spoofers=()
+    spoof() {  # SOURCE KIND RATE SECONDS COUNT_NAME
+      "$py" "$here/spoof.py" vcan0 "$1" "$2" "$3" "$4" --wait-for "$out/go.$5" --count-file "$out/$5.count" \
+        >/dev/null &
+      spoofers+=("$5")
+    }
+    go() {  # the DURING hook: release the spoofers, wait until they are done
+      sleep 0.5
+      for name in "${spoofers[@]}"; do touch "$out/go.$name"; done
+      for name in "${spoofers[@]}"; do
+        for _ in $(seq 1 200); do [ -s "$out/$name.count" ] && break; sleep 0.1; done
+      done
+    }
+    sent() { local n=0 name; for name in "$@"; do n=$((n + $(cat "$out/$name.count"))); done; echo $n; }
+    ready() {  # until every spoofer has started and bound its socket
+      for name in "${spoofers[@]}"; do
+        for _ in $(seq 1 300); do [ -e "$out/go.$name.ready" ] && break; sleep 0.1; done
+      done
+      sleep 0.5
+    }
+
+    spoofers=()
+    spoof 10 armed 50 2 ctl_armed
+    spoof 10 rawcommand 200 2 ctl_raw
+    ready
+    fly control_experiment realtime 2 none "--no-arm --node-id 12" "--arm-timeout-s 4" go
+    check control_experiment "plog['max_throttle'] > 0.9" \
+      "a RawCommand + ArmingStatus from node 10 must drive the plant's ESCs (otherwise the spoof frames are bad)"
+
+    spoofers=()
+    spoof 11 armed 50 2 armed
+    spoof 11 rawcommand 200 2 raw
+    ready
+    fly commands_from_11 realtime 2 none "--no-arm" "--arm-timeout-s 4" go
+    n=$(sent armed raw)
+    check commands_from_11 "plog['max_throttle'] == 0.0 and pl['untrusted'] >= $n and pl['stopped'].startswith('the controller never armed')" \
+      "RawCommand and ArmingStatus from node 11 must be counted untrusted ($n sent) and never move a motor"
+
+    spoofers=()
+    spoof 11 state 200 2.5 state
+    spoof 11 escstatus 200 2.5 esc
+    ready
+    fly telemetry_from_11 lockstep 3.5 none "" "" go  # lockstep: two spoofers on one CPU make real time in UML unreliable
+    n=$(sent state esc)
+    check telemetry_from_11 "$completed and fc['untrusted'] == $n and t['max_error_m'] < 0.3" \
+      "VehicleState (2 m off, tilted) and esc.Status from node 11 must be counted untrusted ($n sent) and ignored"
+    ;;
+  babble)
+    # A babbling node floods the controller's bus with random extended frames (cangen, one frame
+    # per 0.1 ms asked for: more than a saturated 1 Mbit/s CAN bus carries, about 8900 frames/s;
+    # what UML achieves is printed). The controller's loop must not block on the bus: it keeps
+    # flying, its overruns stay bounded, and it counts what it throws away. (Two cangen without a
+    # gap saturate UML's kernel itself, which delays every process, the controller's included.)
+    babble() {
+      sleep 1
+      local t0 t1
+      t0=$(date +%s.%N)
+      cangen vcan0 -e -g 0 -I r -L 8 -D r -n 30000 2>/dev/null
+      t1=$(date +%s.%N)
+      awk -v a="$t0" -v b="$t1" 'BEGIN {printf "  babbler: 30000 frames in %.2f s = %.0f frames/s\n", b - a, 30000 / (b - a)}'
+    }
+    fly babble realtime 4 none "" "" babble
+    plant_chrt=""
+    # Lockstep, and the plant stops (end of its flight) while a babbler keeps the bus busy: the
+    # controller must still notice that no state comes (its lockstep wait must time out although
+    # frames keep arriving) and fail safe, instead of waiting for the babbler to stop.
+    babble_on() {
+      cangen vcan0 -e -g 0 -I r -L 8 -D r -n 150000 2>/dev/null &
+      echo $! >"$d/babbler.pid"
+    }
+    fly lockstep_babble lockstep 2 none "" "" babble_on
+    check lockstep_babble "$completed and sum(fc['rx_rejected'].values()) > 5000" \
+      "lockstep under the flood: the flight must complete"
+    "$py" "$here/bus_latency.py" failsafe "$out/lockstep_babble/bus0.log" 0 500 >"$out/lockstep_babble/latency.txt" ||
+      { cat "$out/lockstep_babble/latency.txt"; fail "lockstep_babble: the controller did not fail safe within 0.5 s of the plant's last state while the bus was flooded"; }
+    cat "$out/lockstep_babble/latency.txt"
+    kill "$(cat "$out/lockstep_babble/babbler.pid")" 2>/dev/null
+    check babble "sum(fc['rx_rejected'].values()) >= 29000 and fc['exec_p99_us'] < 2500 and fc['can_rx_overflow'] < 1000" \
+      "under a flood of random frames the controller's own step stays within its period (p99) and it counts every junk frame"
+    if [ "$WINDHOVER_VCAN_RUN" = uml ]; then
+      # Inside UML the flood also costs the plant and the kernel their time (one CPU), so whether
+      # this real-time flight completes depends on UML's scheduling (measured: about half the
+      # runs); the lockstep flight below is the one that must complete.
+      echo "  (UML: flight completed: $("$py" -c "import json,sys; f=json.load(open(sys.argv[1])); print(f['fc_log']['last_seq'] >= f['plant_log']['last_seq'] - 5)" "$out/babble/figures.json"))"
+    else
+      check babble "$completed and fc['overruns'] < 0.02 * fc['steps']" "natively the flight must complete under the flood"
+    fi
+    ;;
+  restart)
+    # The plant killed (SIGKILL) mid-flight and started again; then the controller killed and
+    # started again. Real time, both nodes on vcan0.
+    d=$out/plant_restart
+    mkdir -p "$d"
+    candump -L vcan0 >"$d/bus0.log" 2>/dev/null &
+    candump_pid=$!
+    "$plant_bin" --iface vcan0 --scenario hover --rate-hz 400 --duration-s 20 --log "$d/plant1_log.csv" 2>"$d/plant1.txt" &
+    plant_pid=$!
+    "$fc_bin" --iface vcan0 --rate-hz 400 --telemetry-every 0 --stale-limit-periods "$realtime_stale_periods" \
+      --log "$d/fc_log.csv" 2>"$d/fc.txt" &
+    fc_pid=$!
+    sleep 4
+    kill -KILL "$plant_pid"
+    wait "$plant_pid" 2>/dev/null
+    sleep 0.5
+    "$plant_bin" --iface vcan0 --scenario hover --rate-hz 400 --duration-s 3 --arm-timeout-s 2 --log "$d/plant_log.csv" \
+      2>"$d/plant.txt"
+    kill -INT "$fc_pid"
+    wait "$fc_pid"
+    kill -INT "$candump_pid"
+    wait "$candump_pid" 2>/dev/null
+    "$py" "$here/flight_figures.py" "$d" >"$d/figures.json" || fail "plant_restart: the figures cannot be read"
+    "$py" - "$d/plant1_log.csv" <<'PY' || fail "plant_restart: the killed plant's log must hold whole rows up to the last"
+import csv, sys
+text = open(sys.argv[1]).read()
+rows = list(csv.reader(text.splitlines()))
+# SIGKILL may cut the write in progress (its last row); every row before it is whole, and the
+# rows reach to within one flush (512 rows, 1.3 s) of the kill at 4 s.
+whole = rows[:-1] if not text.endswith("\n") else rows
+assert all(len(r) == len(rows[0]) for r in whole), "a partial line before the end"
+assert len(whole) - 1 >= 512, f"only {len(whole) - 1} rows on disk"
+print(f"  killed plant's log: {len(whole) - 1} whole rows{'' if text.endswith(chr(10)) else ' and a cut last one'}")
+PY
+    check plant_restart "fc['failsafes'] == 1 and fc['failsafe_reason'] == 'state stale' and fc['mode'] == 'failsafe' and plog['max_throttle'] == 0.0 and pl['stopped'].startswith('the controller never armed')" \
+      "plant killed: the controller fails safe and stays there; the restarted plant's ESCs are never armed"
+    "$py" "$here/bus_latency.py" failsafe "$d/bus0.log" "$latency_min_ms" "$latency_max_ms" ||
+      fail "plant_restart: failsafe latency"
+    echo "[plant_restart] $(grep 'exit after' "$d/fc.txt"); restarted plant: $(grep -o 'stopped: [^;]*' "$d/plant.txt")"
+
+    d=$out/fc_restart
+    mkdir -p "$d"
+    "$plant_bin" --iface vcan0 --scenario hover --rate-hz 400 --duration-s 8 --log "$d/plant_log.csv" 2>"$d/plant.txt" &
+    plant_pid=$!
+    "$fc_bin" --iface vcan0 --rate-hz 400 --telemetry-every 0 --stale-limit-periods "$realtime_stale_periods" \
+      --log "$d/fc1_log.csv" 2>"$d/fc1.txt" &
+    fc_pid=$!
+    sleep 3
+    kill -KILL "$fc_pid"
+    wait "$fc_pid" 2>/dev/null
+    sleep 0.3
+    "$fc_bin" --iface vcan0 --rate-hz 400 --telemetry-every 0 --stale-limit-periods "$realtime_stale_periods" \
+      --log "$d/fc_log.csv" 2>"$d/fc.txt" &
+    fc_pid=$!
+    wait "$plant_pid"
+    kill -INT "$fc_pid"
+    wait "$fc_pid"
+    "$py" "$here/flight_figures.py" "$d" >"$d/figures.json" || fail "fc_restart: the figures cannot be read"
+    "$py" - "$d/plant_log.csv" <<'PY' || fail "fc_restart: the ESCs must hold the last command for their 100 ms timeout, then stop"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+thr = lambda r: tuple(float(r[f"throttle{i}"]) for i in range(1, 5))
+t = lambda r: float(r["t_s"])
+# While the controller flies, every step brings a new command; once it is dead the ESCs hold the
+# last one (the same throttle row after row) until their timeout, then stop (all zero).
+off = next(i for i, r in enumerate(rows) if i > 0 and max(thr(r)) == 0.0 and max(thr(rows[i - 1])) > 0.0)
+hold = off - 1
+while hold > 0 and thr(rows[hold - 1]) == thr(rows[off - 1]):
+    hold -= 1
+held_s = t(rows[off]) - t(rows[hold])
+print(f"  controller killed: the ESCs held its last command from t={t(rows[hold]):.4f} s and stopped at "
+      f"t={t(rows[off]):.4f} s ({held_s * 1000:.1f} ms; ESC timeout 100 ms)")
+assert 0.095 <= held_s <= 0.11, held_s
+PY
+    # The restarted controller finds the vehicle falling: its first command would ask for more
+    # than 1.5 x the weight, so it refuses to arm (safety.hpp), and keeps refusing.
+    check fc_restart "pl['command_timeouts'] >= 1 and fc['states'] > 0 and fc['mode'] == 'disarmed' and fc['arm_refusals'] > 0" \
+      "controller killed: the ESCs time out; the restarted controller refuses to arm into the falling vehicle"
+    grep -q "arm refusals (last: thrust demand too high)" "$d/fc.txt" || fail "fc_restart: the refusal is not for the thrust demand"
+    echo "[fc_restart] restarted controller: $(grep 'exit after' "$d/fc.txt"); $(grep 'safety:' "$d/fc.txt")"
+    ;;
+  signals)
+    # SIGTERM and SIGINT in the middle of a (lockstep) flight: tools/sil-flight stops both nodes,
+    # their logs end on whole lines, the report is written and says interrupted, the status is
+    # 143 / 130.
+    for sig in TERM INT; do
+      d=$out/sil_flight_$sig
+      env --default-signal=INT "$root/tools/sil-flight" --build "$build" --scenario hover --rate-hz 400 --duration-s 30 --out "$d" \
+        --no-plots >"$out/sil_flight_$sig.txt" 2>&1 &
+      pid=$!
+      sleep 6  # bash polling costs tens of ms a command inside UML: just wait
+      kill -s "$sig" "$pid"
+      wait "$pid"
+      status=$?
+      expected=$([ $sig = TERM ] && echo 143 || echo 130)
+      [ "$status" = "$expected" ] || { cat "$out/sil_flight_$sig.txt"; fail "sil-flight after SIG$sig exited $status, expected $expected"; }
+      "$py" "$here/flight_figures.py" "$d" >"$d/figures.json" || fail "SIG$sig: the figures cannot be read"
+      check "sil_flight_$sig" "$whole_logs and s['interrupted'] is True and log['rows'] > 400 and s['joined_steps'] > 400" \
+        "SIG$sig: whole-line logs and an interrupted summary"
+      echo "[sil_flight_$sig] exit $status; $(grep -c . "$d/fc_log.csv") controller rows, $(grep 'exit after' "$d/fc.txt")"
+    done
+    # The plant alone gets SIGTERM mid-flight: it ends its loop, closes its log whole and prints its
+    # exit line; the controller, left without state, fails safe.
+    term_plant() { sleep 4; kill -TERM "$plant_pid"; }
+    fly plant_sigterm lockstep 30 none "" "" term_plant
+    check plant_sigterm "$whole_logs and plog['rows'] > 200 and plog['rows'] < 12000 and fc['failsafes'] == 1" \
+      "SIGTERM to the plant: its log must end on a whole line, its exit line printed (the figures read it)"
+    ;;
+  *) echo "unknown case '$case'"; exit 2 ;;
+esac
+echo "PASS: $case"
+rm -rf "$out"

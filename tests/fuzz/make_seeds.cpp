@@ -1,0 +1,113 @@
+// Writes the message seeds of tests/fuzz/corpus/fuzz_msg_*/ : typical payloads of every type, as
+// the Windhover nodes send them, encoded by the library itself. Regenerate (fuzz build):
+//   build-fuzz/tests/fuzz/windhover_fuzz_make_seeds tests/fuzz/corpus
+// The other seed folders: fuzz_candump (tests/protocol/data/example.candump), fuzz_config_* (the
+// repository's JSON files), fuzz_receiver and fuzz_fc_node (inputs found by a longer run of the
+// fuzzer, minimised with -merge=1; their format is FuzzedDataProvider's, not hand-written).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "firmware/protocol/messages/standard_types.hpp"
+
+namespace {
+
+using namespace windhover::dronecan;
+namespace fs = std::filesystem;
+
+template <typename Message>
+void write(const fs::path& root, const std::string& target, const std::string& name, const Message& m) {
+  std::vector<std::uint8_t> bytes(Message::kMaxPayloadBytes > 0 ? Message::kMaxPayloadBytes : 1);
+  const EncodeResult r = encode(m, std::span<std::uint8_t>(bytes.data(), Message::kMaxPayloadBytes));
+  if (!r.ok()) {
+    std::fprintf(stderr, "make_seeds: %s/%s does not encode\n", target.c_str(), name.c_str());
+    std::exit(1);
+  }
+  fs::create_directories(root / target);
+  std::ofstream(root / target / name, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(r.payload_bytes));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: windhover_fuzz_make_seeds CORPUS_DIR (tests/fuzz/corpus)\n");
+    return 2;
+  }
+  const fs::path root = argv[1];
+
+  NodeStatus status;
+  status.uptime_sec = 12;
+  status.vendor_specific_status_code = 1;
+  write(root, "fuzz_msg_nodestatus", "fc_armed", status);
+  status.health = NodeStatus::kHealthCritical;
+  status.mode = NodeStatus::kModeOffline;
+  write(root, "fuzz_msg_nodestatus", "critical_offline", status);
+
+  write(root, "fuzz_msg_getnodeinforequest", "empty", GetNodeInfoRequest{});
+
+  GetNodeInfoResponse info;
+  info.status = status;
+  info.software_version.major = 0;
+  info.software_version.minor = 1;
+  info.hardware_version.unique_id[0] = 10;
+  (void)info.name.assign(std::string_view("org.windhover.fc"));
+  write(root, "fuzz_msg_getnodeinforesponse", "fc", info);
+  for (std::uint8_t b = 0; b < 20; ++b) {
+    (void)info.hardware_version.certificate_of_authenticity.push_back(b);
+  }
+  (void)info.name.assign(std::string_view("org.windhover.sil.plant"));
+  write(root, "fuzz_msg_getnodeinforesponse", "plant_with_certificate", info);
+
+  EscRawCommand raw;
+  for (std::int16_t c : {std::int16_t{8191}, std::int16_t{-8192}, std::int16_t{4096}, std::int16_t{-1}}) {
+    (void)raw.cmd.push_back(c);
+  }
+  write(root, "fuzz_msg_escrawcommand", "facts_example", raw);
+  for (std::int16_t c = 0; c < 16; ++c) {
+    (void)raw.cmd.push_back(static_cast<std::int16_t>(c * 500));
+  }
+  write(root, "fuzz_msg_escrawcommand", "twenty_escs", raw);
+  write(root, "fuzz_msg_escrawcommand", "empty", EscRawCommand{});
+
+  EscStatus esc;
+  esc.error_count = 1;
+  esc.voltage = 16.8F;
+  esc.current = 3.25F;
+  esc.temperature = 313.15F;
+  esc.rpm = 5321;
+  esc.power_rating_pct = 41;
+  esc.esc_index = 2;
+  write(root, "fuzz_msg_escstatus", "plant_esc2", esc);
+
+  ArmingStatus arming;
+  write(root, "fuzz_msg_armingstatus", "disarmed", arming);
+  arming.status = ArmingStatus::kStatusFullyArmed;
+  write(root, "fuzz_msg_armingstatus", "armed", arming);
+
+  AhrsSolution ahrs;
+  ahrs.timestamp_usec = 1234567;
+  ahrs.orientation_xyzw = {0.01F, -0.02F, 0.3F, 0.95F};
+  ahrs.angular_velocity = {0.1F, -0.2F, 0.05F};
+  ahrs.linear_acceleration = {0.0F, 0.0F, -9.81F};
+  write(root, "fuzz_msg_ahrssolution", "no_covariance", ahrs);
+  for (int i = 0; i < 9; ++i) {
+    (void)ahrs.orientation_covariance.push_back(0.001F * static_cast<float>(i));
+    (void)ahrs.linear_acceleration_covariance.push_back(0.5F);
+  }
+  (void)ahrs.angular_velocity_covariance.push_back(1e-4F);
+  write(root, "fuzz_msg_ahrssolution", "covariances", ahrs);
+
+  VehicleState state;
+  state.sequence = 4711;
+  state.position_m = {0.01F, -0.02F, 1.5F};
+  state.velocity_m_s = {0.1F, 0.0F, -0.05F};
+  state.attitude_rad = {0.02F, -0.01F, 0.3F};
+  state.body_rate_rad_s = {0.5F, -0.25F, 0.125F};
+  state.flags = VehicleState::kFlagValid;
+  write(root, "fuzz_msg_vehiclestate", "hover", state);
+  return 0;
+}
