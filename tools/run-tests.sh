@@ -6,7 +6,8 @@
 #      tools/vcan-run), one at a time
 #   3. the three boards: stm32h743 image, the Cortex-M7 run in qemu-system-arm, the aarch64 build
 #      and its tests under qemu-aarch64-static (boards/run-board-tests.sh)
-#   4. the fuzz targets (clang, libFuzzer + ASan + UBSan; build/fuzz), a bounded run each
+#   4. the sanitizer build (clang, ASan + UBSan; build/host-sanitize): the suite of 1 under the
+#      sanitizers, then each libFuzzer target for 200,000 inputs
 #   tools/run-tests.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,7 +33,10 @@ repeat=()
 [ -e /sys/class/net/vcan0 ] || repeat=(--repeat until-pass:2)
 stage "bus tests (SocketCAN)" ctest --test-dir "$build" -L vcan "${repeat[@]}" --output-on-failure --timeout 900
 stage "boards" boards/run-board-tests.sh "$build"
-stage "fuzz targets" bash -c "cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
-  -DCMAKE_CXX_COMPILER=clang++ -DWINDHOVER_FUZZ=ON -DWINDHOVER_BUILD_BENCHMARKS=OFF -DWINDHOVER_FUZZ_RUNS=50000 >/dev/null \
-  && cmake --build build/fuzz -j2 --target windhover_fuzzers && ctest --test-dir build/fuzz -L fuzz -j2 --output-on-failure"
+# One clang build with ASan + UBSan on every object serves both: the whole non-bus suite under
+# the sanitizers, then each fuzz target for 200,000 inputs (tests/fuzz/CMakeLists.txt).
+stage "sanitizer build (clang, ASan + UBSan, fuzz targets)" bash -c \
+  "cmake --preset host-sanitize >/dev/null && cmake --build --preset host-sanitize"
+stage "suite under ASan + UBSan" ctest --preset host-sanitize
+stage "fuzzing" ctest --preset fuzz
 echo "== run-tests: all passed"
