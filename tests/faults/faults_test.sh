@@ -428,7 +428,11 @@ PY
     kill -INT "$fc_pid"
     wait "$fc_pid"
     "$py" "$here/flight_figures.py" "$d" >"$d/figures.json" || fail "fc_restart: the figures cannot be read"
-    "$py" - "$d/plant_log.csv" <<'PY' || fail "fc_restart: the ESCs must hold the last command for their 100 ms timeout, then stop"
+    # The hold is read off the plant's log (its step times) while the ESC timeout runs on the wall
+    # clock, so a node that stalls around the kill (inside UML: up to 30 ms, see
+    # realtime_stale_periods; measured once 117.5 ms in CI-like runs) lengthens it; natively 10 ms.
+    hold_max_s=$([ "$WINDHOVER_VCAN_RUN" = uml ] && echo 0.135 || echo 0.11)
+    "$py" - "$d/plant_log.csv" "$hold_max_s" <<'PY' || fail "fc_restart: the ESCs must hold the last command for their 100 ms timeout, then stop"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 thr = lambda r: tuple(float(r[f"throttle{i}"]) for i in range(1, 5))
@@ -442,7 +446,7 @@ while hold > 0 and thr(rows[hold - 1]) == thr(rows[off - 1]):
 held_s = t(rows[off]) - t(rows[hold])
 print(f"  controller killed: the ESCs held its last command from t={t(rows[hold]):.4f} s and stopped at "
       f"t={t(rows[off]):.4f} s ({held_s * 1000:.1f} ms; ESC timeout 100 ms)")
-assert 0.095 <= held_s <= 0.11, held_s
+assert 0.095 <= held_s <= float(sys.argv[2]), f"held {held_s} s, expected 0.095 to {sys.argv[2]} s"
 PY
     # The restarted controller finds the vehicle falling: its first command would ask for more
     # than 1.5 x the weight, so it refuses to arm (safety.hpp), and keeps refusing.
