@@ -10,15 +10,7 @@
 namespace windhover::control {
 
 ConfigIssue Cascade::configure(const VehicleParams<float>& nominal, const ControllerConfig& config, float rate_hz) {
-  ConfigIssue issue = validate(nominal);
-  if (!issue.ok()) {
-    return issue;
-  }
-  issue = validate(config);
-  if (!issue.ok()) {
-    return issue;
-  }
-  issue = check_range("control_rate_hz", static_cast<double>(rate_hz), 10.0, 1.0e6);
+  const ConfigIssue issue = validate_controller_setup(nominal, config, rate_hz);
   if (!issue.ok()) {
     return issue;
   }

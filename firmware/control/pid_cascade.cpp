@@ -90,15 +90,7 @@ Eigen::Quaternionf attitude_from_body_z(const Vec3f& body_z, float yaw_rad) {
 }
 
 ConfigIssue PidCascade::configure(const VehicleParams<float>& nominal, const PidConfig& config, float rate_hz) {
-  ConfigIssue issue = validate(nominal);
-  if (!issue.ok()) {
-    return issue;
-  }
-  issue = validate(config);
-  if (!issue.ok()) {
-    return issue;
-  }
-  issue = check_range("control_rate_hz", static_cast<double>(rate_hz), 10.0, 1.0e6);
+  const ConfigIssue issue = validate_controller_setup(nominal, config, rate_hz);
   if (!issue.ok()) {
     return issue;
   }

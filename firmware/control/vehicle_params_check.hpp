@@ -49,4 +49,20 @@ template <typename Scalar>
   return ConfigIssue{};
 }
 
+// What every controller's configure() checks first: the airframe, the controller's own
+// configuration (its validate() overload) and the control rate, in that order.
+template <typename ControllerConfigType>
+[[nodiscard]] ConfigIssue validate_controller_setup(const VehicleParams<float>& nominal,
+                                                    const ControllerConfigType& config, float rate_hz) {
+  ConfigIssue issue = validate(nominal);
+  if (!issue.ok()) {
+    return issue;
+  }
+  issue = validate(config);
+  if (!issue.ok()) {
+    return issue;
+  }
+  return check_range("control_rate_hz", static_cast<double>(rate_hz), 10.0, 1.0e6);
+}
+
 }  // namespace windhover::control

@@ -1,37 +1,15 @@
 #include "sil/compare/pid_gains.hpp"
 
-#include <array>
-#include <set>
-
 #include "sil/config/airframe.hpp"
 
 namespace windhover::sil {
-namespace {
-
-// Adapts JsonFieldReader to the three callback shapes of for_each_pid_field().
-struct PidFieldReader {
-  JsonFieldReader& reader;
-
-  void operator()(const char* key, float& field, double min, double max) const { reader(key, field, min, max); }
-  void operator()(const char* key, bool& field) const { reader(key, field, 0.0, 1.0); }
-  template <typename Enum, std::size_t N>
-  void operator()(const char* key, Enum& field, const std::array<const char*, N>& names) const {
-    std::array<EnumName<Enum>, N> table{};
-    for (std::size_t i = 0; i < N; ++i) {
-      table[i] = EnumName<Enum>{names[i], static_cast<Enum>(i)};
-    }
-    reader.enumeration(key, field, table);
-  }
-};
-
-}  // namespace
 
 PidGainSet parse_pid_gains(const nlohmann::json& document, const std::string& context) {
   PidGainSet gains;
   read_json_fields(document, context, KeyPolicy::kAllRequired, [&](JsonFieldReader& reader) {
     reader.text("name", gains.name);
     reader.text("notes", gains.notes);
-    control::for_each_pid_field(gains.config, PidFieldReader{reader});
+    control::for_each_pid_field(gains.config, ConfigVisitorReader{reader});
   });
   const control::ConfigIssue issue = control::validate(gains.config);
   if (!issue.ok()) {

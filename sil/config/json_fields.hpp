@@ -100,6 +100,24 @@ class JsonFieldReader {
   std::set<std::string> consumed_;
 };
 
+// Adapts a JsonFieldReader to the callback shapes of the firmware's config visitors
+// (control::for_each_controller_field, control::for_each_pid_field): a float with its range, a
+// bool, and an enum with its names in enumerator order.
+struct ConfigVisitorReader {
+  JsonFieldReader& reader;
+
+  void operator()(const char* key, float& field, double min, double max) const { reader(key, field, min, max); }
+  void operator()(const char* key, bool& field) const { reader(key, field, 0.0, 1.0); }
+  template <typename Enum, std::size_t N>
+  void operator()(const char* key, Enum& field, const std::array<const char*, N>& names) const {
+    std::array<EnumName<Enum>, N> table{};
+    for (std::size_t i = 0; i < N; ++i) {
+      table[i] = EnumName<Enum>{names[i], static_cast<Enum>(i)};
+    }
+    reader.enumeration(key, field, table);
+  }
+};
+
 // Runs `visit(reader)` over `document` and then checks for unknown keys.
 template <typename Visitor>
 void read_json_fields(const nlohmann::json& document, const std::string& context, KeyPolicy policy, Visitor&& visit) {

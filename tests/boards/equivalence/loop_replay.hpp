@@ -35,29 +35,13 @@ class LoopReplay {
       board_.arming.request(hal::ArmRequest::kArm);
       first_ = false;
     }
-    board_.state.publish(sample_of(state, board_.clock.now_ns() / 1000U));
+    board_.state.publish(app::to_state_sample(state, board_.clock.now_ns() / 1000U));
     loop_.step(board_.clock.now_ns());
     board_.clock.advance_ns(period_ns_);
     return board_.esc.last();
   }
 
   [[nodiscard]] const app::FlightLoop<Board>& loop() const { return loop_; }
-
-  [[nodiscard]] static hal::StateSample sample_of(const control::VehicleState& v, std::uint64_t now_us) {
-    hal::StateSample s;
-    s.timestamp_us = now_us;
-    s.valid = true;
-    for (int i = 0; i < 3; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      s.attitude_rad[k] = v.attitude_rad(i);
-      s.body_rate_rad_s[k] = v.body_rate_rad_s(i);
-      s.position_m[k] = v.position_m(i);
-      s.velocity_m_s[k] = v.velocity_m_s(i);
-    }
-    s.rotor_speed_rad_s = v.rotor_speed_rad_s;
-    s.rotor_speed_valid = v.rotor_speed_valid;
-    return s;
-  }
 
  private:
   Board board_{};
