@@ -27,10 +27,10 @@ stage "host build" bash -c "cmake --preset host-release >/dev/null && cmake --bu
 stage "host tests" ctest --test-dir "$build" -j2 -LE vcan --output-on-failure --timeout 900
 # Real-time flights inside user-mode Linux share its one virtual CPU with the kernel, candump and
 # the fault bridge; a node there now and then misses 10 to 30 ms (README, "Faults, fuzzing and
-# bad input"), so a real-time case that fails gets up to two more tries there. Lockstep cases are
+# bad input"), so a real-time case that fails gets up to three more tries there. Lockstep cases are
 # deterministic and pass the first time; on a native vcan0 there is no second try.
 repeat=()
-[ -e /sys/class/net/vcan0 ] || repeat=(--repeat until-pass:3)
+[ -e /sys/class/net/vcan0 ] || repeat=(--repeat until-pass:4)
 stage "bus tests (SocketCAN)" ctest --test-dir "$build" -L vcan "${repeat[@]}" --output-on-failure --timeout 900
 stage "boards" boards/run-board-tests.sh "$build"
 # One clang build with ASan + UBSan on every object serves both: the whole non-bus suite under

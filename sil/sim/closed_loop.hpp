@@ -41,7 +41,7 @@ struct RunConfig {
   double rate_hz{1000.0};
   double duration_s{20.0};
   std::uint64_t seed{1};
-  int substeps{0};                // RK4 steps per control period; 0 = enough for <= 0.25 ms each
+  int substeps{0};                // RK4 steps per control period; 0 = enough for <= 1 ms each (default_substeps)
   MismatchSpec mismatch{};        // applied on top of the scenario's mass/inertia mismatch
   SensorNoise noise{};
   int delay_steps{0};

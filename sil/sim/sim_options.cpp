@@ -77,7 +77,7 @@ std::string sim_usage() {
       "  --fidelity F         nominal (paper eq. 5, ideal actuators) or full (rigid body, motors)\n"
       "  --disturbance D      none, paper (eq. 35) or wind (gusts and turbulence)\n"
       "  --mismatch FRACTION  plant mass and inertias are (1 + FRACTION) x nominal, -0.5 to 1\n"
-      "  --substeps N         RK4 steps per control period, 1 to 1000 (default: <= 0.25 ms each)\n"
+      "  --substeps N         RK4 steps per control period, 1 to 1000 (default: <= 1 ms each)\n"
       "  --log-rate-hz HZ     rows per second in log.csv, 0 (no log) to the control rate (default 500)\n"
       "  --noise              add sensor noise (0.002 rad, 0.01 rad/s, 0.01 m, 0.02 m/s, 5 rad/s)\n"
       "  --delay-steps N      sensor delay in control periods, 0 to 64\n"

@@ -9,8 +9,8 @@
 # Every flight is hover on iris at 400 Hz. Lockstep flights (deterministic: one plant step per
 # RawCommand) give the controller --plant-timeout-ms 20, so that a lost state or command costs it
 # one period (it steps on with the last state, as in real time) instead of a second. Real-time
-# flights inside UML allow 12 periods of state age (its scheduling jitter, tools/vcan/README.md),
-# as tools/sil-flight does. Each flight's figures (tests/faults/flight_figures.py) are printed as
+# flights inside UML allow 40 periods (100 ms) of state age (its scheduling stalls, below), as
+# tools/sil-flight does. Each flight's figures (tests/faults/flight_figures.py) are printed as
 # one line and kept in FIGURES_DIR if WINDHOVER_FAULTS_KEEP=DIR is set (for the README's table).
 set -u -o pipefail
 build=$(cd "$1" && pwd)
@@ -168,9 +168,10 @@ PY
 }
 
 # Real-time flights: inside user-mode Linux, with five processes on its one CPU, a node now and
-# then misses 10 to 30 ms (measured here; tools/sil-flight's 12 periods fail safe in about one
-# flight of three), so the fault flights allow 40 periods (100 ms) of state age there, and the
-# silence checks are against that limit. Natively the firmware's default is 3 periods.
+# then misses 10 to 30 ms (measured here; with 12 periods a flight failed safe in about one of
+# three), so the fault flights allow 40 periods (100 ms) of state age there, and the
+# silence checks are against that limit. Natively these flights allow 12 periods; the firmware's
+# default is 3.
 realtime_stale_periods=40
 [ "$WINDHOVER_VCAN_RUN" = uml ] || realtime_stale_periods=12
 stale_ms=$(awk -v p=$realtime_stale_periods 'BEGIN {print p * 2.5}')
