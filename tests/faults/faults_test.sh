@@ -79,7 +79,7 @@ fly() {
     plant_iface=vcan0
   else
     # shellcheck disable=SC2086
-    ${bridge_chrt:-} "$bridge_bin" --a vcan0 --b vcan1 --stats "$d/bridge.json" --events "$d/events.txt" $bridge 2>"$d/bridge.txt" &
+    "$bridge_bin" --a vcan0 --b vcan1 --stats "$d/bridge.json" --events "$d/events.txt" $bridge 2>"$d/bridge.txt" &
     bridge_pid=$!
   fi
   sleep 0.3
@@ -265,17 +265,15 @@ case "$case" in
     check command_silence "$completed and pl['command_timeouts'] >= 1" \
       "0.3 s without commands: the ESCs time out (counted), the controller stays armed"
     # Delay and jitter on the state: invisible to the stale check (the state carries no source
-    # time, it is stamped when its first frame arrives), they should only add latency to the loop.
-    # Only with WINDHOVER_FAULTS_FULL=1: inside user-mode Linux this flight failed in 2 of 5 runs
-    # (the controller's socket overflowed, arming was refused for seconds, and the flight ended in
-    # a stale-state failsafe), while the bridge alone adds the 4.3 to 6.7 ms it should. Not
-    # understood yet, so not a CI gate; README, "Faults".
-    if [ -n "$full" ]; then
-      # (The bridge then sleeps between releases: it runs SCHED_FIFO, as the nodes do.)
-      bridge_chrt="chrt -f 70" fly delay realtime 3.5 "--seed 10 --dir b2a --delay-ms 4 --jitter-ms 2" ""
-      check delay "$completed and t['position_rms_m'] < 0.10" \
-        "4 ms + 0..2 ms delay of the state: the controller flies on"
-    fi
+    # time, it is stamped when its first frame arrives), they only add latency to the loop.
+    # The bridge then wakes up for nearly every frame (each has its own release time), and inside
+    # UML every one of those system calls costs tens of microseconds of its one CPU: a plant at
+    # normal priority was starved to a quarter of real time (measured: 1400 steps in 13 s, and the
+    # flight failed in 2 of 5 runs). The plant runs SCHED_FIFO here, below the controller, as a
+    # simulator in real time must keep its own clock (measured: 5 of 5 runs pass, 1.8-2.5 cm RMS).
+    plant_chrt="chrt -f 60" fly delay realtime 3.5 "--seed 10 --dir b2a --delay-ms 4 --jitter-ms 2" ""
+    check delay "$completed and t['position_rms_m'] < 0.10" \
+      "4 ms + 0..2 ms delay of the state: the controller flies on"
     ;;
   spoof)
     # A third node sends well-formed commands and telemetry from node 11 (not trusted) at 200 Hz.
