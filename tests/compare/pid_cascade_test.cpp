@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "firmware/control/pid_cascade.hpp"
+#include "tests/plant/test_vehicles.hpp"
 
 namespace windhover::control {
 namespace {
@@ -12,29 +13,8 @@ namespace {
 constexpr float kRate_hz = 1000.0F;
 constexpr float kG = 9.81F;
 
-// The OS4 of sil/config/airframes/os4.json (Bouabdallah 2007), plus frame.
-VehicleParams<float> os4() {
-  VehicleParams<float> p;
-  p.mass_kg = 0.65F;
-  p.inertia_x_kg_m2 = 7.5e-3F;
-  p.inertia_y_kg_m2 = 7.5e-3F;
-  p.inertia_z_kg_m2 = 1.3e-2F;
-  p.rotor_inertia_kg_m2 = 6e-5F;
-  p.arm_length_m = 0.23F;
-  p.frame = FrameType::kPlus;
-  p.thrust_coeff_N_s2 = 3.13e-5F;
-  p.torque_coeff_Nm_s2 = 7.5e-7F;
-  p.drag_x_N_s2_m2 = 0.02F;
-  p.drag_y_N_s2_m2 = 0.02F;
-  p.drag_z_N_s2_m2 = 0.05F;
-  p.rotor_speed_min_rad_s = 60.0F;
-  p.rotor_speed_max_rad_s = 375.0F;
-  p.motor_ke_V_s_rad = 0.02543F;
-  p.motor_resistance_ohm = 0.2431F;
-  p.battery_voltage_V = 11.1F;
-  p.gravity_m_s2 = kG;
-  return p;
-}
+// The OS4 of sil/config/airframes/os4.json (Bouabdallah 2007), as the controller holds it.
+VehicleParams<float> os4() { return sil::test::os4_params().cast<float>(); }
 
 // The gains of sil/config/pid/os4.json.
 PidConfig gains() {
