@@ -21,6 +21,7 @@ if(WINDHOVER_BUILD_SIL)
   add_subdirectory(sim)
   add_subdirectory(compare)
   add_subdirectory(sil)
+  add_subdirectory(baselines)
 endif()
 # Issue 7: libFuzzer targets (only with -DWINDHOVER_FUZZ=ON), bad input of every program, faults on the bus.
 add_subdirectory(fuzz)

@@ -16,7 +16,7 @@ import statistics
 import sys
 
 NAMES = {341: "NodeStatus", 1030: "esc.RawCommand", 1034: "esc.Status", 1100: "ArmingStatus",
-         20100: "windhover.sil.VehicleState", 1: "GetNodeInfo"}
+         20917: "windhover.sil.VehicleState", 1: "GetNodeInfo"}
 
 
 def frame_bits(dlc, stuffed):
@@ -67,7 +67,7 @@ def main():
         tail = data[-1] if data else 0
         if not service and dtid == 1030 and src == a.fc_node and tail & 0x80:
             raw_times.append(t)
-        if not service and dtid == 20100 and src == a.plant_node and tail & 0x40:
+        if not service and dtid == 20917 and src == a.plant_node and tail & 0x40:
             state_end_times.append(t)
     print(f"{len(frames)} frames over {span:.2f} s: {len(frames) / span:.0f} frames/s")
     for name, count in sorted(per_type.items(), key=lambda kv: -kv[1]):

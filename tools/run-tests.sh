@@ -2,8 +2,10 @@
 # Builds everything and runs every test. .ci/run calls exactly this.
 #   1. host build (build/host-release) and its suite: unit, closed-loop, comparison, fault model,
 #      command-line errors, the boards' host-side driver tests
-#   2. the bus tests on real SocketCAN (vcan0/vcan1: natively, or inside user-mode Linux through
-#      tools/vcan-run), one at a time
+#   2. the bus tests on real SocketCAN (vcan0/vcan1: natively, or inside user-mode Linux or a qemu
+#      guest through tools/vcan-run), one at a time, then each other provider that works here
+#      forced for its self-test and a lockstep flight (tools/run-bus-tests.sh: which tests may get
+#      a second try, and where)
 #   3. the three boards: stm32h743 image, the Cortex-M7 run in qemu-system-arm, the aarch64 build
 #      and its tests under qemu-aarch64-static (boards/run-board-tests.sh)
 #   4. the sanitizer build (clang, ASan + UBSan; build/host-sanitize): the suite of 1 under the
@@ -25,13 +27,7 @@ stage() {
 build=build/host-release
 stage "host build" bash -c "cmake --preset host-release >/dev/null && cmake --build --preset host-release -j2"
 stage "host tests" ctest --test-dir "$build" -j2 -LE vcan --output-on-failure --timeout 900
-# Real-time flights inside user-mode Linux share its one virtual CPU with the kernel, candump and
-# the fault bridge; a node there now and then misses 10 to 30 ms (README, "Faults, fuzzing and
-# bad input"), so a real-time case that fails gets up to three more tries there. Lockstep cases are
-# deterministic and pass the first time; on a native vcan0 there is no second try.
-repeat=()
-[ -e /sys/class/net/vcan0 ] || repeat=(--repeat until-pass:4)
-stage "bus tests (SocketCAN)" ctest --test-dir "$build" -L vcan "${repeat[@]}" --output-on-failure --timeout 900
+stage "bus tests (SocketCAN)" tools/run-bus-tests.sh "$build"
 stage "boards" boards/run-board-tests.sh "$build"
 # One clang build with ASan + UBSan on every object serves both: the whole non-bus suite under
 # the sanitizers, then each fuzz target for 200,000 inputs (tests/fuzz/CMakeLists.txt).

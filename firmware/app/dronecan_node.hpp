@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -15,6 +16,15 @@
 #include "hal/can.hpp"
 
 namespace windhover::app {
+
+// A node's service() takes at most this many frames from the receive queue per call, so that a bus
+// that delivers frames faster than this node can process them (a babbling node) cannot keep
+// one loop step from ending: the rest wait for the next step, and what the queue cannot hold is
+// dropped and counted by the CAN driver. The most a 1 Mbit/s classic CAN bus carries is about
+// 8,900 frames/s, 89 per step at windhover-fc's lowest loop rate (100 Hz), so 256 never defers
+// a real bus's traffic. (Measured: under a 16,000 frames/s flood inside the qemu guest an unbounded
+// drain held the lockstep wait for 970 ms past its 20 ms timeout.)
+inline constexpr std::size_t kMaxFramesPerService = 256;
 
 // Transfer priorities (0 highest .. 31 lowest). RawCommand at 7 as ArduPilot sends it
 // (CANARD_TRANSFER_PRIORITY_HIGH - 1, FACTS.md); state just after it; status traffic medium;

@@ -56,11 +56,14 @@ class FcNode {
     esc_period_us_ = static_cast<std::uint64_t>(1.0e6F / config.esc_rate_hz + 0.5F);
   }
 
-  // Drains the receive queue, then sends what is due. Call once per loop step, before the step.
+  // Takes what the receive queue holds (up to kMaxFramesPerService frames, dronecan_node.hpp),
+  // then sends what is due. Call once per loop step, before the step.
   void service(std::uint64_t now_us) {
     now_us_ = now_us;
     hal::CanFrame frame;
-    while (can_.receive(frame)) {
+    std::size_t taken = 0;
+    while (taken < kMaxFramesPerService && can_.receive(frame)) {
+      ++taken;
       const std::uint64_t t = config_.use_frame_timestamps && frame.timestamp_us != 0 ? frame.timestamp_us : now_us;
       const dronecan::RxResult r = receiver_.receive(frame, t);
       if (r.status == dronecan::RxStatus::kDelivered) {

@@ -72,7 +72,7 @@ class FlightLoop {
     period_ns_ = loop.period_ns();
     stale_limit_us_ = loop.stale_limit_us();
     weight_N_ = nominal.mass_kg * nominal.gravity_m_s2;
-    safety_ = SafetyMonitor(loop.safety);
+    safety_ = SafetyMonitor(loop.safety, stale_limit_us_);
     supervisor_.configure(period_ns_);
     return issue;
   }
@@ -95,6 +95,8 @@ class FlightLoop {
     SafetyInput in;
     in.request = board_.arming.poll();
     in.sample = last_check_;
+    in.now_us = now_us;
+    in.sample_time_us = sample.timestamp_us;
     if (in.request == hal::ArmRequest::kArm && last_check_ == SampleCheck::kFresh &&
         safety_.mode() == FlightMode::kDisarmed) {
       in.thrust_demand_ratio = thrust_demand_ratio_at_arming(sample);
@@ -110,11 +112,10 @@ class FlightLoop {
       if (decision.fly) {
         fly(sample);
       }
-      // else: a single rejected or repeated sample holds the last command for one period
+      // else: a rejected or repeated sample holds the last command, within the safety's time limit
       ++steps_since_arming_;
-    } else {
-      command_ = hal::EscCommand{};  // the safe command: all zero, not armed
     }
+    command_ = esc_command(decision, command_);  // the safe command whenever not armed
     board_.esc.write(command_);
 
     ++steps_;

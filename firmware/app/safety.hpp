@@ -2,20 +2,30 @@
 //  CRITICAL FOR SAFETY. The one place that decides whether the motors may turn.
 // ============================================================================================
 // States: disarmed, armed, failsafe. Motors get rotor commands only while armed; in every other
-// state the flight loop writes the safe command (all zero, armed = false).
+// state the flight loop writes the safe command (esc_command below: all zero, armed = false).
 //
 //   disarmed --arm request, state fresh and valid, thrust demand low--> armed
 //   armed    --disarm request-->                                        disarmed
-//   armed    --state stale, or rejected for invalid_limit steps in a row--> failsafe (reason kept)
+//   armed    --no fresh valid state for the stale limit (time), the latest state stale, or
+//              invalid_limit rejected samples with no valid one between them--> failsafe (reason kept)
 //   failsafe --disarm request-->                                        disarmed
 // Failsafe is never left silently: only an explicit disarm leaves it, and arming again needs a
 // new arm request. Disarming is always allowed. A refused arm request is counted with its reason.
+//
+// The rule that bounds a flight on bad input is in time, not in steps: whatever arrives instead
+// (repeats, rejected samples, nothing), once no fresh valid state has come for longer than the
+// stale limit the vehicle fails safe. A count of steps would depend on how many loop steps fall
+// between two states; a loop faster than its state stream sees every bad sample followed by a
+// repeat of it (README, "The flight loop").
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "firmware/app/state_check.hpp"
 #include "hal/arming_input.hpp"
+#include "hal/esc_output.hpp"
 
 namespace windhover::app {
 
@@ -61,21 +71,31 @@ enum class ArmRefusal : std::uint8_t {
 }
 
 struct SafetyConfig {
-  std::uint32_t invalid_limit_steps{3};  // consecutive rejected samples (not stale) before failsafe
+  // Rejected samples with no fresh valid one between them before failsafe. Repeats neither count
+  // nor break the run, so each bad sample counts once however many steps see it. An earlier stop
+  // than the time rule when the state stream is as fast as the loop; never a later one.
+  std::uint32_t invalid_limit_steps{3};
   float arm_max_thrust_ratio{1.5F};      // thrust demand at arming <= this x weight
 };
 
+inline constexpr std::size_t kSampleCheckCount = static_cast<std::size_t>(SampleCheck::kOutOfRange) + 1U;
+
 struct SafetyCounters {
-  std::uint64_t rejected_samples{0};  // stale, flagged invalid, not finite or out of range
+  std::uint64_t rejected_samples{0};  // stale, none, flagged invalid, not finite or out of range
   std::uint64_t repeated_samples{0};
   std::uint64_t arm_refusals{0};
   std::uint64_t failsafes{0};
+  std::array<std::uint64_t, kSampleCheckCount> by_check{};  // steps per outcome of check_sample
+
+  [[nodiscard]] std::uint64_t count(SampleCheck c) const { return by_check[static_cast<std::size_t>(c)]; }
 };
 
 // What the loop tells the safety logic each step.
 struct SafetyInput {
   hal::ArmRequest request{hal::ArmRequest::kNone};
   SampleCheck sample{SampleCheck::kNone};
+  std::uint64_t now_us{0};          // the loop's clock at this step
+  std::uint64_t sample_time_us{0};  // the sample's timestamp (read only when it is fresh)
   float thrust_demand_ratio{0.0F};  // thrust the controller would command now / weight (for arming)
 };
 
@@ -86,46 +106,29 @@ struct SafetyDecision {
   bool fly{false};         // armed and the sample is fresh: run the controller on it
 };
 
+// The command the ESCs get this step: the controller's (flown or held) only while armed.
+[[nodiscard]] inline hal::EscCommand esc_command(const SafetyDecision& d, const hal::EscCommand& controller) {
+  return d.mode == FlightMode::kArmed ? controller : hal::EscCommand{};
+}
+
+[[nodiscard]] inline bool is_content_rejection(SampleCheck c) {
+  return c == SampleCheck::kNotValid || c == SampleCheck::kNotFinite || c == SampleCheck::kOutOfRange;
+}
+
 class SafetyMonitor {
  public:
-  explicit SafetyMonitor(const SafetyConfig& config = SafetyConfig{}) : config_(config) {}
+  // stale_limit_us: the longest an armed vehicle flies without a fresh valid state
+  // (LoopConfig::stale_limit_us(), the same limit check_sample puts on a sample's age).
+  explicit SafetyMonitor(const SafetyConfig& config = SafetyConfig{}, std::uint64_t stale_limit_us = 3000)
+      : config_(config), stale_limit_us_(stale_limit_us) {}
 
   SafetyDecision update(const SafetyInput& in) {
+    count(in.sample);
+    note_sample(in);
     SafetyDecision d;
-    const bool rejected = is_rejection(in.sample);
-    if (rejected) {
-      ++counters_.rejected_samples;
-      ++consecutive_rejected_;
-    } else {
-      consecutive_rejected_ = 0;
-      if (in.sample == SampleCheck::kRepeat) {
-        ++counters_.repeated_samples;
-      }
-    }
-
-    if (in.request == hal::ArmRequest::kDisarm) {
-      mode_ = FlightMode::kDisarmed;  // always allowed, from any state
-      failsafe_reason_ = FailsafeReason::kNone;
-    } else if (in.request == hal::ArmRequest::kArm) {
-      last_refusal_ = arm_refusal(in);
-      if (last_refusal_ == ArmRefusal::kNone) {
-        if (mode_ == FlightMode::kDisarmed) {
-          mode_ = FlightMode::kArmed;
-          d.just_armed = true;
-          consecutive_rejected_ = 0;
-        }
-      } else {
-        ++counters_.arm_refusals;
-      }
-    }
-
+    apply_request(in, d);
     if (mode_ == FlightMode::kArmed) {
-      FailsafeReason reason = FailsafeReason::kNone;
-      if (in.sample == SampleCheck::kStale || in.sample == SampleCheck::kNone) {
-        reason = FailsafeReason::kStateStale;  // the age limit already is the time limit
-      } else if (rejected && consecutive_rejected_ >= config_.invalid_limit_steps) {
-        reason = FailsafeReason::kStateRejected;
-      }
+      const FailsafeReason reason = armed_failsafe_reason(in);
       if (reason != FailsafeReason::kNone) {
         mode_ = FlightMode::kFailsafe;
         failsafe_reason_ = reason;
@@ -142,8 +145,45 @@ class SafetyMonitor {
   [[nodiscard]] ArmRefusal last_refusal() const { return last_refusal_; }
   [[nodiscard]] const SafetyCounters& counters() const { return counters_; }
   [[nodiscard]] const SafetyConfig& config() const { return config_; }
+  [[nodiscard]] std::uint64_t stale_limit_us() const { return stale_limit_us_; }
 
  private:
+  void count(SampleCheck c) {
+    ++counters_.by_check[static_cast<std::size_t>(c)];
+    if (is_rejection(c)) {
+      ++counters_.rejected_samples;
+    } else if (c == SampleCheck::kRepeat) {
+      ++counters_.repeated_samples;
+    }
+  }
+
+  // The time of the last fresh valid state, and what was rejected since. A sample stamped in the
+  // future (clock skew on the source) counts from now, so that it cannot stretch the limit.
+  void note_sample(const SafetyInput& in) {
+    if (in.sample == SampleCheck::kFresh) {
+      has_valid_ = true;
+      last_valid_us_ = in.sample_time_us < in.now_us ? in.sample_time_us : in.now_us;
+      rejected_since_valid_ = 0;
+    } else if (is_content_rejection(in.sample)) {
+      ++rejected_since_valid_;
+    }
+  }
+
+  void apply_request(const SafetyInput& in, SafetyDecision& d) {
+    if (in.request == hal::ArmRequest::kDisarm) {
+      mode_ = FlightMode::kDisarmed;  // always allowed, from any state
+      failsafe_reason_ = FailsafeReason::kNone;
+    } else if (in.request == hal::ArmRequest::kArm) {
+      last_refusal_ = arm_refusal(in);
+      if (last_refusal_ != ArmRefusal::kNone) {
+        ++counters_.arm_refusals;
+      } else if (mode_ == FlightMode::kDisarmed) {
+        mode_ = FlightMode::kArmed;
+        d.just_armed = true;
+      }
+    }
+  }
+
   [[nodiscard]] ArmRefusal arm_refusal(const SafetyInput& in) const {
     if (mode_ == FlightMode::kFailsafe) {
       return ArmRefusal::kInFailsafe;
@@ -160,11 +200,30 @@ class SafetyMonitor {
     return ArmRefusal::kNone;
   }
 
+  // Armed only: kNone to keep flying. Arming needs a fresh valid sample, so has_valid_ holds here.
+  [[nodiscard]] FailsafeReason armed_failsafe_reason(const SafetyInput& in) const {
+    if (in.sample == SampleCheck::kStale || in.sample == SampleCheck::kNone) {
+      return FailsafeReason::kStateStale;  // the newest sample is already past the limit
+    }
+    if (rejected_since_valid_ >= config_.invalid_limit_steps) {
+      return FailsafeReason::kStateRejected;
+    }
+    const std::uint64_t since_valid_us = in.now_us > last_valid_us_ ? in.now_us - last_valid_us_ : 0;
+    if (!has_valid_ || since_valid_us > stale_limit_us_) {
+      // Named by what came instead of a valid state: bad samples, or nothing new.
+      return rejected_since_valid_ > 0 ? FailsafeReason::kStateRejected : FailsafeReason::kStateStale;
+    }
+    return FailsafeReason::kNone;
+  }
+
   SafetyConfig config_;
+  std::uint64_t stale_limit_us_;
   FlightMode mode_{FlightMode::kDisarmed};
   FailsafeReason failsafe_reason_{FailsafeReason::kNone};
   ArmRefusal last_refusal_{ArmRefusal::kNone};
-  std::uint32_t consecutive_rejected_{0};
+  bool has_valid_{false};
+  std::uint64_t last_valid_us_{0};
+  std::uint32_t rejected_since_valid_{0};
   SafetyCounters counters_{};
 };
 

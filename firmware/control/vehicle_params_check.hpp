@@ -2,6 +2,10 @@
 // fields that make an airframe flyable by this controller.
 #pragma once
 
+#include <array>
+#include <cmath>
+#include <cstddef>
+
 #include "firmware/control/config_check.hpp"
 #include "firmware/control/vehicle_params.hpp"
 
@@ -24,6 +28,31 @@ template <typename Scalar>
   }
   if (p.frame != FrameType::kPlus && p.frame != FrameType::kX) {
     return ConfigIssue::make("frame", static_cast<double>(p.frame), 0.0, 1.0, "must be plus or x");
+  }
+  // Principal moments of inertia of any rigid body obey the triangle inequality
+  // (Ixx = Int(y^2 + z^2) dm <= Iyy + Izz = Int(x^2 + y^2 + 2 z^2) dm, and so on): a set that breaks
+  // it describes no vehicle, and the plant would fly it without complaint. Equality is a flat body
+  // (a lamina); the relative slack lets such a one, written to float rounding, through.
+  {
+    const std::array<double, 3> inertia{static_cast<double>(p.inertia_x_kg_m2), static_cast<double>(p.inertia_y_kg_m2),
+                                        static_cast<double>(p.inertia_z_kg_m2)};
+    constexpr std::array<const char*, 3> kKeys{"inertia_x_kg_m2", "inertia_y_kg_m2", "inertia_z_kg_m2"};
+    constexpr std::array<const char*, 3> kRules{
+        "is more than inertia_y_kg_m2 + inertia_z_kg_m2: no rigid body has such principal inertias (triangle "
+        "inequality)",
+        "is more than inertia_x_kg_m2 + inertia_z_kg_m2: no rigid body has such principal inertias (triangle "
+        "inequality)",
+        "is more than inertia_x_kg_m2 + inertia_y_kg_m2: no rigid body has such principal inertias (triangle "
+        "inequality)"};
+    constexpr double kSlack = 1e-6;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double a = inertia[(i + 1) % 3];
+      const double b = inertia[(i + 2) % 3];
+      if (inertia[i] > (a + b) * (1.0 + kSlack)) {
+        // The range shown is what this axis may be given the other two: [|a - b|, a + b].
+        return ConfigIssue::make(kKeys[i], inertia[i], std::fabs(a - b), a + b, kRules[i]);
+      }
+    }
   }
   if (!(p.rotor_speed_min_rad_s < p.rotor_speed_max_rad_s)) {
     return ConfigIssue::make("rotor_speed_min_rad_s", static_cast<double>(p.rotor_speed_min_rad_s), 0.0,

@@ -123,9 +123,9 @@ std::string describe(const CanOpenResult& result, std::string_view iface) {
   const std::string create =
       "sudo modprobe vcan && sudo ip link add dev " + name + " type vcan && sudo ip link set up " + name;
   const std::string uml =
-      "run the program inside user-mode Linux, whose kernel has CAN: tools/vcan-run -- PROGRAM "
-      "[ARGS] (install it with: sudo apt-get install -y user-mode-linux kmod can-utils "
-      "iproute2)";
+      "run the program inside an emulated kernel that has CAN: tools/vcan-run -- PROGRAM [ARGS] "
+      "(user-mode Linux, or a qemu guest where it does not boot; install them with: sudo apt-get "
+      "install -y user-mode-linux qemu-system-x86 busybox-static cpio kmod can-utils iproute2)";
 
   std::string text = "cannot open CAN interface " + name + ": " + to_string(result.status);
   if (result.error_number != 0) {

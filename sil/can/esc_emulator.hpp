@@ -3,12 +3,15 @@
 // while the controller's uavcan.equipment.safety.ArmingStatus says armed and commands keep coming,
 // and reports uavcan.equipment.esc.Status (rpm, voltage, current, temperature) like a real ESC.
 // A real ESC stops its motor when commands stop arriving; so does this one, after command_timeout.
+// Only a command that decodes refreshes that timeout: a stream of frames that fail to decode is
+// counted and stops the motor as silence does (tests/plant/esc_emulator_test.cpp).
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <span>
 
 #include "firmware/control/vehicle_params.hpp"
 #include "firmware/protocol/messages/esc_raw_command.hpp"
@@ -29,6 +32,7 @@ struct EscCounters {
   std::uint64_t short_commands{0};  // fewer than 4 channels: the missing ones read as 0
   std::uint64_t negative_commands{0};  // reverse requested: a multirotor ESC clamps to 0
   std::uint64_t timeouts{0};        // motor stopped for want of commands
+  std::uint64_t undecodable_commands{0};  // RawCommand payloads that failed to decode: ignored
 };
 
 class EscEmulator {
@@ -54,6 +58,17 @@ class EscEmulator {
     last_command_us_ = now_us;
     has_command_ = true;
     timed_out_ = false;
+  }
+
+  // A RawCommand transfer's payload as it came off the bus; true if it decoded and was applied.
+  bool on_raw_command_payload(std::span<const std::uint8_t> payload, std::uint64_t now_us) {
+    dronecan::EscRawCommand c;
+    if (decode(payload, c) != dronecan::CodecError::kNone) {
+      ++counters_.undecodable_commands;  // neither applied nor a sign of life: the timeout runs on
+      return false;
+    }
+    on_raw_command(c, now_us);
+    return true;
   }
 
   void on_arming_status(bool armed, std::uint64_t now_us) {

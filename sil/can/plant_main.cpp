@@ -134,11 +134,14 @@ class PlantNode {
         receiver_(receiver_config(static_cast<std::uint8_t>(o.node_id))),
         escs_(truth, EscEmulatorConfig{static_cast<std::uint64_t>(o.esc_timeout_ms * 1000.0)}) {}
 
-  // Drains the queue; true if a RawCommand from the controller arrived.
+  // Takes what the queue holds, at most app::kMaxFramesPerService frames a call (a babbling node
+  // must not hold a step; dronecan_node.hpp); true if a RawCommand from the controller arrived.
   bool service(std::uint64_t now_us) {
     bool command = false;
     hal::CanFrame frame;
-    while (can_.receive(frame)) {
+    std::size_t taken = 0;
+    while (taken < app::kMaxFramesPerService && can_.receive(frame)) {
+      ++taken;
       const dronecan::RxResult r = receiver_.receive(frame, now_us);
       if (r.status != dronecan::RxStatus::kDelivered) {
         continue;
@@ -155,9 +158,7 @@ class PlantNode {
           ++untrusted_;
           continue;
         }
-        dronecan::EscRawCommand c;
-        if (decode(t.payload, c) == dronecan::CodecError::kNone) {
-          escs_.on_raw_command(c, now_us);
+        if (escs_.on_raw_command_payload(t.payload, now_us)) {
           command = true;
         } else {
           ++undecodable_;

@@ -295,6 +295,9 @@ int main(int argc, char** argv) {
     }
     std::filesystem::rename(out_dir / "summary.json.partial", out_dir / "summary.json");
     std::cout << summary_table(summary);
+    if (summary.metric_samples == 0) {
+      std::cerr << "windhover-sil-report: no metrics: " << metrics_absent_reason(summary) << "\n";
+    }
     std::cout << "joined " << joined << " controller steps to " << plant.rows.size() << " plant steps (" << held
               << " plant steps without a new command); wrote " << (out_dir / "log.csv").string() << " and "
               << (out_dir / "summary.json").string() << "\n";

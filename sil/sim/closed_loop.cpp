@@ -85,7 +85,9 @@ Summary run_closed_loop(const RunConfig& cfg, std::FILE* log_csv) {
   summary.control_rate_hz = cfg.rate_hz;
   summary.plant_substeps = vehicle.substeps();
   summary.duration_s = cfg.duration_s;
-  summary.settle_s = std::min(sc.settle_s, cfg.duration_s);
+  // The scenario's own settling time, also when the flight is shorter: its metrics are then
+  // absent rather than taken over a window the scenario does not mean.
+  summary.settle_s = sc.settle_s;
   summary.seed = cfg.seed;
 
   Metrics metrics(summary.settle_s);

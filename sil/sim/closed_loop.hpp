@@ -60,7 +60,8 @@ struct RunConfig {
   std::function<bool()> stop_requested;
 };
 
-// Everything summary.json reports. All metrics are taken over [settle_s, end of run].
+// Everything summary.json reports. All metrics are taken over [settle_s, end of run]; when that
+// window holds no step (the flight ended or diverged before settle_s) they are NaN: absent, not 0.
 struct Summary {
   std::string scenario;
   std::string airframe;
@@ -87,6 +88,8 @@ struct Summary {
   double wall_time_s{0.0};
   double realtime_factor{0.0};
   std::uint64_t steps{0};
+  std::uint64_t metric_samples{0};  // steps in [settle_s, end]: 0 means the metrics are absent
+  double last_step_t_s{0.0};        // time of the last step recorded
 };
 
 // Opens `log_csv` (may be null for no log) and runs the whole scenario. Throws std::runtime_error

@@ -138,6 +138,9 @@ int main(int argc, char** argv) {
     }
     write_atomically(out_dir / "summary.json", j.dump(2) + "\n");
     std::cout << summary_table(summary);
+    if (summary.metric_samples == 0) {
+      std::cerr << "windhover-sim: no metrics: " << metrics_absent_reason(summary) << "\n";
+    }
     if (signal != 0) {
       std::cout << "interrupted by " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << " after "
                 << static_cast<double>(summary.steps) / config.rate_hz << " s of " << config.duration_s

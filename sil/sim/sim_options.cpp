@@ -166,7 +166,25 @@ RunConfig make_run_config(const SimOptions& o) {
   cfg.airframe_name = std::filesystem::path(airframe).stem().string();
   const std::string gains = o.gains.value_or(sc.default_gains.empty() ? cfg.airframe_name : sc.default_gains);
   cfg.gains_name = std::filesystem::path(gains).stem().string();
-  cfg.gains = load_gains(find_gains(gains)).config;
+  std::filesystem::path gains_file;
+  try {
+    gains_file = find_gains(gains);
+  } catch (const ConfigError& e) {
+    if (o.gains || !sc.default_gains.empty()) {
+      throw;  // a set the user or the scenario named: the plain "not found" says it all
+    }
+    // The user gave only an airframe: say that the gain set is looked for by the airframe's name,
+    // and what to pass, instead of reporting a missing gain set they never asked for.
+    std::string available;
+    for (const std::string& n : available_gains()) {
+      available += (available.empty() ? "" : ", ") + n;
+    }
+    throw ConfigError("--airframe " + airframe + " has no gain set of its own: without --gains, scenario '" +
+                      sc.name + "' flies the gain set named after the airframe ('" + cfg.airframe_name +
+                      "'), and there is none; pass --gains NAME (" + (available.empty() ? "none found" : available) +
+                      ") or --gains FILE.json tuned for this airframe");
+  }
+  cfg.gains = load_gains(gains_file).config;
   cfg.rate_hz = o.rate_hz.value_or(sc.default_rate_hz);
   cfg.duration_s = o.duration_s.value_or(sc.duration_s);
   cfg.seed = o.seed;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 
 #include "sil/sim/closed_loop.hpp"
 
@@ -91,6 +92,8 @@ std::string divergence_reason(const StepRecord& r) {
 }
 
 void Metrics::record(const StepRecord& r) {
+  ++steps_seen_;
+  last_seen_t_s_ = r.t_s;
   if (r.t_s < settle_s_) {
     return;
   }
@@ -118,7 +121,22 @@ void Metrics::record(const StepRecord& r) {
 }
 
 void Metrics::fill(Summary& s) const {
-  const double n = std::max<double>(1.0, static_cast<double>(samples_));
+  s.metric_samples = samples_;
+  s.last_step_t_s = steps_seen_ > 0 ? last_seen_t_s_ : std::numeric_limits<double>::quiet_NaN();
+  if (samples_ == 0) {
+    // Nothing was measured: NaN, never 0, so that no reader takes it for perfect tracking.
+    constexpr double kAbsent = std::numeric_limits<double>::quiet_NaN();
+    s.rms_error.fill(kAbsent);
+    s.max_abs_error.fill(kAbsent);
+    s.dob_rms_error.fill(kAbsent);
+    s.position_rms_m = kAbsent;
+    s.control_total_variation_per_s.fill(kAbsent);
+    s.max_abs_u.fill(kAbsent);
+    s.saturated_fraction = kAbsent;
+    s.tilt_limited_fraction = kAbsent;
+    return;
+  }
+  const auto n = static_cast<double>(samples_);
   double pos_sq = 0.0;
   for (std::size_t i = 0; i < 6; ++i) {
     s.rms_error[i] = std::sqrt(sum_sq_[i] / n);

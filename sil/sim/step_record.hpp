@@ -44,7 +44,9 @@ struct StepRecord {
 // Why a run counts as diverged at this step ("" if it does not).
 [[nodiscard]] std::string divergence_reason(const StepRecord& r);
 
-// Accumulates the metrics of summary.json over [settle_s, end].
+// Accumulates the metrics of summary.json over [settle_s, end]. A flight that ends (or diverges)
+// before settle_s has no sample in that window: its window metrics are NaN, reported as absent
+// (null), because an RMS or a maximum over no samples is not zero.
 class Metrics {
  public:
   explicit Metrics(double settle_s) : settle_s_(settle_s) {}
@@ -62,6 +64,8 @@ class Metrics {
   std::uint64_t saturated_{0};
   std::uint64_t tilt_limited_{0};
   std::uint64_t samples_{0};
+  std::uint64_t steps_seen_{0};  // before settle_s too: says how far a flight without metrics got
+  double last_seen_t_s_{0.0};
   double first_t_s_{0.0};
   double last_t_s_{0.0};
 };

@@ -1,18 +1,45 @@
 #include "sil/sim/summary_json.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 namespace windhover::sil {
 namespace {
 
+// A metric that was not measured (NaN) is written as null, explicitly: readers test for it.
+nlohmann::json number(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
+
+template <std::size_t N>
+nlohmann::json numbers(const std::array<double, N>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) {
+    a.push_back(number(x));
+  }
+  return a;
+}
+
 nlohmann::json axes6(const std::array<double, 6>& v, const char* rot_unit, const char* lin_unit) {
   const std::string r(rot_unit);
   const std::string l(lin_unit);
-  return {{"roll_" + r, v[0]}, {"pitch_" + r, v[1]}, {"yaw_" + r, v[2]},
-          {"z_" + l, v[3]},    {"x_" + l, v[4]},     {"y_" + l, v[5]}};
+  return {{"roll_" + r, number(v[0])}, {"pitch_" + r, number(v[1])}, {"yaw_" + r, number(v[2])},
+          {"z_" + l, number(v[3])},    {"x_" + l, number(v[4])},     {"y_" + l, number(v[5])}};
 }
 
 }  // namespace
+
+std::string metrics_absent_reason(const Summary& s) {
+  if (s.metric_samples > 0) {
+    return "";
+  }
+  char text[320];
+  const int n = std::snprintf(
+      text, sizeof text,
+      "no step at or after settle_s = %.3g s (the scenario's settling time, where its metrics start): the flight "
+      "%s at t = %.3f s%s%.3g s for metrics",
+      s.settle_s, s.diverged ? "diverged" : "ended", s.diverged ? s.diverged_at_s : s.last_step_t_s,
+      s.diverged ? ", so it has none; it would need to fly past " : "; fly longer than ", s.settle_s);
+  return n > 0 ? std::string(text) : std::string("no step at or after settle_s");
+}
 
 nlohmann::json summary_to_json(const Summary& s) {
   nlohmann::json j;
@@ -31,20 +58,24 @@ nlohmann::json summary_to_json(const Summary& s) {
     j["diverged_at_s"] = s.diverged_at_s;
     j["diverged_reason"] = s.diverged_reason;
   }
+  j["metric_samples"] = s.metric_samples;
+  if (s.metric_samples == 0) {
+    j["metrics_absent"] = metrics_absent_reason(s);
+  }
   j["rms_error"] = axes6(s.rms_error, "rad", "m");
   j["max_abs_error"] = axes6(s.max_abs_error, "rad", "m");
-  j["position_rms_error_m"] = s.position_rms_m;
+  j["position_rms_error_m"] = number(s.position_rms_m);
   j["dob_rms_error"] = axes6(s.dob_rms_error, "Nm", "N");
-  j["control_total_variation"] = {{"U1", s.control_total_variation_per_s[0]},
-                                  {"U2", s.control_total_variation_per_s[1]},
-                                  {"U3", s.control_total_variation_per_s[2]},
-                                  {"U4", s.control_total_variation_per_s[3]},
+  j["control_total_variation"] = {{"U1", number(s.control_total_variation_per_s[0])},
+                                  {"U2", number(s.control_total_variation_per_s[1])},
+                                  {"U3", number(s.control_total_variation_per_s[2])},
+                                  {"U4", number(s.control_total_variation_per_s[3])},
                                   {"unit", "N*m/s for U1..U3, N/s for U4"}};
-  j["eta_hat_final"] = s.eta_hat_final;
-  j["theta_hat_final"] = s.theta_hat_final;
-  j["max_abs_u"] = s.max_abs_u;
-  j["saturated_fraction"] = s.saturated_fraction;
-  j["tilt_limited_fraction"] = s.tilt_limited_fraction;
+  j["eta_hat_final"] = numbers(s.eta_hat_final);
+  j["theta_hat_final"] = numbers(s.theta_hat_final);
+  j["max_abs_u"] = numbers(s.max_abs_u);
+  j["saturated_fraction"] = number(s.saturated_fraction);
+  j["tilt_limited_fraction"] = number(s.tilt_limited_fraction);
   j["wall_time_s"] = s.wall_time_s;
   j["realtime_factor"] = s.realtime_factor;
   return j;
@@ -63,6 +94,16 @@ std::string summary_table(const Summary& s) {
                     s.duration_s, s.settle_s));
   if (s.diverged) {
     add(std::snprintf(line, sizeof line, "DIVERGED at t = %.3f s: %s\n", s.diverged_at_s, s.diverged_reason.c_str()));
+  }
+  if (s.metric_samples == 0) {
+    // Say why instead of printing a table of numbers that were never measured.
+    out += "no metrics (null in summary.json): " + metrics_absent_reason(s) + "\n";
+    add(std::snprintf(line, sizeof line, "eta_hat final: %.3g %.3g %.3g %.3g %.3g %.3g\n", s.eta_hat_final[0],
+                      s.eta_hat_final[1], s.eta_hat_final[2], s.eta_hat_final[3], s.eta_hat_final[4],
+                      s.eta_hat_final[5]));
+    add(std::snprintf(line, sizeof line, "wall time %.3f s, real-time factor %.3gx (%llu steps)\n", s.wall_time_s,
+                      s.realtime_factor, static_cast<unsigned long long>(s.steps)));
+    return out;
   }
   add(std::snprintf(line, sizeof line, "| axis  | RMS error   | max error   | DOB RMS error |\n"));
   add(std::snprintf(line, sizeof line, "|-------|-------------|-------------|---------------|\n"));

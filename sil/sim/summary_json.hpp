@@ -9,6 +9,9 @@ namespace windhover::sil {
 
 [[nodiscard]] nlohmann::json summary_to_json(const Summary& summary);
 
+// "" when the summary has metrics; otherwise why it has none (the table and summary.json say it).
+[[nodiscard]] std::string metrics_absent_reason(const Summary& summary);
+
 // The human-readable table windhover-sim prints at the end of a run.
 [[nodiscard]] std::string summary_table(const Summary& summary);
 

@@ -1,8 +1,19 @@
 # Tests of the flight loop (firmware/app) on memory boards.
 windhover_add_gtest(app_loop_test
-  SOURCES safety_test.cpp equivalence_test.cpp fc_node_test.cpp settings_test.cpp supervisor_test.cpp
+  SOURCES safety_test.cpp safety_rates_test.cpp safety_transitions_test.cpp equivalence_test.cpp fc_node_test.cpp settings_test.cpp supervisor_test.cpp
   LIBS windhover_app windhover_hal_memory windhover_compiled_settings windhover_sim windhover_dronecan
   LABELS app)
+
+# Every sequence of safety inputs up to a depth (the test prints the depth, sequences and time).
+# Depth 5 takes 4.9 s in Release and 10.9 s under gcc's ASan+UBSan here; sanitizer builds run
+# depth 4 (48x fewer sequences) to leave CI's 2-core sanitizer run a wide margin.
+windhover_add_gtest(app_safety_exhaustive_test
+  SOURCES safety_exhaustive_test.cpp
+  LIBS windhover_app windhover_hal_memory
+  LABELS app)
+if(WINDHOVER_SANITIZE OR WINDHOVER_FUZZ)
+  target_compile_definitions(app_safety_exhaustive_test PRIVATE WINDHOVER_SAFETY_EXHAUSTIVE_DEPTH=4)
+endif()
 
 # Zero allocation: this binary replaces malloc and operator new, and compiles the control library
 # itself with Eigen's run-time no-malloc switch and with assertions on, so the check is live.

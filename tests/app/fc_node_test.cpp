@@ -109,6 +109,25 @@ TEST_F(FcNodeTest, StateFromThePlantBecomesTheSampleWithItsReceptionTime) {
   EXPECT_FALSE(s.rotor_speed_valid);  // no ESC telemetry yet
 }
 
+// A flood ahead of the state: one service() takes at most kMaxFramesPerService frames, so it
+// ends however many are queued, and the state behind the flood is delivered by a later call.
+TEST_F(FcNodeTest, OneServiceTakesABoundedNumberOfFramesAndTheRestComeNextStep) {
+  constexpr std::size_t kFlood = kMaxFramesPerService + 100;
+  dronecan::NodeStatus junk;
+  for (std::size_t i = 0; i < kFlood; ++i) {
+    inject(port_, junk, 33, static_cast<std::uint8_t>(i % 32), 5000);
+  }
+  inject(port_, state_message(9), 20, 0, 5000);
+  hal::StateSample s;
+  node_->service(6000);
+  EXPECT_EQ(port_.error_counters().rx_ok, kMaxFramesPerService);
+  EXPECT_FALSE(node_->latest(s));
+  node_->service(8500);
+  EXPECT_EQ(port_.error_counters().rx_ok, kFlood + 7);  // a VehicleState is 7 frames
+  ASSERT_TRUE(node_->latest(s));
+  EXPECT_EQ(s.sequence, 9U);
+}
+
 TEST_F(FcNodeTest, StateAndTelemetryFromAnotherNodeAreCountedAndDropped) {
   inject(port_, state_message(7), 33, 0, 5000);
   dronecan::EscStatus esc;

@@ -12,7 +12,7 @@ and MAX_MS.
 """
 import sys
 
-STATE_ID = (8 << 24) | (20100 << 8) | 20   # prio 8, VehicleState, node 20
+STATE_ID = (8 << 24) | (20917 << 8) | 20   # prio 8, VehicleState, node 20
 ARMING_ID = (16 << 24) | (1100 << 8) | 10  # prio 16, ArmingStatus, node 10
 
 

@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # Fault-injection SIL tests (issue 7, ctest label vcan): windhover-fc on vcan0, windhover-plant on
 # vcan1, windhover-faultbridge between them injecting seeded faults, real SocketCAN inside
-# tools/vcan-run (user-mode Linux where the kernel has no CAN), can-utils' cangen for spoofing and
-# babbling. One case = one boot of user-mode Linux, several flights.
+# tools/vcan-run (user-mode Linux or a qemu guest where the kernel has no CAN), can-utils' cangen
+# for spoofing and babbling. One case = one tools/vcan-run (one guest boot), several flights.
 #
 #   faults_test.sh BUILD_DIR CASE     CASE: loss | corrupt | silence | spoof | babble | restart | signals
 #
 # Every flight is hover on iris at 400 Hz. Lockstep flights (deterministic: one plant step per
 # RawCommand) give the controller --plant-timeout-ms 20, so that a lost state or command costs it
 # one period (it steps on with the last state, as in real time) instead of a second. Real-time
-# flights inside UML allow 40 periods (100 ms) of state age (its scheduling stalls, below), as
+# flights inside an emulated kernel allow 40 periods (100 ms) of state age (its stalls, below), as
 # tools/sil-flight does. Each flight's figures (tests/faults/flight_figures.py) are printed as
 # one line and kept in FIGURES_DIR if WINDHOVER_FAULTS_KEEP=DIR is set (for the README's table).
 set -u -o pipefail
@@ -21,14 +21,14 @@ root="$(cd "$here/../.." && pwd)"
 if [ -z "${WINDHOVER_VCAN_RUN:-}" ] && [ "$case" = signals ]; then
   # First from here: tools/sil-flight runs itself inside tools/vcan-run, and a SIGINT to it must
   # still reach the nodes inside as a clean stop (its stop file), not kill the virtual machine.
-  if command -v linux.uml >/dev/null || [ -e /sys/class/net/vcan0 ]; then
+  if "$root/tools/vcan-run" --providers >/dev/null 2>&1; then
     outer=$(mktemp -d "${TMPDIR:-/tmp}/windhover-faults-outer.XXXXXX")
     # (env --default-signal: a background job of a script starts with SIGINT ignored, which bash
     # cannot trap; a terminal's Ctrl-C reaches a foreground sil-flight with SIGINT as it is.)
     env --default-signal=INT "$root/tools/sil-flight" --build "$build" --scenario hover --rate-hz 400 --duration-s 30 --out "$outer/flight" \
       --no-plots >"$outer/sil-flight.txt" 2>&1 &
     pid=$!
-    sleep 12  # user-mode Linux boots (about 3 s), the lockstep flight gets going
+    sleep 12  # the guest boots (3 to 7 s), the lockstep flight gets going
     kill -INT "$pid"
     wait "$pid"
     status=$?
@@ -52,7 +52,7 @@ out=$(mktemp -d "${TMPDIR:-/tmp}/windhover-faults-$case.XXXXXX")
 # WINDHOVER_FAULTS_FULL=1: also the flights that only add figures (5 % and 30 % state loss,
 # duplicates and reordering apart); the README's table comes from a full run.
 full=${WINDHOVER_FAULTS_FULL:-}
-# Debian's own interpreter: a version manager's shim (pyenv) costs seconds per start inside UML.
+# Debian's own interpreter: a version manager's shim (pyenv) costs seconds per start in a guest.
 py=/usr/bin/python3
 [ -x "$py" ] || py=$(command -v python3)
 fail() { echo "FAIL: $*"; echo "(files kept in $out)"; exit 1; }
@@ -169,11 +169,14 @@ PY
 
 # Real-time flights: inside user-mode Linux, with five processes on its one CPU, a node now and
 # then misses 10 to 30 ms (measured here; with 12 periods a flight failed safe in about one of
-# three), so the fault flights allow 40 periods (100 ms) of state age there, and the
-# silence checks are against that limit. Natively these flights allow 12 periods; the firmware's
-# default is 3.
-realtime_stale_periods=40
-[ "$WINDHOVER_VCAN_RUN" = uml ] || realtime_stale_periods=12
+# three); inside the qemu guest under TCG a node's first armed steps take up to 18 ms while qemu
+# translates their code (measured: windhover-fc execution max 17.6 ms). So the fault flights
+# allow 40 periods (100 ms) of state age in both, and the silence checks are against that limit.
+# Natively these flights allow 12 periods. The firmware's default of 3 is what every lockstep
+# flight here flies with (the controller waits for each state, so no stall makes it stale).
+realtime_stale_periods=12
+emulated=""  # set inside an emulated kernel (tools/vcan-run's uml or qemu)
+case "$WINDHOVER_VCAN_RUN" in uml|qemu) realtime_stale_periods=40 emulated=$WINDHOVER_VCAN_RUN ;; esac
 stale_ms=$(awk -v p=$realtime_stale_periods 'BEGIN {print p * 2.5}')
 latency_min_ms=$(awk -v s="$stale_ms" 'BEGIN {print s - 1}')
 latency_max_ms=$(awk -v s="$stale_ms" 'BEGIN {print s + 15}')
@@ -194,14 +197,14 @@ case "$case" in
     check clean "$completed and $whole_logs and t['position_rms_m'] < 0.05 and br['b2a']['lost'] == 0" \
       "through a clean bridge the flight must be the usual one"
     for pct in $([ -n "$full" ] && echo 5) 10; do
-      fly "state_loss_$pct" lockstep 3.5 "--seed 2 --dir b2a --dtid 20100 --per-transfer --loss $pct" ""
+      fly "state_loss_$pct" lockstep 3.5 "--seed 2 --dir b2a --dtid 20917 --per-transfer --loss $pct" ""
       check "state_loss_$pct" "$completed and t['position_rms_m'] < 0.10" \
         "$pct % state message loss: the controller must fly on within 0.10 m RMS"
       check "state_loss_$pct" "abs(br['b2a']['transfers_lost'] - $pct / 100 * 1400) < 0.4 * $pct / 100 * 1400 + 10 and fc['repeated'] >= br['b2a']['transfers_lost']" \
         "$pct %: the bridge must drop about that share and the controller count each as a repeated state"
     done
     if [ -n "$full" ]; then
-      fly state_loss_30 lockstep 3 "--seed 2 --dir b2a --dtid 20100 --per-transfer --loss 30" ""
+      fly state_loss_30 lockstep 3 "--seed 2 --dir b2a --dtid 20917 --per-transfer --loss 30" ""
       check state_loss_30 "fc['failsafes'] == 1 and fc['failsafe_reason'] == 'state stale' and plog['max_throttle'] > 0" \
         "30 % state loss: 4 losses in a row come within the flight, the controller must fail safe (state stale)"
     fi
@@ -211,9 +214,9 @@ case "$case" in
     # Bursts: 3 states lost in a row are the most the stale limit (3 periods) rides out; a burst
     # of 4 fails safe.
     # (100 ms of patience here: a late frame taken for a lost one would make a burst of 3 look like 4.)
-    fly burst_3 lockstep 3.5 "--seed 4 --dir b2a --dtid 20100 --per-transfer --burst 1 --burst-length 3" "--plant-timeout-ms 100"
+    fly burst_3 lockstep 3.5 "--seed 4 --dir b2a --dtid 20917 --per-transfer --burst 1 --burst-length 3" "--plant-timeout-ms 100"
     check burst_3 "$completed and br['b2a']['bursts'] > 5" "bursts of 3 lost states must not fail safe"
-    fly burst_4 lockstep 3.5 "--seed 4 --dir b2a --dtid 20100 --per-transfer --start-s 2 --stop-s 2.3 --burst 100 --burst-length 4" ""
+    fly burst_4 lockstep 3.5 "--seed 4 --dir b2a --dtid 20917 --per-transfer --start-s 2 --stop-s 2.3 --burst 100 --burst-length 4" ""
     check burst_4 "fc['failsafes'] == 1 and fc['failsafe_reason'] == 'state stale' and log['last_seq'] < plog['last_seq'] - 100" \
       "a burst of 4 lost states must fail safe"
     ;;
@@ -360,11 +363,11 @@ case "$case" in
     kill "$(cat "$out/lockstep_babble/babbler.pid")" 2>/dev/null
     check babble "sum(fc['rx_rejected'].values()) >= 29000 and fc['exec_p99_us'] < 2500 and fc['can_rx_overflow'] < 1000" \
       "under a flood of random frames the controller's own step stays within its period (p99) and it counts every junk frame"
-    if [ "$WINDHOVER_VCAN_RUN" = uml ]; then
-      # Inside UML the flood also costs the plant and the kernel their time (one CPU), so whether
-      # this real-time flight completes depends on UML's scheduling (measured: about half the
-      # runs); the lockstep flight below is the one that must complete.
-      echo "  (UML: flight completed: $("$py" -c "import json,sys; f=json.load(open(sys.argv[1])); print(f['fc_log']['last_seq'] >= f['plant_log']['last_seq'] - 5)" "$out/babble/figures.json"))"
+    if [ -n "$emulated" ]; then
+      # Inside an emulated kernel the flood also costs the plant and the kernel their time, so
+      # whether this real-time flight completes depends on its scheduling (measured in UML: about
+      # half the runs); the lockstep flight above is the one that must complete.
+      echo "  ($emulated: flight completed: $("$py" -c "import json,sys; f=json.load(open(sys.argv[1])); print(f['fc_log']['last_seq'] >= f['plant_log']['last_seq'] - 5)" "$out/babble/figures.json"))"
     else
       check babble "$completed and fc['overruns'] < 0.02 * fc['steps']" "natively the flight must complete under the flood"
     fi
@@ -428,9 +431,9 @@ PY
     wait "$fc_pid"
     "$py" "$here/flight_figures.py" "$d" >"$d/figures.json" || fail "fc_restart: the figures cannot be read"
     # The hold is read off the plant's log (its step times) while the ESC timeout runs on the wall
-    # clock, so a node that stalls around the kill (inside UML: up to 30 ms, see
+    # clock, so a node that stalls around the kill (inside an emulated kernel: up to 30 ms, see
     # realtime_stale_periods; measured once 117.5 ms in CI-like runs) lengthens it; natively 10 ms.
-    hold_max_s=$([ "$WINDHOVER_VCAN_RUN" = uml ] && echo 0.135 || echo 0.11)
+    hold_max_s=$([ -n "$emulated" ] && echo 0.135 || echo 0.11)
     "$py" - "$d/plant_log.csv" "$hold_max_s" <<'PY' || fail "fc_restart: the ESCs must hold the last command for their 100 ms timeout, then stop"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
@@ -463,7 +466,7 @@ PY
       env --default-signal=INT "$root/tools/sil-flight" --build "$build" --scenario hover --rate-hz 400 --duration-s 30 --out "$d" \
         --no-plots >"$out/sil_flight_$sig.txt" 2>&1 &
       pid=$!
-      sleep 6  # bash polling costs tens of ms a command inside UML: just wait
+      sleep 6  # bash polling costs tens of ms a command inside a guest: just wait
       kill -s "$sig" "$pid"
       wait "$pid"
       status=$?

@@ -23,10 +23,10 @@ import time
 SIGNATURES = {  # FACTS.md; VehicleState: windhover-dsdl-signature
     1030: 0x217F5C87D7EC951D,
     1100: 0x8700F375556A8003,
-    20100: 0xEA1BC4ED7EFAB876,
+    20917: 0xEA1BC4ED7EFAB876,
     1034: 0xA9AF28AEA2FBB254,
 }
-PRIORITY = {1030: 7, 1100: 16, 20100: 8, 1034: 16}
+PRIORITY = {1030: 7, 1100: 16, 20917: 8, 1034: 16}
 
 
 def crc16(data, crc=0xFFFF):
@@ -81,7 +81,7 @@ def payload(kind, k):
         for v in (0.0, 0.0, 0.0):
             w.uint(f16(v), 16)
         w.uint(1, 8)
-        return 20100, w.bytes()
+        return 20917, w.bytes()
     if kind == "escstatus":
         w.uint(0, 32)
         for v in (16.8, 3.0, 300.0):

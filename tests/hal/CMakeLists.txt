@@ -2,8 +2,9 @@
 #
 # Every test here has the label "hal"; those on a CAN bus also "vcan" (ctest -LE vcan skips them).
 # The bus tests: ctest runs them through tools/vcan-run, which gives them a
-# vcan0: natively when this machine has one, else inside user-mode Linux (a private vcan0 per
-# run, 2.5 to 3.5 s of boot and halt each; tools/vcan/README.md). Run only these with: ctest -L vcan
+# vcan0: natively when this machine has one, else inside user-mode Linux or a qemu guest (a
+# private vcan0 per run, 3 to 7 s of boot and halt each; tools/vcan/README.md). Run only these
+# with: ctest -L '^vcan$' (or tools/run-bus-tests.sh).
 
 windhover_add_gtest(windhover_hal_socketcan_status_test
   SOURCES socketcan_status_test.cpp
@@ -11,8 +12,8 @@ windhover_add_gtest(windhover_hal_socketcan_status_test
   LABELS hal)
 
 # The bus tests are not discovered by gtest_discover_tests (that would run them here, without a
-# bus): one ctest runs the whole suite through tools/vcan-run, so it costs one boot of user-mode
-# Linux. One case alone: tools/vcan-run --module sch_plug -- \
+# bus): one ctest runs the whole suite through tools/vcan-run, so it costs one boot of a guest.
+# One case alone: tools/vcan-run --module sch_plug -- \
 #   build/tests/hal/windhover_hal_socketcan_bus_test --gtest_filter=SocketCanBus.NAME
 add_executable(windhover_hal_socketcan_bus_test socketcan_bus_test.cpp)
 windhover_strict_warnings(windhover_hal_socketcan_bus_test)
@@ -32,8 +33,16 @@ set_tests_properties(hal.vcan.socketcan_bus PROPERTIES
   LABELS "hal;vcan" TIMEOUT 300 RESOURCE_LOCK windhover_vcan0
   SKIP_REGULAR_EXPRESSION "no CAN bus, skipped: cannot open CAN interface")
 
-# tools/vcan-run itself: exit status, output, environment, timeout, and candump inside UML.
+# tools/vcan-run itself with the provider auto picks here: exit status, output, environment,
+# timeout, candump; the errors of providers that cannot run. And with each guest provider forced
+# (label vcan-forced; tools/run-bus-tests.sh runs those that work here but are not auto's pick).
 add_test(NAME hal.vcan.vcan_run
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan_run_test.sh ${PROJECT_SOURCE_DIR}/tools/vcan-run)
 set_tests_properties(hal.vcan.vcan_run PROPERTIES
   LABELS "hal;vcan" TIMEOUT 300 SKIP_RETURN_CODE 77)
+foreach(provider uml qemu)
+  add_test(NAME hal.vcan-forced.vcan_run.${provider}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan_run_test.sh ${PROJECT_SOURCE_DIR}/tools/vcan-run ${provider})
+  set_tests_properties(hal.vcan-forced.vcan_run.${provider} PROPERTIES
+    LABELS "hal;vcan-forced" TIMEOUT 300 SKIP_RETURN_CODE 77)
+endforeach()

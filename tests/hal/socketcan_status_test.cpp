@@ -50,7 +50,9 @@ TEST(SocketCanStatus, NoKernelCanMessageNamesTheErrorAndBothFixes) {
   EXPECT_NE(text.find("Address family not supported"), std::string::npos) << text;
   EXPECT_NE(text.find(kCreateVcan0), std::string::npos) << text;
   EXPECT_NE(text.find("tools/vcan-run --"), std::string::npos) << text;
-  EXPECT_NE(text.find("apt-get install -y user-mode-linux kmod can-utils iproute2"), std::string::npos) << text;
+  EXPECT_NE(text.find("apt-get install -y user-mode-linux qemu-system-x86 busybox-static cpio kmod can-utils iproute2"),
+            std::string::npos)
+      << text;
 }
 
 TEST(SocketCanStatus, MissingInterfaceMessageSaysHowToCreateIt) {

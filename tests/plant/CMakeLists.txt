@@ -13,3 +13,9 @@ windhover_add_gtest(windhover_plant_no_alloc_test
   SOURCES no_alloc_test.cpp
   LIBS windhover_plant
   LABELS plant)
+
+# The plant node's simulated ESCs (sil/can/esc_emulator.hpp).
+windhover_add_gtest(windhover_esc_emulator_test
+  SOURCES esc_emulator_test.cpp
+  LIBS windhover_plant windhover_dronecan
+  LABELS plant sil)

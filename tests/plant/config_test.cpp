@@ -154,6 +154,35 @@ TEST(ConfigErrors, CrossFieldChecksOfValidateAreReported) {
   EXPECT_THAT(load_error("cross.json", doc), HasSubstr("key 'battery_voltage_V' = 7.4 cannot drive the motors"));
 }
 
+// No rigid body has a principal inertia larger than the sum of the other two.
+TEST(ConfigErrors, InertiasThatBreakTheTriangleInequalityAreRejectedWithTheRule) {
+  nlohmann::json doc = os4_document();  // Ixx = Iyy = 7.5e-3, Izz = 1.3e-2
+  doc["inertia_z_kg_m2"] = 0.02;
+  const fs::path path = scratch_dir() / "triangle.json";
+  EXPECT_EQ(load_error("triangle.json", doc),
+            "airframe '" + path.string() +
+                "': key 'inertia_z_kg_m2' = 0.02 is more than inertia_x_kg_m2 + inertia_y_kg_m2: no rigid body has "
+                "such principal inertias (triangle inequality) (allowed range [0, 0.015])");
+  doc = os4_document();
+  doc["inertia_x_kg_m2"] = 0.03;  // > Iyy + Izz = 0.0205
+  EXPECT_THAT(load_error("triangle.json", doc),
+              HasSubstr("key 'inertia_x_kg_m2' = 0.03 is more than inertia_y_kg_m2 + inertia_z_kg_m2"));
+  EXPECT_THAT(load_error("triangle.json", doc), HasSubstr("(allowed range [0.0055, 0.0205])"));
+  doc = os4_document();
+  doc["inertia_y_kg_m2"] = 0.021;  // > Ixx + Izz = 0.0205
+  EXPECT_THAT(load_error("triangle.json", doc),
+              HasSubstr("key 'inertia_y_kg_m2' = 0.021 is more than inertia_x_kg_m2 + inertia_z_kg_m2"));
+}
+
+TEST(ConfigErrors, AFlatBodyOnTheTriangleBoundLoads) {
+  // A lamina in the x-y plane has Izz = Ixx + Iyy exactly; that is a rigid body, if a thin one.
+  nlohmann::json doc = os4_document();
+  doc["inertia_z_kg_m2"] = 0.015;
+  EXPECT_EQ(load_error("lamina.json", doc), "");
+  control::VehicleParams<float> as_float = load_airframe(write_file("lamina.json", doc.dump(2))).params.cast<float>();
+  EXPECT_TRUE(control::validate(as_float).ok());  // and after the firmware's rounding to float
+}
+
 TEST(ConfigErrors, EnumValueOutsideItsNames) {
   nlohmann::json doc = os4_document();
   doc["frame"] = "hexa";

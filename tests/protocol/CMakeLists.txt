@@ -32,7 +32,7 @@ set_tests_properties(protocol_library_has_no_forbidden_symbols PROPERTIES LABELS
 # The tools are built with the SIL part of the tree (tools/ is added only then).
 if(TARGET windhover_candump AND TARGET windhover_dsdl_signature)
   windhover_add_gtest(protocol_tools_test
-    SOURCES dsdl_signature_test.cpp candump_decoder_test.cpp
+    SOURCES dsdl_signature_test.cpp candump_decoder_test.cpp vendor_id_test.cpp
     LIBS windhover_candump windhover_dsdl_signature
     LABELS protocol)
   target_compile_definitions(protocol_tools_test PRIVATE

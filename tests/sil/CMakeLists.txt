@@ -1,8 +1,24 @@
-# SIL over a real vcan0 (label vcan): tools/vcan-run gives each case a bus, natively or inside
-# user-mode Linux; under CI=true a case that cannot get one fails instead of skipping.
+# SIL over a real vcan0 (label vcan): tools/vcan-run gives each case a bus, natively or inside an
+# emulated kernel (user-mode Linux, qemu); under CI=true a case that cannot get one fails instead
+# of skipping. Label realtime: both nodes on the wall clock, so inside an emulated kernel the
+# outcome depends on its scheduling, and tools/run-bus-tests.sh allows such a test one more try
+# there (lockstep cases never get one).
 foreach(case lockstep raw-rate esc-stop realtime)
+  set(labels "sil;vcan")
+  if(NOT case STREQUAL "lockstep")
+    list(APPEND labels realtime)
+  endif()
   add_test(NAME sil.vcan.${case}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sil_bus_test.sh ${PROJECT_BINARY_DIR} ${case})
-  set_tests_properties(sil.vcan.${case} PROPERTIES LABELS "sil;vcan" TIMEOUT 900 SKIP_RETURN_CODE 77
+  set_tests_properties(sil.vcan.${case} PROPERTIES LABELS "${labels}" TIMEOUT 900 SKIP_RETURN_CODE 77
     RESOURCE_LOCK windhover_vcan0 RUN_SERIAL TRUE)
+endforeach()
+
+# The lockstep flight with each guest provider forced (label vcan-forced; tools/run-bus-tests.sh
+# runs those of the providers that work here but are not the one auto picks).
+foreach(provider uml qemu)
+  add_test(NAME sil.vcan-forced.lockstep.${provider}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sil_bus_test.sh ${PROJECT_BINARY_DIR} lockstep)
+  set_tests_properties(sil.vcan-forced.lockstep.${provider} PROPERTIES LABELS "sil;vcan-forced" TIMEOUT 900
+    ENVIRONMENT "WINDHOVER_VCAN_MODE=${provider}" RESOURCE_LOCK windhover_vcan0 RUN_SERIAL TRUE)
 endforeach()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Bus tests of the SIL over a real vcan0 (ctest label vcan). Each case runs itself inside
-# tools/vcan-run, which provides vcan0 natively or in user-mode Linux. A machine that can provide
-# no bus skips (exit 77), except under CI=true, where that is a failure.
+# tools/vcan-run, which provides vcan0 natively or in an emulated kernel (user-mode Linux, qemu;
+# WINDHOVER_VCAN_MODE forces one). A machine that can provide no bus skips (exit 77), except
+# under CI=true, where that is a failure.
 #
 #   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | raw-rate | esc-stop | realtime
 set -u -o pipefail
@@ -19,6 +20,11 @@ if [ -z "${WINDHOVER_VCAN_RUN:-}" ]; then
 fi
 
 out=$(mktemp -d /tmp/windhover-sil-test.XXXXXX)
+# Real time inside an emulated kernel (uml, qemu) allows 40 periods (100 ms) of state age before
+# the controller fails safe, as tools/sil-flight does there (its comment says why); natively the
+# firmware's default of 3 periods.
+emulated_stale=()
+case "$WINDHOVER_VCAN_RUN" in uml|qemu) emulated_stale=(--stale-limit-periods 40) ;; esac
 fail() { echo "FAIL: $*"; echo "(files kept in $out)"; exit 1; }
 json() { $py -c "import json,sys; d=json.load(open('$1')); print(eval('d' + sys.argv[1]))" "$2"; }
 count_raw() {  # RawCommand frames from node 10 (CAN id 0x0704060A = prio 7, DTID 1030, source 10)
@@ -40,13 +46,14 @@ assert not bus["diverged"], "lockstep flight diverged"
 assert bus["position_rms_error_m"] < 0.10, f"position RMS {bus['position_rms_error_m']} >= 0.10 m"
 assert bus["sil"]["joined_steps"] >= 4790, bus["sil"]
 # Tolerance: the bus carries body rates as float16 and rotor speeds as integer rpm (esc.Status);
-# everything else is bit for bit what the simulator's controller reads.
-for axis in ("x_m", "y_m", "z_m"):
+# everything else is bit for bit what the simulator's controller reads. Measured differences of
+# the RMS errors: at most 0.04 % on position and 1.2 % on attitude (README, SIL on vcan0), so 5 %
+# of each axis' own value catches a change in what crosses the bus. The floors (1e-7 m, 1e-8 rad)
+# are a hundredth of the smallest RMS compared (yaw, 1.1e-6 rad), there for an axis that is zero.
+for axis, floor in (("x_m", 1e-7), ("y_m", 1e-7), ("z_m", 1e-7),
+                    ("roll_rad", 1e-8), ("pitch_rad", 1e-8), ("yaw_rad", 1e-8)):
     a, b = bus["rms_error"][axis], sim["rms_error"][axis]
-    assert abs(a - b) <= 0.002 + 0.05 * b, f"{axis}: bus {a} vs sim {b}"
-for axis in ("roll_rad", "pitch_rad", "yaw_rad"):
-    a, b = bus["rms_error"][axis], sim["rms_error"][axis]
-    assert abs(a - b) <= 0.0005 + 0.05 * b, f"{axis}: bus {a} vs sim {b}"
+    assert abs(a - b) <= floor + 0.05 * b, f"{axis}: bus {a} vs sim {b}: more than 5 % apart"
 print("lockstep agrees with windhover-sim:", {k: (round(bus["rms_error"][k], 5), round(sim["rms_error"][k], 5)) for k in sim["rms_error"]})
 PY
     ;;
@@ -67,26 +74,37 @@ PY
     b=$build
     "$b/sil/can/windhover-plant" --scenario hover --rate-hz 400 --duration-s 4 --log "$out/plant_log.csv" 2>"$out/plant.txt" &
     plant=$!
-    "$b/boards/linux/windhover-fc" --rate-hz 400 --telemetry-every 0 2>"$out/fc.txt" &
+    "$b/boards/linux/windhover-fc" --rate-hz 400 --telemetry-every 0 "${emulated_stale[@]}" 2>"$out/fc.txt" &
     fc=$!
     sleep 2
     kill -KILL $fc
     wait $plant || fail "plant exited $?"
-    $py - "$out/plant_log.csv" <<'PY' || fail "the motors did not stop in time"
+    # The hold is read off the plant's log (its step times) while the ESC timeout runs on the wall
+    # clock, so a node that stalls around the kill lengthens it: inside an emulated kernel up to
+    # 35 ms (tests/faults/faults_test.sh, restart, measures the same); natively one step.
+    hold_max_s=$(case "$WINDHOVER_VCAN_RUN" in uml|qemu) echo 0.135 ;; *) echo 0.11 ;; esac)
+    $py - "$out/plant_log.csv" "$hold_max_s" <<'PY' || fail "the motors did not stop in time"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-thr = lambda r: max(float(r[f"throttle{i}"]) for i in range(1, 5))
-flying = [i for i, r in enumerate(rows) if thr(r) > 0.3]
+thr = lambda r: tuple(float(r[f"throttle{i}"]) for i in range(1, 5))
+t = lambda r: float(r["t_s"])
+flying = [i for i, r in enumerate(rows) if max(thr(r)) > 0.3]
 assert flying, "the motors never ran"
-last = flying[-1]
-stopped = next((i for i in range(last, len(rows)) if thr(rows[i]) == 0.0), None)
-assert stopped is not None, "throttle never returned to 0 after the controller died"
-t_stop = float(rows[stopped]["t_s"]) - float(rows[last]["t_s"])
-# esc timeout 100 ms, plus the gap until the kill is noticed (one plant step of 2.5 ms)
-assert t_stop <= 0.11, f"motors stopped {t_stop:.3f} s after the last command"
+off = next((i for i in range(flying[-1], len(rows)) if max(thr(rows[i])) == 0.0), None)
+assert off is not None, "throttle never returned to 0 after the controller died"
+# While the controller flies every step brings a new command; once it is dead the ESCs hold the
+# last one (the same throttle row after row) for their 100 ms timeout, then stop. A stop without
+# that hold would mean the controller had stopped them itself (a failsafe before the kill).
+hold = off - 1
+while hold > 0 and thr(rows[hold - 1]) == thr(rows[off - 1]):
+    hold -= 1
+held_s = t(rows[off]) - t(rows[hold])
+# The controller is killed 2 s after both nodes start; it must have flown until then.
+assert t(rows[hold]) >= 1.0, f"the last command came at t={t(rows[hold])} s, the kill at about 2 s"
+assert 0.095 <= held_s <= float(sys.argv[2]), f"the ESCs held the last command {held_s:.4f} s, expected 0.095 to {sys.argv[2]} s"
 w_end = max(float(rows[-1][f"omega{i}"]) for i in range(1, 5))
 assert w_end < 50.0, f"rotors still at {w_end} rad/s at the end"
-print(f"last command at t={rows[last]['t_s']} s; throttle 0 after {t_stop*1000:.1f} ms; rotors at {w_end:.1f} rad/s at the end")
+print(f"last command at t={t(rows[hold]):.4f} s; held {held_s * 1000:.1f} ms, then throttle 0; rotors at {w_end:.1f} rad/s at the end")
 PY
     grep -q "command timeouts 1" "$out/plant.txt" || fail "the plant did not count the command timeout: $(tail -1 "$out/plant.txt")"
     ;;

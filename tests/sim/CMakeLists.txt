@@ -7,3 +7,13 @@ windhover_add_gtest(sim_closed_loop_test
 windhover_add_gtest(sim_input_test
   SOURCES sim_input_test.cpp
   LIBS windhover_sim)
+# The metrics over [settle_s, end] that windhover-sim and windhover-sil-report share, and what a
+# flight without a step in that window reports.
+windhover_add_gtest(sim_metrics_test
+  SOURCES metrics_test.cpp
+  LIBS windhover_sim)
+# The same through the programs: windhover-sim, and windhover-sil-report on a pair of node logs.
+if(NOT CMAKE_CROSSCOMPILING AND TARGET windhover-sil-report)
+  add_test(NAME sim.short_flight_has_no_metrics
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/short_flight_test.sh ${PROJECT_BINARY_DIR})
+endif()

@@ -2,9 +2,12 @@
 // problem and the fix.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "sil/config/airframe.hpp"
+#include "sil/sim/closed_loop.hpp"
 #include "sil/sim/gain_file.hpp"
 #include "sil/sim/sim_options.hpp"
 
@@ -103,6 +106,37 @@ TEST(GainFile, ShippedSetsLoad) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("available: iris, os4, paper"), std::string::npos) << e.what();
+  }
+}
+
+// An airframe file of the user's own: without --gains windhover-sim looks for the gain set named
+// after it, and when there is none the message must say so and what to pass, not only that a
+// gain set the user never named is missing.
+TEST(SimOptions, OwnAirframeWithoutGainsSaysWhichGainsToPass) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "windhover_sim_input_test";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path own = dir / "my_quad.json";
+  std::filesystem::copy_file(find_airframe("iris"), own, std::filesystem::copy_options::overwrite_existing);
+  std::string message;
+  try {
+    (void)make_run_config(parse_sim_options({"--out", "d", "--scenario", "hover", "--airframe", own.string()}));
+  } catch (const ConfigError& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("--airframe " + own.string() + " has no gain set of its own"), std::string::npos) << message;
+  EXPECT_NE(message.find("named after the airframe ('my_quad')"), std::string::npos) << message;
+  EXPECT_NE(message.find("pass --gains NAME (iris, os4, paper) or --gains FILE.json"), std::string::npos) << message;
+  // With the gains named it flies.
+  const RunConfig cfg =
+      make_run_config(parse_sim_options({"--out", "d", "--scenario", "hover", "--airframe", own.string(), "--gains", "iris"}));
+  EXPECT_EQ(cfg.airframe_name, "my_quad");
+  EXPECT_EQ(cfg.gains_name, "iris");
+  // A gain set the user names and that is missing keeps the plain message.
+  try {
+    (void)make_run_config(parse_sim_options({"--out", "d", "--airframe", own.string(), "--gains", "nope"}));
+    FAIL() << "no error for --gains nope";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("gains 'nope' not found"), std::string::npos) << e.what();
   }
 }
 

@@ -51,7 +51,7 @@ void usage(std::FILE* out) {
       "  CAN round-trip benchmark. Without --responder/--pinger it forks a responder and pings\n"
       "  it (two processes on one interface). Defaults: vcan0, 10000 round trips after 100\n"
       "  warm-up ones, 1000 ms per echo, ping id 0x1F0CA001, echo id 0x1F0CA002 (29-bit).\n"
-      "  No CAN here? tools/vcan-run -- windhover-canping   runs it inside user-mode Linux.\n",
+      "  No CAN here? tools/vcan-run -- windhover-canping   runs it inside an emulated kernel.\n",
       out);
 }
 

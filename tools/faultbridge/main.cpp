@@ -4,7 +4,7 @@
 // kept), duplicates, reordering, corrupted frames (payload bit, toggle, truncation, transfer id) and
 // silence windows. The fault model is tools/faultbridge/fault_model.hpp; see --help.
 //
-//   windhover-faultbridge --a vcan0 --b vcan1 --dir b2a --dtid 20100 --loss 5 --seed 3 --stats s.json
+//   windhover-faultbridge --a vcan0 --b vcan1 --dir b2a --dtid 20917 --loss 5 --seed 3 --stats s.json
 #include <poll.h>
 #include <signal.h>
 
@@ -65,7 +65,7 @@ const char* kUsage =
     "\n"
     "  --a NAME, --b NAME   the two interfaces (default vcan0 and vcan1); they must differ\n"
     "  --dir DIR            a2b, b2a or both: where the faults apply (default both)\n"
-    "  --dtid LIST          only frames of these DroneCAN data type ids, comma-separated (e.g. 20100)\n"
+    "  --dtid LIST          only frames of these DroneCAN data type ids, comma-separated (e.g. 20917)\n"
     "  --source N           only frames from node N (0 to 127)\n"
     "  --start-s S          faults begin S seconds after the bridge started (default 0)\n"
     "  --stop-s S           and end at S seconds (default: never); with --loss 100: a silence window\n"

@@ -1,4 +1,4 @@
-// windhover.sil.VehicleState (vendor DTID 20100, dsdl/windhover/sil/20100.VehicleState.uavcan),
+// windhover.sil.VehicleState (vendor DTID 20917, dsdl/windhover/sil/20917.VehicleState.uavcan),
 // 376 bits = 47 bytes, 7 frames: the state estimate the SIL plant node sends to the flight
 // controller. uint32 sequence @0, float32[3] position_m @32, float32[3] velocity_m_s @128,
 // float32[3] attitude_rad @224, float16[3] body_rate_rad_s @320, uint8 flags @368.
@@ -17,7 +17,9 @@
 namespace windhover::dronecan {
 
 struct VehicleState {
-  static constexpr std::uint16_t kDataTypeId = 20100U;
+  // A vendor ID no published DSDL type uses (tests/protocol/vendor_id_test.cpp), so that the state
+  // cannot be mistaken for another vendor's message, e.g. Hobbywing's RawCommand at 20100.
+  static constexpr std::uint16_t kDataTypeId = 20917U;
   static constexpr TransferKind kKind = TransferKind::kMessage;
   static constexpr std::uint64_t kSignature = 0xEA1BC4ED7EFAB876ULL;  // windhover-dsdl-signature
   static constexpr std::size_t kMaxPayloadBytes = 47U;

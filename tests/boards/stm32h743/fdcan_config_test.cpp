@@ -81,16 +81,16 @@ TEST(Stm32FdcanMessageRam, RefusesWhatDoesNotFitTheRamOrTheRegisters) {
 }
 
 TEST(Stm32FdcanFilters, DroneCanMessageFilterMatchesOneTypeFromAnyNode) {
-  const ExtendedFilter f = dronecan_message_filter(20100U);
+  const ExtendedFilter f = dronecan_message_filter(20917U);
   const auto matches = [&](std::uint32_t id) { return (id & f.mask) == (f.id & f.mask); };
-  // priority 8, type 20100, message, source 20 / 21
-  EXPECT_TRUE(matches((8U << 24) | (20100U << 8) | 20U));
-  EXPECT_TRUE(matches((31U << 24) | (20100U << 8) | 21U));
+  // priority 8, type 20917, message, source 20 / 21
+  EXPECT_TRUE(matches((8U << 24) | (20917U << 8) | 20U));
+  EXPECT_TRUE(matches((31U << 24) | (20917U << 8) | 21U));
   EXPECT_FALSE(matches((8U << 24) | (1030U << 8) | 20U));
-  EXPECT_FALSE(matches((8U << 24) | (20100U << 8) | (1U << 7) | 20U));  // a service frame
+  EXPECT_FALSE(matches((8U << 24) | (20917U << 8) | (1U << 7) | 20U));  // a service frame
   const auto element = extended_filter_element(f);
   EXPECT_EQ(fdcan::kXfeF0Efec.get(element[0]), fdcan::kFilterConfigFifo0);
-  EXPECT_EQ(fdcan::kXfeF0Efid1.get(element[0]), 20100U << 8);
+  EXPECT_EQ(fdcan::kXfeF0Efid1.get(element[0]), 20917U << 8);
   EXPECT_EQ(fdcan::kXfeF1Eft.get(element[1]), fdcan::kFilterTypeClassic);
   EXPECT_EQ(fdcan::kXfeF1Efid2.get(element[1]), f.mask);
 }

@@ -13,7 +13,7 @@
 namespace windhover::boards::stm32h743 {
 namespace {
 
-constexpr std::array<ExtendedFilter, 3> kFilters{dronecan_message_filter(20100U), dronecan_message_filter(1034U),
+constexpr std::array<ExtendedFilter, 3> kFilters{dronecan_message_filter(20917U), dronecan_message_filter(1034U),
                                                  dronecan_service_filter(10U)};
 
 struct FakeFdcan {

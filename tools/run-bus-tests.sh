@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# The bus tests (ctest label vcan) on real SocketCAN, and each other vcan provider that works here.
+#   tools/run-bus-tests.sh [BUILD_DIR]        (default build/host-release; after the host build)
+#
+# 1. tools/vcan-run --providers: which provider the tests get here (native vcan0, user-mode Linux,
+#    a qemu guest) and why the others are not used; printed, and kept in BUILD_DIR/bus-providers.txt.
+# 2. Every vcan test once, one at a time (they share vcan0 natively).
+# 3. Retries: only a test labelled realtime (its outcome depends on the wall-clock scheduling of an
+#    emulated kernel) that failed inside one (uml or qemu) gets one more try; lockstep and bus-logic
+#    tests never do, and natively nothing does. The tests that needed it are printed and written
+#    to BUILD_DIR/bus-retries.txt. The stage fails if a retried test fails again, if any other
+#    test failed, or if more than one test needed a second try.
+# 4. Each other provider that works here (not the one auto picked) runs the vcan-run self-test and
+#    a lockstep flight (ctest label vcan-forced, tests named *.PROVIDER), so that a provider that
+#    breaks is seen on any machine, not only where it is the default. No retries.
+set -u -o pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build/host-release}
+[ -f "$build/CTestTestfile.cmake" ] || { echo "run-bus-tests: $build is not a build folder (build it first)" >&2; exit 2; }
+
+tools/vcan-run --providers | tee "$build/bus-providers.txt"
+auto=$(awk '$1 == "auto:" {print $2}' "$build/bus-providers.txt")
+[ -n "$auto" ] && [ "$auto" != none ] || { echo "run-bus-tests: no vcan provider works here (above: why)" >&2; exit 1; }
+
+ctest=(ctest --test-dir "$build" --output-on-failure --timeout 900)
+failed_log="$build/Testing/Temporary/LastTestsFailed.log"
+# The names of the tests that ctest's last run failed.
+last_failed() { [ -f "$failed_log" ] && sed 's/^[0-9]*://' "$failed_log"; }
+
+mapfile -t bus_tests < <("${ctest[@]}" -N -L '^vcan$' | sed -n 's/^ *Test *#[0-9]*: //p')
+((${#bus_tests[@]})) || { echo "run-bus-tests: no test has the label vcan in $build" >&2; exit 1; }
+echo "== bus tests: the ${#bus_tests[@]} vcan tests once each (provider: $auto)"
+rm -f "$failed_log"
+"${ctest[@]}" -L '^vcan$'
+first_status=$?
+mapfile -t failed < <(last_failed)
+if ((first_status != 0 && ${#failed[@]} == 0)); then
+  echo "run-bus-tests: ctest exited $first_status without naming a failed test" >&2
+  exit 1
+fi
+
+mapfile -t realtime < <("${ctest[@]}" -N -L '^realtime$' | sed -n 's/^ *Test *#[0-9]*: //p')
+is_realtime() { local t; for t in "${realtime[@]}"; do [ "$t" = "$1" ] && return 0; done; return 1; }
+
+retried=() refused=() status=0
+for t in "${failed[@]}"; do
+  if [ "$auto" != native ] && is_realtime "$t"; then retried+=("$t"); else refused+=("$t"); fi
+done
+: >"$build/bus-retries.txt"
+for t in "${retried[@]}"; do
+  echo "== bus tests: second try of the real-time test $t (inside $auto)"
+  rm -f "$failed_log"
+  if "${ctest[@]}" -R "^${t//./\\.}\$"; then
+    echo "$t passed on its second try ($auto)" >>"$build/bus-retries.txt"
+  else
+    echo "$t failed twice ($auto)" >>"$build/bus-retries.txt"
+    status=1
+  fi
+done
+echo "== bus tests: ${#failed[@]} failed on the first try; ${#retried[@]} real-time test(s) got a second try" \
+  "(at most one may need it); kept in $build/bus-retries.txt"
+[ -s "$build/bus-retries.txt" ] && sed 's/^/   /' "$build/bus-retries.txt"
+for t in "${refused[@]}"; do
+  echo "   $t failed, and gets no second try ($([ "$auto" = native ] && echo "native vcan0" || echo "not a real-time test"))"
+  status=1
+done
+((${#retried[@]} <= 1)) || { echo "   more than one real-time test needed a second try"; status=1; }
+
+for p in uml qemu; do
+  [ "$p" = "$auto" ] && continue
+  if grep -q "^$p: *works" "$build/bus-providers.txt"; then
+    echo "== bus tests: the provider $p, forced (self-test and a lockstep flight)"
+    "${ctest[@]}" -L '^vcan-forced$' -R "\\.$p\$" || status=1
+  else
+    echo "== bus tests: the provider $p does not work here, not forced: $(grep "^$p:" "$build/bus-providers.txt")"
+  fi
+done
+exit $status
