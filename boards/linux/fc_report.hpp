@@ -1,6 +1,7 @@
 // windhover-fc's exit report (template part of fc_options.hpp).
 #pragma once
 
+#include <cstddef>
 #include <cstdio>
 
 #include "firmware/protocol/receiver.hpp"
@@ -22,6 +23,13 @@ void print_exit_report(const Loop& loop, const Node& node, const SocketCanPort& 
                static_cast<unsigned long long>(safety.counters().repeated_samples),
                static_cast<unsigned long long>(safety.counters().arm_refusals), app::to_string(safety.last_refusal()),
                static_cast<unsigned long long>(safety.counters().failsafes));
+  // Each outcome of the sample check, named (a count of rejections alone hides which check fired).
+  std::fprintf(stderr, "  samples by check:");
+  for (std::size_t i = 0; i < app::kSampleCheckCount; ++i) {
+    std::fprintf(stderr, "%s %s %llu", i == 0 ? "" : ",", app::to_string(static_cast<app::SampleCheck>(i)),
+                 static_cast<unsigned long long>(safety.counters().by_check[i]));
+  }
+  std::fprintf(stderr, "\n");
   std::fprintf(stderr,
                "  loop: execution us min/mean/p99/max %.1f/%.1f/%.1f/%.1f; period error us min/mean/p99/max "
                "%.1f/%.1f/%.1f/%.1f; %llu overruns; rate windows %llu (%llu off by more than 1%%); dt guard %llu\n",

@@ -9,8 +9,8 @@
 # Every flight is hover on iris at 400 Hz. Lockstep flights (deterministic: one plant step per
 # RawCommand) give the controller --plant-timeout-ms 20, so that a lost state or command costs it
 # one period (it steps on with the last state, as in real time) instead of a second. Real-time
-# flights inside an emulated kernel allow 40 periods (100 ms) of state age (its stalls, below), as
-# tools/sil-flight does. Each flight's figures (tests/faults/flight_figures.py) are printed as
+# flights inside an emulated kernel allow 100 periods (250 ms) of state age (its stalls, below).
+# Each flight's figures (tests/faults/flight_figures.py) are printed as
 # one line and kept in FIGURES_DIR if WINDHOVER_FAULTS_KEEP=DIR is set (for the README's table).
 set -u -o pipefail
 build=$(cd "$1" && pwd)
@@ -167,19 +167,28 @@ sys.exit(0 if ok else 1)
 PY
 }
 
-# Real-time flights: inside user-mode Linux, with five processes on its one CPU, a node now and
-# then misses 10 to 30 ms (measured here; with 12 periods a flight failed safe in about one of
-# three); inside the qemu guest under TCG a node's first armed steps take up to 18 ms while qemu
-# translates their code (measured: windhover-fc execution max 17.6 ms). So the fault flights
-# allow 40 periods (100 ms) of state age in both, and the silence checks are against that limit.
-# Natively these flights allow 12 periods. The firmware's default of 3 is what every lockstep
-# flight here flies with (the controller waits for each state, so no stall makes it stale).
-realtime_stale_periods=12
+# Real-time flights: inside an emulated kernel a node now and then stalls, which on the wall clock
+# looks like a late state or a late reaction. Measured in these flights on an idle machine:
+#   - user-mode Linux (five processes on its one host thread): stalls of 10 to 50 ms, and now and
+#     then one past 100 ms in which the bridge's socket overflowed (2150 frames dropped) and a
+#     flight with 100 ms of allowed state age failed safe before its fault began (2 of 4 runs);
+#     failsafe latencies 6 to 41 ms past the stale limit;
+#   - qemu under TCG: a code path's first run is translated first, and the failsafe path runs once
+#     per flight: latencies up to 132 ms past the stale limit (1 of 2 runs), 1.5 ms in the other.
+# So inside either the fault flights allow 100 periods (250 ms) of state age, and the failsafe
+# latency may exceed the stale limit by 15 ms plus the provider's measured stall (UML 50 ms, qemu
+# 150 ms). Natively these flights allow 12 periods and 15 ms. The firmware's default of 3 periods
+# is what every lockstep flight here flies with (the controller waits for each state, so no stall
+# makes it stale), and what tools/sil-flight uses natively.
+realtime_stale_periods=12 stall_ms=0
 emulated=""  # set inside an emulated kernel (tools/vcan-run's uml or qemu)
-case "$WINDHOVER_VCAN_RUN" in uml|qemu) realtime_stale_periods=40 emulated=$WINDHOVER_VCAN_RUN ;; esac
+case "$WINDHOVER_VCAN_RUN" in
+  uml) realtime_stale_periods=100 stall_ms=50 emulated=uml ;;
+  qemu) realtime_stale_periods=100 stall_ms=150 emulated=qemu ;;
+esac
 stale_ms=$(awk -v p=$realtime_stale_periods 'BEGIN {print p * 2.5}')
 latency_min_ms=$(awk -v s="$stale_ms" 'BEGIN {print s - 1}')
-latency_max_ms=$(awk -v s="$stale_ms" 'BEGIN {print s + 15}')
+latency_max_ms=$(awk -v s="$stale_ms" -v j="$stall_ms" 'BEGIN {print s + 15 + j}')
 
 # The flight reached the plant's end with the controller flying: its last flown state is within a
 # few steps of the plant's last (failsafe is final, and the controller logs only flown steps), so
