@@ -198,20 +198,11 @@ qemu_pick_accel() {
     return 0
   fi
   local verdict_file="$cache_dir/qemu-kvm-probe.$(uname -r).$(cpu_key)"
-  if [[ ! -s "$verdict_file" ]]; then
-    local saved_timeout=$timeout_sec
-    timeout_sec=20  # a boot that works takes about a second under KVM
-    if (probe_only=1; qemu_accel=kvm; run_guest qemu true) >/dev/null 2>&1; then
-      echo "ok" >"$verdict_file"
-    else
-      echo "fails: a probe boot under KVM did not run a command within $((timeout_sec + 120)) s" >"$verdict_file"
-    fi
-    timeout_sec=$saved_timeout
-  fi
-  if [[ "$(<"$verdict_file")" == ok ]]; then
+  # timeout_sec 20: a boot that works takes about a second under KVM.
+  if (qemu_accel=kvm; timeout_sec=20; probe_boot "$verdict_file" qemu); then
     qemu_accel=kvm; qemu_accel_why="a probe boot under KVM worked"
   else
-    qemu_accel_why="software emulation: $(<"$verdict_file") (verdict kept in $verdict_file)"
+    qemu_accel_why="software emulation: a probe boot under KVM $(cat "$verdict_file" 2>/dev/null || echo "could not be kept in $verdict_file") (verdict kept in $verdict_file)"
   fi
 }
 
