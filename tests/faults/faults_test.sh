@@ -443,22 +443,8 @@ PY
     # clock, so a node that stalls around the kill (inside an emulated kernel: up to 30 ms, see
     # realtime_stale_periods; measured once 117.5 ms in CI-like runs) lengthens it; natively 10 ms.
     hold_max_s=$([ -n "$emulated" ] && echo 0.135 || echo 0.11)
-    "$py" - "$d/plant_log.csv" "$hold_max_s" <<'PY' || fail "fc_restart: the ESCs must hold the last command for their 100 ms timeout, then stop"
-import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
-thr = lambda r: tuple(float(r[f"throttle{i}"]) for i in range(1, 5))
-t = lambda r: float(r["t_s"])
-# While the controller flies, every step brings a new command; once it is dead the ESCs hold the
-# last one (the same throttle row after row) until their timeout, then stop (all zero).
-off = next(i for i, r in enumerate(rows) if i > 0 and max(thr(r)) == 0.0 and max(thr(rows[i - 1])) > 0.0)
-hold = off - 1
-while hold > 0 and thr(rows[hold - 1]) == thr(rows[off - 1]):
-    hold -= 1
-held_s = t(rows[off]) - t(rows[hold])
-print(f"  controller killed: the ESCs held its last command from t={t(rows[hold]):.4f} s and stopped at "
-      f"t={t(rows[off]):.4f} s ({held_s * 1000:.1f} ms; ESC timeout 100 ms)")
-assert 0.095 <= held_s <= float(sys.argv[2]), f"held {held_s} s, expected 0.095 to {sys.argv[2]} s"
-PY
+    "$py" "$here/esc_hold.py" "$d/plant_log.csv" "$hold_max_s" ||
+      fail "fc_restart: the ESCs must hold the last command for their 100 ms timeout, then stop"
     # The restarted controller finds the vehicle falling: its first command would ask for more
     # than 1.5 x the weight, so it refuses to arm (safety.hpp), and keeps refusing.
     check fc_restart "pl['command_timeouts'] >= 1 and fc['states'] > 0 and fc['mode'] == 'disarmed' and fc['arm_refusals'] > 0" \

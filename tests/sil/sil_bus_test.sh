@@ -83,29 +83,9 @@ PY
     # clock, so a node that stalls around the kill lengthens it: inside an emulated kernel up to
     # 35 ms (tests/faults/faults_test.sh, restart, measures the same); natively one step.
     hold_max_s=$(case "$WINDHOVER_VCAN_RUN" in uml|qemu) echo 0.135 ;; *) echo 0.11 ;; esac)
-    $py - "$out/plant_log.csv" "$hold_max_s" <<'PY' || fail "the motors did not stop in time"
-import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
-thr = lambda r: tuple(float(r[f"throttle{i}"]) for i in range(1, 5))
-t = lambda r: float(r["t_s"])
-flying = [i for i, r in enumerate(rows) if max(thr(r)) > 0.3]
-assert flying, "the motors never ran"
-off = next((i for i in range(flying[-1], len(rows)) if max(thr(rows[i])) == 0.0), None)
-assert off is not None, "throttle never returned to 0 after the controller died"
-# While the controller flies every step brings a new command; once it is dead the ESCs hold the
-# last one (the same throttle row after row) for their 100 ms timeout, then stop. A stop without
-# that hold would mean the controller had stopped them itself (a failsafe before the kill).
-hold = off - 1
-while hold > 0 and thr(rows[hold - 1]) == thr(rows[off - 1]):
-    hold -= 1
-held_s = t(rows[off]) - t(rows[hold])
-# The controller is killed 2 s after both nodes start; it must have flown until then.
-assert t(rows[hold]) >= 1.0, f"the last command came at t={t(rows[hold])} s, the kill at about 2 s"
-assert 0.095 <= held_s <= float(sys.argv[2]), f"the ESCs held the last command {held_s:.4f} s, expected 0.095 to {sys.argv[2]} s"
-w_end = max(float(rows[-1][f"omega{i}"]) for i in range(1, 5))
-assert w_end < 50.0, f"rotors still at {w_end} rad/s at the end"
-print(f"last command at t={t(rows[hold]):.4f} s; held {held_s * 1000:.1f} ms, then throttle 0; rotors at {w_end:.1f} rad/s at the end")
-PY
+    # The controller is killed 2 s after both nodes start; it must have flown until then.
+    $py "$root/tests/faults/esc_hold.py" "$out/plant_log.csv" "$hold_max_s" --last-command-after-s 1.0 --rotors-stop ||
+      fail "the motors did not stop in time"
     grep -q "command timeouts 1" "$out/plant.txt" || fail "the plant did not count the command timeout: $(tail -1 "$out/plant.txt")"
     ;;
   realtime)
