@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds and tests the three boards (issue 5), after the host build:
+# Builds and tests the three boards, after the host build:
 #   stm32h743      configure + build (image, .bin/.hex, size and stack reports; fails on heap use
 #                  or a blown flash/RAM budget)
 #   mps2-an500     configure + build + ctest: the Cortex-M7 equivalence run in qemu-system-arm

@@ -23,7 +23,7 @@ if(WINDHOVER_BUILD_SIL)
   add_subdirectory(sil)
   add_subdirectory(baselines)
 endif()
-# Issue 7: libFuzzer targets (only with -DWINDHOVER_FUZZ=ON), bad input of every program, faults on the bus.
+# libFuzzer targets (only with -DWINDHOVER_FUZZ=ON), bad input of every program, faults on the bus.
 add_subdirectory(fuzz)
 add_subdirectory(faults)
 if(WINDHOVER_BUILD_SIL)

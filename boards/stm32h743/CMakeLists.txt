@@ -26,7 +26,7 @@ target_link_libraries(windhover-stm32h743 PRIVATE
   windhover_stm32h743_startup windhover_stm32h743_drivers windhover_app windhover_compiled_settings
   windhover_dronecan windhover_control windhover_cortex_m)
 windhover_firmware_target(windhover-stm32h743)
-# Budgets of the flight code (issue 5): 128 KiB of flash, 32 KiB of RAM (static data + stack).
+# Budgets of the flight code: 128 KiB of flash, 32 KiB of RAM (static data + stack).
 windhover_board_image(windhover-stm32h743
   LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/stm32h743.ld
   FLASH_REGIONS FLASH:0x08000000:0x200000

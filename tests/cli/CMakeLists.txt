@@ -1,4 +1,4 @@
-# Bad input of every program (issue 7): bad_input.tsv lists the runs (program, arguments, exit
+# Bad input of every program: bad_input.tsv lists the runs (program, arguments, exit
 # status, message, nothing half-written), bad_input.sh runs them. The bad-interface rows need a
 # real SocketCAN and run inside tools/vcan-run (label vcan).
 # The scripts start the programs directly: on a cross build (linux-aarch64) they would need the

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Table-driven bad-input test of every Windhover program (issue 7).
+# Table-driven bad-input test of every Windhover program.
 #
 #   bad_input.sh BUILD_DIR TABLE.tsv
 #
