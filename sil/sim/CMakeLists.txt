@@ -8,13 +8,14 @@ windhover_strict_warnings(windhover_sim_gains)
 
 add_library(windhover_sim
   closed_loop.cpp
+  estimated_flight.cpp
   plant_harness.cpp
   scenario.cpp
   step_record.cpp
   sim_options.cpp
   summary_json.cpp)
 target_include_directories(windhover_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(windhover_sim PUBLIC windhover_control windhover_plant windhover_sim_gains windhover_sil_config
+target_link_libraries(windhover_sim PUBLIC windhover_control windhover_estimation windhover_plant windhover_sim_gains windhover_sil_config
   nlohmann_json::nlohmann_json)
 windhover_strict_warnings(windhover_sim)
 

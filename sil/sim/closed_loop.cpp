@@ -101,15 +101,43 @@ Summary run_closed_loop(const RunConfig& cfg, std::FILE* log_csv) {
     std::fprintf(log_csv, "%s\n", log_header().c_str());
   }
 
+  summary.state_source = state_source_name(cfg.state_source);
+  std::unique_ptr<EstimatedFlight> estimator;
+  if (cfg.state_source == StateSource::kEstimate) {
+    estimator = std::make_unique<EstimatedFlight>(cfg.sensors, cfg.airframe.gravity_m_s2, cfg.rate_hz, cfg.seed,
+                                                  summary.settle_s, cfg.preflight_s);
+    if (cfg.estimate_log_csv != nullptr && log_every > 0) {
+      std::fprintf(cfg.estimate_log_csv, "%s\n", EstimatedFlight::log_header().c_str());
+    }
+  }
+
   const auto start = std::chrono::steady_clock::now();
   std::uint64_t k = 0;
-  for (; k < steps; ++k) {
+  bool ready = true;
+  if (estimator && !estimator->preflight(vehicle.state(), summary.diverged_reason)) {
+    summary.diverged = true;  // never took off: the estimate was not flyable before t = 0
+    summary.diverged_at_s = 0.0;
+    ready = false;
+  }
+  for (; ready && k < steps; ++k) {
     if (cfg.stop_requested && cfg.stop_requested()) {
       break;
     }
     const double t = static_cast<double>(k) * dt_s;
     const control::Setpoint sp = app::mission_setpoint(sc.mission, static_cast<float>(t));
-    const control::CascadeOutput& out = controller->step(vehicle.measure(), sp);
+    control::VehicleState measured = vehicle.measure();
+    if (estimator) {
+      estimator->score(k, t, vehicle.state(), log_every > 0 && k % log_every == 0 ? cfg.estimate_log_csv : nullptr);
+      if (!estimator->measure(k, measured)) {
+        // The firmware would not fly on this estimate (its safety monitor fails safe): the run
+        // ends here as failed, with the estimator's reason.
+        summary.diverged = true;
+        summary.diverged_at_s = t;
+        summary.diverged_reason = "estimate not flyable: " + estimator->summary().first_invalid_reason;
+        break;
+      }
+    }
+    const control::CascadeOutput& out = controller->step(measured, sp);
 
     std::array<double, 4> throttle{};
     std::array<double, 4> wrench{};
@@ -142,10 +170,14 @@ Summary run_closed_loop(const RunConfig& cfg, std::FILE* log_csv) {
       break;
     }
 
+    const PlantState before = vehicle.state();
     if (vehicle.fidelity() == Fidelity::kNominal) {
       vehicle.step_wrench(wrench, dt_s);
     } else {
       vehicle.step_throttle(throttle, dt_s);
+    }
+    if (estimator) {
+      estimator->after_step(k, before, vehicle.state());
     }
   }
   const auto stop = std::chrono::steady_clock::now();
@@ -156,6 +188,9 @@ Summary run_closed_loop(const RunConfig& cfg, std::FILE* log_csv) {
     summary.theta_hat_final[i] = static_cast<double>(controller->status().channel[i].theta_hat);
   }
   summary.steps = k;
+  if (estimator) {
+    summary.estimation = estimator->summary();
+  }
   summary.wall_time_s = std::chrono::duration<double>(stop - start).count();
   const double simulated_s = static_cast<double>(k) * dt_s;
   summary.realtime_factor = summary.wall_time_s > 0.0 ? simulated_s / summary.wall_time_s : 0.0;

@@ -14,8 +14,10 @@
 #include "firmware/control/controller_config.hpp"
 #include "firmware/control/vehicle_params.hpp"
 #include "sil/plant/mismatch.hpp"
+#include "sil/plant/raw_sensors.hpp"
 #include "sil/plant/sensor_model.hpp"
 #include "sil/plant/wind.hpp"
+#include "sil/sim/estimated_flight.hpp"
 #include "sil/sim/flight_controller.hpp"
 #include "sil/sim/scenario.hpp"
 
@@ -45,6 +47,13 @@ struct RunConfig {
   MismatchSpec mismatch{};        // applied on top of the scenario's mass/inertia mismatch
   SensorNoise noise{};
   int delay_steps{0};
+  // What the controller flies on: the truth through `noise` and `delay_steps`, or the on-board
+  // estimator on the raw sensors of `sensors` (sil/sim/estimated_flight.hpp), aligned during
+  // preflight_s with the vehicle held at its start.
+  StateSource state_source{StateSource::kTruth};
+  RawSensorParams sensors{};
+  double preflight_s{5.0};
+  std::FILE* estimate_log_csv{nullptr};  // estimate mode: one row per logged step (may be null)
   std::optional<WindParams> wind;  // replaces scenario_wind() for DisturbanceKind::kWind
   double log_rate_hz{500.0};      // rows per second in log.csv; 0 = no log
   // Builds the controller to fly from the nominal model and the rate; empty: the paper's cascade
@@ -90,6 +99,8 @@ struct Summary {
   std::uint64_t steps{0};
   std::uint64_t metric_samples{0};  // steps in [settle_s, end]: 0 means the metrics are absent
   double last_step_t_s{0.0};        // time of the last step recorded
+  std::string state_source{"truth"};
+  std::optional<EstimationSummary> estimation;  // estimate mode only
 };
 
 // Opens `log_csv` (may be null for no log) and runs the whole scenario. Throws std::runtime_error

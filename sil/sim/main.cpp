@@ -116,6 +116,19 @@ int main(int argc, char** argv) {
       out.clean_up();
       return kExitUsage;
     }
+    std::FILE* estimate_log = nullptr;
+    const std::filesystem::path estimate_path = out_dir / "estimate.csv";
+    const std::filesystem::path estimate_tmp = out_dir / "estimate.csv.partial";
+    if (config.state_source == StateSource::kEstimate && log != nullptr) {
+      estimate_log = std::fopen(estimate_tmp.c_str(), "w");
+      if (estimate_log == nullptr) {
+        std::fclose(log);
+        std::cerr << "windhover-sim: cannot create " << estimate_tmp << "; check that the folder is writable\n";
+        out.clean_up();
+        return kExitUsage;
+      }
+      config.estimate_log_csv = estimate_log;
+    }
     catch_stop_signals();
     config.stop_requested = [] { return g_signal != 0; };
     const Summary summary = run_closed_loop(config, log);
@@ -128,6 +141,14 @@ int main(int argc, char** argv) {
         throw std::runtime_error("cannot write " + log_tmp.string() + " (disk full?)");
       }
       std::filesystem::rename(log_tmp, log_path);
+    }
+    if (estimate_log != nullptr) {
+      const bool written = std::ferror(estimate_log) == 0;
+      const bool closed = std::fclose(estimate_log) == 0;
+      if (!written || !closed) {
+        throw std::runtime_error("cannot write " + estimate_tmp.string() + " (disk full?)");
+      }
+      std::filesystem::rename(estimate_tmp, estimate_path);
     }
     const int signal = g_signal;
     nlohmann::json j = summary_to_json(summary);
@@ -147,6 +168,7 @@ int main(int argc, char** argv) {
                 << " s; the files cover the flight up to there\n";
     }
     std::cout << "wrote " << (wrote_log ? log_path.string() + " and " : std::string())
+              << (estimate_log != nullptr ? estimate_path.string() + " and " : std::string())
               << (out_dir / "summary.json").string() << "\n";
     if (signal != 0) {
       return 128 + signal;  // as a shell reports a program stopped by that signal

@@ -81,6 +81,12 @@ std::string sim_usage() {
       "  --log-rate-hz HZ     rows per second in log.csv, 0 (no log) to the control rate (default 500)\n"
       "  --noise              add sensor noise (0.002 rad, 0.01 rad/s, 0.01 m, 0.02 m/s, 5 rad/s)\n"
       "  --delay-steps N      sensor delay in control periods, 0 to 64\n"
+      "  --state-source S     what the controller flies on: truth (the plant's state, with --noise and\n"
+      "                       --delay-steps) or estimate (the on-board estimator on simulated IMU,\n"
+      "                       barometer, magnetometer and GNSS or motion capture); default truth\n"
+      "  --sensors P          estimate only: outdoor (GNSS) or indoor (motion capture); default outdoor\n"
+      "  --preflight-s S      estimate only: still time before the mission for alignment, 1.5 to 60\n"
+      "                       (default 5)\n"
       "  --list               list the scenarios\n"
       "  --help               this text\n";
   return s;
@@ -136,9 +142,22 @@ SimOptions parse_sim_options(const std::vector<std::string>& args, bool require_
       o.noise = true;
     } else if (a == "--delay-steps") {
       o.delay_steps = parse_int(a, value(), 0, 64);
+    } else if (a == "--state-source") {
+      o.state_source = one_of(a, value(), {"truth", "estimate"});
+    } else if (a == "--sensors") {
+      o.sensors = one_of(a, value(), {"outdoor", "indoor"});
+    } else if (a == "--preflight-s") {
+      o.preflight_s = parse_number(a, value(), 1.5, 60.0);
     } else {
       throw UsageError("unknown option '" + a + "'; see --help");
     }
+  }
+  if (o.state_source == "truth" && (o.sensors != "outdoor" || o.preflight_s)) {
+    throw UsageError("--sensors and --preflight-s apply to the estimator's flight; add --state-source estimate");
+  }
+  if (o.state_source == "estimate" && (o.noise || o.delay_steps != 0)) {
+    throw UsageError("--noise and --delay-steps act on the true state; with --state-source estimate the noise and "
+                     "latency are the simulated sensors' own (drop them, or fly --state-source truth)");
   }
   if (require_out && !o.help && !o.list && o.out_dir.empty()) {
     throw UsageError("--out DIR is required (the folder for log.csv and summary.json)");
@@ -194,6 +213,9 @@ RunConfig make_run_config(const SimOptions& o) {
   if (o.noise) {
     cfg.noise = SensorNoise{0.002, 0.01, 0.01, 0.02, 5.0};
   }
+  cfg.state_source = o.state_source == "estimate" ? StateSource::kEstimate : StateSource::kTruth;
+  cfg.sensors.profile = o.sensors == "indoor" ? SensorProfile::kIndoor : SensorProfile::kOutdoor;
+  cfg.preflight_s = o.preflight_s.value_or(cfg.preflight_s);
   return cfg;
 }
 

@@ -32,6 +32,9 @@ struct SimOptions {
   double log_rate_hz{500.0};
   bool noise{false};
   int delay_steps{0};
+  std::string state_source{"truth"};  // truth | estimate
+  std::string sensors{"outdoor"};     // outdoor | indoor (estimate only)
+  std::optional<double> preflight_s;
 };
 
 // Throws UsageError. require_out: --out DIR must be given (windhover-sim; the plant node has none).

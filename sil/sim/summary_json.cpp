@@ -25,6 +25,25 @@ nlohmann::json axes6(const std::array<double, 6>& v, const char* rot_unit, const
           {"z_" + l, number(v[3])},    {"x_" + l, number(v[4])},     {"y_" + l, number(v[5])}};
 }
 
+const char* sensor_key(estimation::Sensor s) {
+  switch (s) {
+    case estimation::Sensor::kBaro:
+      return "baro";
+    case estimation::Sensor::kMag:
+      return "mag_heading";
+    case estimation::Sensor::kGnssPosition:
+      return "gnss_position";
+    case estimation::Sensor::kGnssVelocity:
+      return "gnss_velocity";
+    case estimation::Sensor::kExtPosition:
+      return "ext_position";
+    case estimation::Sensor::kExtYaw:
+      return "ext_yaw";
+    default:
+      return "none";
+  }
+}
+
 }  // namespace
 
 std::string metrics_absent_reason(const Summary& s) {
@@ -78,6 +97,32 @@ nlohmann::json summary_to_json(const Summary& s) {
   j["tilt_limited_fraction"] = number(s.tilt_limited_fraction);
   j["wall_time_s"] = s.wall_time_s;
   j["realtime_factor"] = s.realtime_factor;
+  j["state_source"] = s.state_source;
+  if (s.estimation) {
+    const EstimationSummary& e = *s.estimation;
+    nlohmann::json sensors;
+    for (std::size_t i = 1; i < estimation::kSensorCount; ++i) {
+      sensors[sensor_key(static_cast<estimation::Sensor>(i))] = {{"accepted", e.accepted[i]}, {"rejected", e.rejected[i]}};
+    }
+    j["estimation"] = {{"profile", e.profile},
+                       {"samples", e.samples},
+                       {"attitude_rms_error_rad", {{"roll", number(e.attitude_rms_rad[0])},
+                                                   {"pitch", number(e.attitude_rms_rad[1])},
+                                                   {"yaw", number(e.attitude_rms_rad[2])}}},
+                       {"attitude_max_error_rad", {{"roll", number(e.attitude_max_rad[0])},
+                                                   {"pitch", number(e.attitude_max_rad[1])},
+                                                   {"yaw", number(e.attitude_max_rad[2])}}},
+                       {"velocity_rms_error_m_s", number(e.velocity_rms_m_s)},
+                       {"horizontal_position_rms_error_m", number(e.horizontal_position_rms_m)},
+                       {"vertical_position_rms_error_m", number(e.vertical_position_rms_m)},
+                       {"gnss_horizontal_error_rms_m", number(e.gnss_horizontal_error_rms_m)},
+                       {"invalid_steps", e.invalid_steps},
+                       {"align_restarts", e.align_restarts},
+                       {"sensors", sensors}};
+    if (!e.first_invalid_reason.empty()) {
+      j["estimation"]["first_invalid"] = e.first_invalid_reason;
+    }
+  }
   return j;
 }
 
@@ -120,6 +165,16 @@ std::string summary_table(const Summary& s) {
   add(std::snprintf(line, sizeof line, "eta_hat final: %.3g %.3g %.3g %.3g %.3g %.3g; saturated %.1f%% of steps\n",
                     s.eta_hat_final[0], s.eta_hat_final[1], s.eta_hat_final[2], s.eta_hat_final[3], s.eta_hat_final[4],
                     s.eta_hat_final[5], 100.0 * s.saturated_fraction));
+  if (s.estimation) {
+    const EstimationSummary& e = *s.estimation;
+    constexpr double kDeg = 57.29577951308232;
+    add(std::snprintf(line, sizeof line,
+                      "estimate (%s sensors) vs truth, RMS: roll %.3f, pitch %.3f, yaw %.3f deg; velocity %.3f m/s; "
+                      "position %.3f m horizontal, %.3f m vertical\n",
+                      e.profile.c_str(), e.attitude_rms_rad[0] * kDeg, e.attitude_rms_rad[1] * kDeg,
+                      e.attitude_rms_rad[2] * kDeg, e.velocity_rms_m_s, e.horizontal_position_rms_m,
+                      e.vertical_position_rms_m));
+  }
   add(std::snprintf(line, sizeof line, "wall time %.3f s, real-time factor %.3gx (%llu steps)\n", s.wall_time_s,
                     s.realtime_factor, static_cast<unsigned long long>(s.steps)));
   return out;

@@ -65,10 +65,15 @@ TEST(EskfAlignment, RestartsWhenMoved) {
   feed(0.5F, 100);  // moved
   EXPECT_FALSE(eskf.aligned());
   EXPECT_GE(eskf.health(t).align_restarts, 1U);
-  feed(0.0F, 900);
-  EXPECT_FALSE(eskf.aligned());  // 0.9 s still since the move
-  feed(0.0F, 150);
-  EXPECT_TRUE(eskf.aligned());
+  // Motion is judged on the rate low-passed with tau = 0.05 s: after a 0.5 rad/s turn it reads
+  // still (<= 0.05 rad/s) again ln(10) tau = 0.115 s after the turn ends, and 1 s of stillness
+  // counts from there.
+  feed(0.0F, 1000);
+  EXPECT_FALSE(eskf.aligned());  // 1.0 s since the move, 0.885 s of it judged still
+  feed(0.0F, 100);
+  EXPECT_FALSE(eskf.aligned());  // 1.1 s: 0.985 s still
+  feed(0.0F, 50);
+  EXPECT_TRUE(eskf.aligned());   // 1.15 s: 1.035 s still
 }
 
 }  // namespace

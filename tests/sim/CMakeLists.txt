@@ -17,3 +17,13 @@ if(NOT CMAKE_CROSSCOMPILING AND TARGET windhover-sil-report)
   add_test(NAME sim.short_flight_has_no_metrics
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/short_flight_test.sh ${PROJECT_BINARY_DIR})
 endif()
+# The simulated raw sensors (IMU, barometer, magnetometer, GNSS, motion capture) against the
+# motion and the datasheet figures they model.
+windhover_add_gtest(sim_raw_sensors_test
+  SOURCES raw_sensors_test.cpp
+  LIBS windhover_plant windhover_estimation)
+# Flights on the on-board estimate: accuracy against truth, tracking, and IMU failures.
+windhover_add_gtest(sim_estimated_flight_test
+  SOURCES estimated_flight_test.cpp
+  LIBS windhover_sim
+  LABELS closed_loop estimation)
