@@ -10,6 +10,7 @@ add_subdirectory(${PROJECT_SOURCE_DIR}/boards/common ${CMAKE_BINARY_DIR}/boards/
 add_library(windhover_stm32h743_drivers STATIC
   drivers/clock_tree.cpp
   drivers/fdcan_port.cpp
+  drivers/icm42688.cpp
   drivers/pwm_output.cpp)
 target_include_directories(windhover_stm32h743_drivers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_stm32h743_drivers PUBLIC windhover_hal_contracts)
