@@ -129,16 +129,23 @@ PacketStatus decode_packet3(std::span<const std::uint8_t, icm42688::kPacket3Byte
   return PacketStatus::kOk;
 }
 
-namespace {
-// The template compiled with the firmware flags (the image does not use it yet).
-struct NullSpi {
-  bool transfer(std::span<const std::uint8_t> /*tx*/, std::span<std::uint8_t> /*rx*/) { return false; }
+// The template compiled with the firmware flags and emitted (the image does not use it yet, so
+// the linker leaves it out; its size and stack depth are in this object's .su file).
+namespace compile_check {
+struct NullSpi {  // reads a volatile "bus" so that no path folds away
+  volatile std::uint8_t bus{0};
+  bool transfer(std::span<const std::uint8_t> /*tx*/, std::span<std::uint8_t> rx) {
+    for (auto& b : rx) {
+      b = bus;
+    }
+    return bus != 0U;
+  }
 };
 struct NullDelay {
   void delay_us(std::uint32_t /*us*/) {}
 };
 static_assert(hal::ImuInput<Icm42688<NullSpi, NullDelay>>);
-}  // namespace
-template class Icm42688<NullSpi, NullDelay>;
+}  // namespace compile_check
+template class Icm42688<compile_check::NullSpi, compile_check::NullDelay>;
 
 }  // namespace windhover::boards::stm32h743
