@@ -12,6 +12,12 @@ add_library(windhover_dronecan STATIC
   messages/arming_status.cpp
   messages/ahrs_solution.cpp
   messages/vehicle_state.cpp
+  messages/raw_imu.cpp
+  messages/static_pressure.cpp
+  messages/static_temperature.cpp
+  messages/magnetic_field_strength2.cpp
+  messages/gnss_fix2.cpp
+  messages/external_pose.cpp
 )
 target_include_directories(windhover_dronecan PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(windhover_dronecan PUBLIC cxx_std_20)

@@ -77,4 +77,23 @@ void read_dynamic_array(BitReader& reader, BoundedArray<T, N>& array, ArrayLayou
   }
 }
 
+/// Reads a tail-optimised DSDL dynamic array of a composite type whose elements vary in length
+/// (e.g. Fix2's `ECEFPositionVelocity[<=1]`, whose own covariance array keeps its length prefix:
+/// inside an element nothing is tail-optimised). The element count is not a division here:
+/// elements are read with `read_element(reader, element)` until fewer than 8 bits are left, which
+/// can only be the last byte's padding (TAO applies to elements of at least 8 bits; pydronecan
+/// reads such an array the same way). One more element than N fails with kArrayTooLong; an element
+/// cut short by the end of the payload fails with kTruncated.
+template <typename T, std::size_t N, typename ReadElement>
+void read_tail_array_of_composites(BitReader& reader, BoundedArray<T, N>& array, ReadElement&& read_element) noexcept {
+  array.clear();
+  while (reader.ok() && reader.remaining_bits() >= 8U) {
+    if (!array.resize(array.size() + 1U)) {
+      reader.fail(CodecError::kArrayTooLong);
+      return;
+    }
+    read_element(reader, array[array.size() - 1U]);
+  }
+}
+
 }  // namespace windhover::dronecan::detail

@@ -11,19 +11,35 @@
 #include "firmware/protocol/messages/arming_status.hpp"
 #include "firmware/protocol/messages/esc_raw_command.hpp"
 #include "firmware/protocol/messages/esc_status.hpp"
+#include "firmware/protocol/messages/external_pose.hpp"
 #include "firmware/protocol/messages/get_node_info.hpp"
+#include "firmware/protocol/messages/gnss_fix2.hpp"
+#include "firmware/protocol/messages/magnetic_field_strength2.hpp"
 #include "firmware/protocol/messages/node_status.hpp"
+#include "firmware/protocol/messages/raw_imu.hpp"
+#include "firmware/protocol/messages/static_pressure.hpp"
+#include "firmware/protocol/messages/static_temperature.hpp"
 #include "firmware/protocol/messages/vehicle_state.hpp"
 #include "firmware/protocol/receiver.hpp"
 
 namespace windhover::dronecan {
 
 /// Acceptance-table entries for every type in firmware/protocol/messages (the vendor
-/// windhover.sil.VehicleState included).
-inline constexpr std::array kStandardAcceptedTypes{
-    accepted_type_of<NodeStatus>(),    accepted_type_of<GetNodeInfoRequest>(), accepted_type_of<GetNodeInfoResponse>(),
-    accepted_type_of<EscRawCommand>(), accepted_type_of<EscStatus>(),          accepted_type_of<ArmingStatus>(),
-    accepted_type_of<AhrsSolution>(), accepted_type_of<VehicleState>()};
+/// windhover.sil.VehicleState and windhover.sil.ExternalPose included).
+inline constexpr std::array kStandardAcceptedTypes{accepted_type_of<NodeStatus>(),
+                                                   accepted_type_of<GetNodeInfoRequest>(),
+                                                   accepted_type_of<GetNodeInfoResponse>(),
+                                                   accepted_type_of<EscRawCommand>(),
+                                                   accepted_type_of<EscStatus>(),
+                                                   accepted_type_of<ArmingStatus>(),
+                                                   accepted_type_of<AhrsSolution>(),
+                                                   accepted_type_of<VehicleState>(),
+                                                   accepted_type_of<RawImu>(),
+                                                   accepted_type_of<StaticPressure>(),
+                                                   accepted_type_of<StaticTemperature>(),
+                                                   accepted_type_of<MagneticFieldStrength2>(),
+                                                   accepted_type_of<GnssFix2>(),
+                                                   accepted_type_of<ExternalPose>()};
 
 /// The largest kMaxPayloadBytes of a table: the receiver buffer size it needs.
 [[nodiscard]] constexpr std::size_t max_payload_bytes_of(std::span<const AcceptedType> types) {
