@@ -23,7 +23,9 @@ constexpr const char* kUsage =
     "receiver counter that rejected it, one line per malformed input line, and a summary of\n"
     "counts per type and per rejection kind at the end of input.\n"
     "Decoded types: NodeStatus, GetNodeInfo, esc.RawCommand, esc.Status, safety.ArmingStatus,\n"
-    "ahrs.Solution. Other data types are reported with their id and raw bytes.\n";
+    "ahrs.Solution, ahrs.RawIMU, ahrs.MagneticFieldStrength2, air_data.StaticPressure,\n"
+    "air_data.StaticTemperature, gnss.Fix2 and the vendor types windhover.sil.VehicleState and\n"
+    "windhover.sil.ExternalPose. Other data types are reported with their id and raw bytes.\n";
 
 int run(std::istream& input) {
   windhover::tools::candump::CandumpDecoder decoder;

@@ -119,6 +119,72 @@ std::string format_fields(const VehicleState& m) {
          " flags=" + std::to_string(m.flags) + ((m.flags & VehicleState::kFlagValid) != 0 ? "(VALID)" : "(INVALID)");
 }
 
+std::string format_fields(const RawImu& m) {
+  return "timestamp_usec=" + std::to_string(m.timestamp_usec) +
+         " integration_interval=" + format_float(m.integration_interval) +
+         " rate_gyro_latest=" + floats(m.rate_gyro_latest) + " rate_gyro_integral=" + floats(m.rate_gyro_integral) +
+         " accelerometer_latest=" + floats(m.accelerometer_latest) +
+         " accelerometer_integral=" + floats(m.accelerometer_integral) + " covariance=" + floats(m.covariance.span());
+}
+
+std::string format_fields(const StaticPressure& m) {
+  return "static_pressure=" + format_float(m.static_pressure) +
+         " static_pressure_variance=" + format_float(m.static_pressure_variance);
+}
+
+std::string format_fields(const StaticTemperature& m) {
+  return "static_temperature=" + format_float(m.static_temperature) +
+         " static_temperature_variance=" + format_float(m.static_temperature_variance);
+}
+
+std::string format_fields(const MagneticFieldStrength2& m) {
+  return "sensor_id=" + std::to_string(m.sensor_id) + " magnetic_field_ga=" + floats(m.magnetic_field_ga) +
+         " magnetic_field_covariance=" + floats(m.magnetic_field_covariance.span());
+}
+
+const char* gnss_time_standard_name(std::uint8_t standard) {
+  static constexpr std::array<const char*, 4> kNames{"NONE", "TAI", "UTC", "GPS"};
+  return standard < kNames.size() ? kNames[standard] : "?";
+}
+
+const char* gnss_status_name(std::uint8_t status) {
+  static constexpr std::array<const char*, 4> kNames{"NO_FIX", "TIME_ONLY", "2D_FIX", "3D_FIX"};
+  return status < kNames.size() ? kNames[status] : "?";
+}
+
+const char* gnss_mode_name(std::uint8_t mode) {
+  static constexpr std::array<const char*, 4> kNames{"SINGLE", "DGPS", "RTK", "PPP"};
+  return mode < kNames.size() ? kNames[mode] : "?";
+}
+
+std::string format_fields(const EcefPositionVelocity& m) {
+  return "{velocity_xyz=" + floats(m.velocity_xyz) +
+         " position_xyz_mm=" + join(m.position_xyz_mm, [](std::int64_t p) { return std::to_string(p); }) +
+         " covariance=" + floats(m.covariance.span()) + "}";
+}
+
+std::string format_fields(const GnssFix2& m) {
+  return "timestamp_usec=" + std::to_string(m.timestamp_usec) +
+         " gnss_timestamp_usec=" + std::to_string(m.gnss_timestamp_usec) +
+         " gnss_time_standard=" + std::to_string(m.gnss_time_standard) + "(" +
+         gnss_time_standard_name(m.gnss_time_standard) + ") num_leap_seconds=" + std::to_string(m.num_leap_seconds) +
+         " longitude_deg_1e8=" + std::to_string(m.longitude_deg_1e8) +
+         " latitude_deg_1e8=" + std::to_string(m.latitude_deg_1e8) +
+         " height_ellipsoid_mm=" + std::to_string(m.height_ellipsoid_mm) +
+         " height_msl_mm=" + std::to_string(m.height_msl_mm) + " ned_velocity=" + floats(m.ned_velocity) +
+         " sats_used=" + std::to_string(m.sats_used) + " status=" + std::to_string(m.status) + "(" +
+         gnss_status_name(m.status) + ") mode=" + std::to_string(m.mode) + "(" + gnss_mode_name(m.mode) +
+         ") sub_mode=" + std::to_string(m.sub_mode) + " covariance=" + floats(m.covariance.span()) +
+         " pdop=" + format_float(m.pdop) + " ecef_position_velocity=" +
+         join(m.ecef_position_velocity, [](const EcefPositionVelocity& e) { return format_fields(e); });
+}
+
+std::string format_fields(const ExternalPose& m) {
+  return "timestamp_usec=" + std::to_string(m.timestamp_usec) + " position_m=" + floats(m.position_m) +
+         " position_std_m=" + floats(m.position_std_m) + " yaw_rad=" + format_float(m.yaw_rad) +
+         " yaw_std_rad=" + format_float(m.yaw_std_rad) + " yaw_valid=" + (m.yaw_valid ? "true" : "false");
+}
+
 template <typename Message>
 MessageCodec codec_for(std::string_view display_name) {
   return MessageCodec{accepted_type_of<Message>(), Message::kName, display_name,
@@ -149,6 +215,12 @@ std::span<const MessageCodec> standard_codecs() {
       codec_for<ArmingStatus>("ArmingStatus"),
       codec_for<AhrsSolution>("ahrs.Solution"),
       codec_for<VehicleState>("windhover.VehicleState"),
+      codec_for<RawImu>("ahrs.RawIMU"),
+      codec_for<StaticPressure>("air_data.StaticPressure"),
+      codec_for<StaticTemperature>("air_data.StaticTemperature"),
+      codec_for<MagneticFieldStrength2>("ahrs.MagneticFieldStrength2"),
+      codec_for<GnssFix2>("gnss.Fix2"),
+      codec_for<ExternalPose>("windhover.ExternalPose"),
   };
   return kCodecs;
 }
