@@ -12,6 +12,14 @@ windhover_add_gtest(protocol_messages_test
   LIBS windhover_dronecan
   LABELS protocol)
 
+# The sensor messages (RawIMU, StaticPressure, StaticTemperature, MagneticFieldStrength2, Fix2) and
+# the vendor ExternalPose; bytes hand-computed and cross-checked with data/make_example_candump.py's
+# packer.
+windhover_add_gtest(protocol_sensor_messages_test
+  SOURCES sensor_messages_test.cpp
+  LIBS windhover_dronecan
+  LABELS protocol)
+
 windhover_add_gtest(protocol_transfer_test
   SOURCES transfer_tx_test.cpp receiver_test.cpp receiver_property_test.cpp
   LIBS windhover_dronecan
