@@ -28,7 +28,7 @@ struct FactsRow {
   std::size_t request_min_bits;
 };
 
-// Both tables of FACTS.md, verbatim.
+// Both tables of FACTS.md, verbatim, for the types whose .uavcan file is in firmware/protocol/dsdl/.
 const std::array kFacts{
     FactsRow{"uavcan.protocol.NodeStatus", 341, 0x0F0868D0C1A7C6F1ULL, 56, 56, 0, 0},
     FactsRow{"uavcan.protocol.GetNodeInfo", 1, 0xEE468A8121C46A9EULL, 3015, 320, 0, 0},
@@ -44,6 +44,8 @@ const std::array kFacts{
     FactsRow{"uavcan.equipment.range_sensor.Measurement", 1050, 0x68FFFE70FC771952ULL, 120, 120, 0, 0},
     FactsRow{"uavcan.protocol.debug.LogMessage", 16383, 0xD654A48E0C049D75ULL, 983, 3, 0, 0},
     FactsRow{"uavcan.protocol.dynamic_node_id.Allocation", 1, 0x0B2A812620A11D40ULL, 141, 8, 0, 0},
+    FactsRow{"uavcan.equipment.ahrs.MagneticFieldStrength2", 1002, 0xB6AC0C442430297EULL, 204, 56, 0, 0},
+    FactsRow{"uavcan.equipment.air_data.StaticTemperature", 1029, 0x49272A6477D96271ULL, 32, 32, 0, 0},
     FactsRow{"uavcan.protocol.HardwareVersion", std::nullopt, 0x0AD5C4C933F4A0C4ULL, 2192, 144, 0, 0},
     FactsRow{"uavcan.protocol.SoftwareVersion", std::nullopt, 0xDD46FD376527FEA1ULL, 120, 120, 0, 0},
     FactsRow{"uavcan.equipment.gnss.ECEFPositionVelocity", std::nullopt, 0x24A5DA4ABEE3A248ULL, 792, 210, 0, 0},
@@ -112,6 +114,25 @@ TEST(DsdlSignature, PinsTheConstantsOfTheCppMessageTypes) {
   expect_constants_match<VehicleState>(state, state.message_or_request);
   EXPECT_EQ(VehicleState::kSignature, 0xEA1BC4ED7EFAB876ULL);
   EXPECT_EQ(state.data_type_signature, VehicleState::kSignature);
+  const TypeInfo& raw_imu = namespaces.type("uavcan.equipment.ahrs.RawIMU");
+  expect_constants_match<RawImu>(raw_imu, raw_imu.message_or_request);
+  const TypeInfo& pressure = namespaces.type("uavcan.equipment.air_data.StaticPressure");
+  expect_constants_match<StaticPressure>(pressure, pressure.message_or_request);
+  const TypeInfo& temperature = namespaces.type("uavcan.equipment.air_data.StaticTemperature");
+  expect_constants_match<StaticTemperature>(temperature, temperature.message_or_request);
+  const TypeInfo& magnetic = namespaces.type("uavcan.equipment.ahrs.MagneticFieldStrength2");
+  expect_constants_match<MagneticFieldStrength2>(magnetic, magnetic.message_or_request);
+  const TypeInfo& fix2 = namespaces.type("uavcan.equipment.gnss.Fix2");
+  expect_constants_match<GnssFix2>(fix2, fix2.message_or_request);
+  EXPECT_EQ(EcefPositionVelocity::kSignature,
+            namespaces.type("uavcan.equipment.gnss.ECEFPositionVelocity").data_type_signature);
+  const TypeInfo& pose = namespaces.type("windhover.sil.ExternalPose");
+  expect_constants_match<ExternalPose>(pose, pose.message_or_request);
+  // The vendor signature as windhover-dsdl-signature printed it when the type was added (and as an
+  // independent python3 implementation of the algorithm gives): a change of the .uavcan file's
+  // fields fails here, not only on the bus.
+  EXPECT_EQ(ExternalPose::kSignature, 0x2FDA981EA118B8FBULL);
+  EXPECT_EQ(pose.message_or_request.max_bits, 256U);
   EXPECT_EQ(SoftwareVersion::kSignature, namespaces.type("uavcan.protocol.SoftwareVersion").data_type_signature);
   EXPECT_EQ(HardwareVersion::kSignature, namespaces.type("uavcan.protocol.HardwareVersion").data_type_signature);
 }

@@ -65,6 +65,23 @@ TEST(NoHeap, EncodeTransmitReceiveDecodeAllocateNothing) {
   ASSERT_TRUE(command.cmd.push_back(100));
   AhrsSolution solution;
   ASSERT_TRUE(solution.angular_velocity_covariance.push_back(1.0F));
+  RawImu imu;
+  ASSERT_TRUE(imu.covariance.push_back(0.5F));
+  StaticPressure pressure;
+  pressure.static_pressure = 101325.0F;
+  StaticTemperature temperature;
+  temperature.static_temperature = 288.25F;
+  MagneticFieldStrength2 magnetic;
+  ASSERT_TRUE(magnetic.magnetic_field_covariance.push_back(0.25F));
+  GnssFix2 fix;  // the largest new type: covariances full and the ECEF element, 221 bytes
+  EcefPositionVelocity ecef;
+  for (std::size_t i = 0; i < GnssFix2::kMaxCovarianceLength; ++i) {
+    ASSERT_TRUE(fix.covariance.push_back(1.0F));
+    ASSERT_TRUE(ecef.covariance.push_back(2.0F));
+  }
+  ASSERT_TRUE(fix.ecef_position_velocity.push_back(ecef));
+  ExternalPose pose;
+  pose.yaw_valid = true;
 
   // Sanity: the counter does count (this test could not fail otherwise).
   g_counting = true;
@@ -75,12 +92,15 @@ TEST(NoHeap, EncodeTransmitReceiveDecodeAllocateNothing) {
   g_allocations = 0;
 
   g_counting = true;
-  const bool all_ok = round_trip_without_heap(NodeStatus{}, receiver, 1) &&
-                      round_trip_without_heap(GetNodeInfoRequest{}, receiver, 2) &&
-                      round_trip_without_heap(info, receiver, 3) && round_trip_without_heap(command, receiver, 4) &&
-                      round_trip_without_heap(test::sample_esc_status(1), receiver, 5) &&
-                      round_trip_without_heap(ArmingStatus{}, receiver, 6) &&
-                      round_trip_without_heap(solution, receiver, 7);
+  const bool all_ok =
+      round_trip_without_heap(NodeStatus{}, receiver, 1) &&
+      round_trip_without_heap(GetNodeInfoRequest{}, receiver, 2) && round_trip_without_heap(info, receiver, 3) &&
+      round_trip_without_heap(command, receiver, 4) &&
+      round_trip_without_heap(test::sample_esc_status(1), receiver, 5) &&
+      round_trip_without_heap(ArmingStatus{}, receiver, 6) && round_trip_without_heap(solution, receiver, 7) &&
+      round_trip_without_heap(imu, receiver, 8) && round_trip_without_heap(pressure, receiver, 9) &&
+      round_trip_without_heap(temperature, receiver, 10) && round_trip_without_heap(magnetic, receiver, 11) &&
+      round_trip_without_heap(fix, receiver, 12) && round_trip_without_heap(pose, receiver, 13);
   g_counting = false;
   EXPECT_TRUE(all_ok);
   EXPECT_EQ(g_allocations.load(), 0);

@@ -110,5 +110,24 @@ TEST(VendorDataTypeIds, TheFirmwareSendsVehicleStateOnAFreeId) {
       << "VehicleState::kDataTypeId " << dronecan::VehicleState::kDataTypeId << " is taken";
 }
 
+TEST(VendorDataTypeIds, TheFirmwareSendsExternalPoseOnAFreeId) {
+  const std::map<std::uint32_t, std::string> taken = taken_vendor_ids();
+  EXPECT_EQ(taken.count(dronecan::ExternalPose::kDataTypeId), 0U)
+      << "ExternalPose::kDataTypeId " << dronecan::ExternalPose::kDataTypeId << " is taken";
+  EXPECT_NE(dronecan::ExternalPose::kDataTypeId, dronecan::VehicleState::kDataTypeId);
+}
+
+TEST(VendorDataTypeIds, ProjectVendorTypesHaveDistinctIds) {
+  // Two project types on one ID would be read as each other just as a clash with another vendor.
+  std::map<std::uint32_t, std::string> seen;
+  for (const VendorType& t : project_vendor_types()) {
+    if (t.info.default_data_type_id) {
+      const auto [it, inserted] = seen.emplace(*t.info.default_data_type_id, t.info.full_name);
+      EXPECT_TRUE(inserted) << t.info.full_name << " and " << it->second << " share data type ID " << it->first;
+    }
+  }
+  EXPECT_EQ(seen.size(), 2U);  // VehicleState, ExternalPose
+}
+
 }  // namespace
 }  // namespace windhover::tools::dsdl
