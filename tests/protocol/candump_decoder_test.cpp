@@ -104,6 +104,101 @@ TEST(CandumpDecoder, ReassemblesAMultiFrameEscStatus) {
   EXPECT_EQ(decoder.decoded_count("esc.Status"), 1U);
 }
 
+// The two transfers below were made with pack() and frames() of data/make_example_candump.py (an
+// implementation of the wire rules independent of the C++ encoder; python3):
+//   imu = pack([(0x02030405060708, 56), (f32(0.5), 32)] + halves(1, -2, 0.5) + f32s(0.25, 0, -1)
+//              + halves(0, 0, -9.8125) + f32s(0.125, 0, -2) + halves(0.5, 0.25, 0.125))
+//   frames(message_id(16, 1003, 30), imu, 0x8280632C40E574B5, 4)
+//   fix2 = pack(the fields of sensor_messages_test.cpp's sample_fix2() with covariance [0.5, -0.25]
+//               and one ECEFPositionVelocity: velocity [1, 2, -0.5], position [-1, 1, 0x123456789],
+//               covariance [1])
+//   frames(message_id(20, 1063, 31), fix2, 0xCA41E7000F37435F, 11)
+// where f32(x) is the IEEE bit pattern of x and halves(...) are (half(x), 16) fields.
+
+TEST(CandumpDecoder, ReassemblesAnEightFrameRawImu) {
+  // 53-byte payload (47 + 3 covariance entries): 8 frames.
+  CandumpDecoder decoder;
+  const Lines out = run(decoder, {
+                                     "(1700000001.000100) vcan0 1003EB1E#F7A2080706050484",
+                                     "(1700000001.000200) vcan0 1003EB1E#03020000003F0024",
+                                     "(1700000001.000300) vcan0 1003EB1E#3C00C00038000004",
+                                     "(1700000001.000400) vcan0 1003EB1E#803E000000000024",
+                                     "(1700000001.000500) vcan0 1003EB1E#0080BF0000000004",
+                                     "(1700000001.000600) vcan0 1003EB1E#E8C80000003E0024",
+                                     "(1700000001.000700) vcan0 1003EB1E#000000000000C004",
+                                     "(1700000001.000800) vcan0 1003EB1E#00380034003064",
+                                 });
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0],
+            "(1700000001.000100) vcan0 prio=16 src=30 ahrs.RawIMU tid=4 timestamp_usec=566265752454920 "
+            "integration_interval=0.5 rate_gyro_latest=[1,-2,0.5] rate_gyro_integral=[0.25,0,-1] "
+            "accelerometer_latest=[0,0,-9.8125] accelerometer_integral=[0.125,0,-2] covariance=[0.5,0.25,0.125]");
+  EXPECT_EQ(decoder.decoded_count("ahrs.RawIMU"), 1U);
+  EXPECT_EQ(decoder.decode_error_count(), 0U);
+}
+
+TEST(CandumpDecoder, ReassemblesAThirteenFrameFix2WithItsEcefSolution) {
+  // 83-byte payload (50 + 2 covariance entries + a 29-byte ECEFPositionVelocity): 13 frames.
+  CandumpDecoder decoder;
+  const Lines out = run(decoder, {
+                                     "(1700000001.000900) vcan0 1404271F#2B4FE8030000008B",
+                                     "(1700000001.001000) vcan0 1404271F#0000CDAB8967452B",
+                                     "(1700000001.001100) vcan0 1404271F#2301600012E0D10B",
+                                     "(1700000001.001200) vcan0 1404271F#5226EA87613F082B",
+                                     "(1700000001.001300) vcan0 1404271F#1627BFFAC0D8000B",
+                                     "(1700000001.001400) vcan0 1404271F#0000803F0000002B",
+                                     "(1700000001.001500) vcan0 1404271F#BF0000803E3B200B",
+                                     "(1700000001.001600) vcan0 1404271F#42003800B4003E2B",
+                                     "(1700000001.001700) vcan0 1404271F#0000803F0000000B",
+                                     "(1700000001.001800) vcan0 1404271F#40000000BFFFFF2B",
+                                     "(1700000001.001900) vcan0 1404271F#FFFFF0100000000B",
+                                     "(1700000001.002000) vcan0 1404271F#896745231001002B",
+                                     "(1700000001.002100) vcan0 1404271F#3C4B",
+                                 });
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0],
+            "(1700000001.000900) vcan0 prio=20 src=31 gnss.Fix2 tid=11 timestamp_usec=1000 "
+            "gnss_timestamp_usec=320255973501901 gnss_time_standard=3(GPS) num_leap_seconds=18 "
+            "longitude_deg_1e8=-12241940000 latitude_deg_1e8=3777490000 height_ellipsoid_mm=-25000 "
+            "height_msl_mm=7000 ned_velocity=[1,-0.5,0.25] sats_used=14 status=3(3D_FIX) mode=2(RTK) sub_mode=1 "
+            "covariance=[0.5,-0.25] pdop=1.5 ecef_position_velocity=[{velocity_xyz=[1,2,-0.5] "
+            "position_xyz_mm=[-1,1,4886718345] covariance=[1]}]");
+  EXPECT_EQ(decoder.decoded_count("gnss.Fix2"), 1U);
+  EXPECT_EQ(decoder.decode_error_count(), 0U);
+}
+
+TEST(CandumpDecoder, PrintsTheSingleFrameSensorTypesAndExternalPose) {
+  // Made like the transfers above: StaticPressure (101325 Pa, 4 Pa^2), StaticTemperature
+  // (288.15 K -> 288.25, 0.5 K^2), MagneticFieldStrength2 without covariance, and a 5-frame
+  // ExternalPose (sensor_messages_test.cpp's kExternalPosePayload) on vendor ID 20918.
+  CandumpDecoder decoder;
+  const Lines out = run(decoder, {
+                                     "(1700000002.000100) vcan0 10040428#80E6C5470044C0",
+                                     "(1700000002.000200) vcan0 10040528#815C0038C1",
+                                     "(1700000002.000300) vcan0 1003EA29#02003400B8003CC2",
+                                     "(1700000002.000400) vcan0 0851B614#CA60452301EFCD83",
+                                     "(1700000002.000500) vcan0 0851B614#AB000000C03F0023",
+                                     "(1700000002.000600) vcan0 0851B614#0010C00000403F03",
+                                     "(1700000002.000700) vcan0 0851B614#002C002C00300023",
+                                     "(1700000002.000800) vcan0 0851B614#00C0BF00348043",
+                                 });
+  ASSERT_EQ(out.size(), 4U);
+  EXPECT_EQ(out[0],
+            "(1700000002.000100) vcan0 prio=16 src=40 air_data.StaticPressure tid=0 static_pressure=101325 "
+            "static_pressure_variance=4");
+  EXPECT_EQ(out[1],
+            "(1700000002.000200) vcan0 prio=16 src=40 air_data.StaticTemperature tid=1 static_temperature=288.25 "
+            "static_temperature_variance=0.5");
+  EXPECT_EQ(out[2],
+            "(1700000002.000300) vcan0 prio=16 src=41 ahrs.MagneticFieldStrength2 tid=2 sensor_id=2 "
+            "magnetic_field_ga=[0.25,-0.5,1] magnetic_field_covariance=[]");
+  EXPECT_EQ(out[3],
+            "(1700000002.000400) vcan0 prio=8 src=20 windhover.ExternalPose tid=3 timestamp_usec=188900966474565 "
+            "position_m=[1.5,-2.25,0.75] position_std_m=[0.0625,0.0625,0.125] yaw_rad=-1.5 yaw_std_rad=0.25 "
+            "yaw_valid=true");
+  EXPECT_EQ(decoder.decode_error_count(), 0U);
+}
+
 TEST(CandumpDecoder, ReportsRejectedFramesWithTheirCounter) {
   CandumpDecoder decoder;
   const Lines out = run(decoder, {
