@@ -109,5 +109,70 @@ int main(int argc, char** argv) {
   state.body_rate_rad_s = {0.5F, -0.25F, 0.125F};
   state.flags = VehicleState::kFlagValid;
   write(root, "fuzz_msg_vehiclestate", "hover", state);
+
+  RawImu imu;
+  imu.timestamp_usec = 1234567;
+  imu.integration_interval = 0.0025F;
+  imu.rate_gyro_latest = {0.1F, -0.2F, 0.05F};
+  imu.rate_gyro_integral = {0.00025F, -0.0005F, 0.000125F};
+  imu.accelerometer_latest = {0.0F, 0.0F, -9.81F};
+  imu.accelerometer_integral = {0.0F, 0.0F, -0.0245F};
+  write(root, "fuzz_msg_rawimu", "no_covariance", imu);
+  for (int i = 0; i < 6; ++i) {
+    (void)imu.covariance.push_back(1e-4F * static_cast<float>(i + 1));
+  }
+  write(root, "fuzz_msg_rawimu", "diagonal_covariance", imu);
+
+  StaticPressure pressure;
+  pressure.static_pressure = 101325.0F;
+  pressure.static_pressure_variance = 4.0F;
+  write(root, "fuzz_msg_staticpressure", "sea_level", pressure);
+
+  StaticTemperature temperature;
+  temperature.static_temperature = 288.15F;
+  temperature.static_temperature_variance = 0.5F;
+  write(root, "fuzz_msg_statictemperature", "standard_day", temperature);
+
+  MagneticFieldStrength2 magnetic;
+  magnetic.sensor_id = 1;
+  magnetic.magnetic_field_ga = {0.21F, -0.05F, 0.43F};
+  write(root, "fuzz_msg_magneticfieldstrength2", "no_covariance", magnetic);
+  for (int i = 0; i < 3; ++i) {
+    (void)magnetic.magnetic_field_covariance.push_back(1e-3F);
+  }
+  write(root, "fuzz_msg_magneticfieldstrength2", "diagonal_covariance", magnetic);
+
+  GnssFix2 fix;
+  fix.timestamp_usec = 1234567;
+  fix.gnss_timestamp_usec = 1'700'000'000'000'000ULL;
+  fix.gnss_time_standard = GnssFix2::kGnssTimeStandardUtc;
+  fix.num_leap_seconds = 18;
+  fix.longitude_deg_1e8 = 854170000LL;
+  fix.latitude_deg_1e8 = 4737690000LL;
+  fix.height_ellipsoid_mm = 456000;
+  fix.height_msl_mm = 408000;
+  fix.ned_velocity = {0.1F, -0.05F, 0.0F};
+  fix.sats_used = 17;
+  fix.status = GnssFix2::kStatus3dFix;
+  fix.pdop = 1.2F;
+  write(root, "fuzz_msg_gnssfix2", "no_covariance", fix);
+  for (int i = 0; i < 6; ++i) {
+    (void)fix.covariance.push_back(0.25F);
+  }
+  EcefPositionVelocity ecef;
+  ecef.velocity_xyz = {0.1F, 0.0F, -0.05F};
+  ecef.position_xyz_mm = {4278386000LL, 642556000LL, 4670893000LL};
+  (void)ecef.covariance.push_back(0.5F);
+  (void)fix.ecef_position_velocity.push_back(ecef);
+  write(root, "fuzz_msg_gnssfix2", "covariance_and_ecef", fix);
+
+  ExternalPose pose;
+  pose.timestamp_usec = 1234567;
+  pose.position_m = {0.5F, -1.25F, 1.0F};
+  pose.position_std_m = {0.001F, 0.001F, 0.002F};
+  pose.yaw_rad = 0.3F;
+  pose.yaw_std_rad = 0.01F;
+  pose.yaw_valid = true;
+  write(root, "fuzz_msg_externalpose", "mocap", pose);
   return 0;
 }
