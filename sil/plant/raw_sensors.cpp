@@ -45,6 +45,103 @@ double mean_sin(double a, double b) {
 
 }  // namespace
 
+const char* fault_sensor_name(FaultSensor sensor) {
+  switch (sensor) {
+    case FaultSensor::kBaro:
+      return "baro";
+    case FaultSensor::kMag:
+      return "mag";
+    case FaultSensor::kGnss:
+      return "gnss";
+    case FaultSensor::kExt:
+      return "ext";
+    case FaultSensor::kImu:
+      break;
+  }
+  return "imu";
+}
+
+const char* fault_kind_name(FaultKind kind) {
+  switch (kind) {
+    case FaultKind::kStuck:
+      return "stuck";
+    case FaultKind::kLost:
+      return "lost";
+    case FaultKind::kOffset:
+      return "offset";
+    case FaultKind::kNoise:
+      return "noise";
+    case FaultKind::kNone:
+      break;
+  }
+  return "none";
+}
+
+const SensorFault* RawSensorModel::fault_at(FaultSensor sensor, std::uint64_t t_us) const {
+  const double t_s = static_cast<double>(t_us) / kUsPerS;
+  for (const SensorFault& f : params_.faults) {
+    if (f.kind != FaultKind::kNone && f.sensor == sensor && t_s >= f.start_s &&
+        (f.duration_s == 0.0 || t_s < f.start_s + f.duration_s)) {
+      return &f;
+    }
+  }
+  return nullptr;
+}
+
+double RawSensorModel::noise_scale(FaultSensor sensor, std::uint64_t t_us) const {
+  const SensorFault* f = fault_at(sensor, t_us);
+  return f != nullptr && f->kind == FaultKind::kNoise ? f->magnitude : 1.0;
+}
+
+namespace {
+void add_offset(hal::ImuSample& s, double m) { s.gyro_rad_s[0] += static_cast<float>(m); }
+void add_offset(hal::BaroSample& s, double m) { s.pressure_Pa += static_cast<float>(m); }
+void add_offset(hal::MagSample& s, double m) { s.field_gauss[0] += static_cast<float>(m); }
+void add_offset(hal::GnssSample& s, double m) { s.position_m[0] += static_cast<float>(m); }
+void add_offset(hal::ExtPositionSample& s, double m) { s.position_m[0] += static_cast<float>(m); }
+
+// A stuck sensor repeats its readings; its time, sequence and (for the late sensors) the
+// measurement time stay those of the new sample.
+void keep_readings(hal::ImuSample& s, const hal::ImuSample& good) {
+  s.gyro_rad_s = good.gyro_rad_s;
+  s.accel_m_s2 = good.accel_m_s2;
+}
+void keep_readings(hal::BaroSample& s, const hal::BaroSample& good) {
+  s.pressure_Pa = good.pressure_Pa;
+  s.temperature_K = good.temperature_K;
+}
+void keep_readings(hal::MagSample& s, const hal::MagSample& good) { s.field_gauss = good.field_gauss; }
+void keep_readings(hal::GnssSample& s, const hal::GnssSample& good) {
+  s.position_m = good.position_m;
+  s.velocity_m_s = good.velocity_m_s;
+}
+void keep_readings(hal::ExtPositionSample& s, const hal::ExtPositionSample& good) {
+  s.position_m = good.position_m;
+  s.yaw_rad = good.yaw_rad;
+}
+}  // namespace
+
+template <typename Sample>
+bool RawSensorModel::apply_fault(FaultSensor sensor, std::uint64_t t_us, Sample& sample, Sample& last_good,
+                                 bool& have_good) {
+  const SensorFault* f = fault_at(sensor, t_us);
+  const FaultKind kind = f != nullptr ? f->kind : FaultKind::kNone;
+  if (kind == FaultKind::kLost) {
+    return false;
+  }
+  if (kind == FaultKind::kStuck && have_good) {
+    keep_readings(sample, last_good);
+    return true;
+  }
+  if (kind == FaultKind::kOffset) {
+    add_offset(sample, f->magnitude);
+    return true;
+  }
+  last_good = sample;
+  have_good = true;
+  return true;
+}
+
 const char* profile_name(SensorProfile profile) { return profile == SensorProfile::kIndoor ? "indoor" : "outdoor"; }
 
 Eigen::Quaterniond attitude_quaternion(const Eigen::Vector3d& euler_rad) {
@@ -61,8 +158,17 @@ RawSensorModel::RawSensorModel(const RawSensorParams& params, double gravity_m_s
                                   " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
     }
   });
-  if (!std::isfinite(params_.imu_fault_time_s) || params_.imu_fault_time_s < 0.0) {
-    throw std::invalid_argument("sensor parameter 'imu_fault_time_s' must be a time >= 0 s");
+  for (const SensorFault& f : params_.faults) {
+    if (f.kind == FaultKind::kNone) {
+      continue;
+    }
+    const std::string name = std::string("sensor fault ") + fault_sensor_name(f.sensor) + ":" + fault_kind_name(f.kind);
+    if (!std::isfinite(f.start_s) || f.start_s < 0.0 || !std::isfinite(f.duration_s) || f.duration_s < 0.0) {
+      throw std::invalid_argument(name + ": start and duration must be times >= 0 s");
+    }
+    if (!std::isfinite(f.magnitude) || (f.kind == FaultKind::kNoise && f.magnitude < 0.0)) {
+      throw std::invalid_argument(name + ": the magnitude must be finite (a noise factor >= 0)");
+    }
   }
   if (!(gravity_m_s2 > 0.0)) {
     throw std::invalid_argument("sensor model: gravity must be positive");
@@ -111,6 +217,7 @@ void RawSensorModel::reset() {
   next_baro_us_ = next_mag_us_ = next_gnss_us_ = next_ext_us_ = 0;
   last_gnss_us_ = 0;
   imu_seq_ = baro_seq_ = mag_seq_ = gnss_seq_ = ext_seq_ = 0;
+  have_imu_ = have_baro_ = have_mag_ = have_gnss_ = have_ext_ = false;
   imu.clear();
   baro.clear();
   mag.clear();
@@ -189,8 +296,9 @@ void RawSensorModel::sample_imu(const TruthInterval& in) {
   // Bias instability as a random walk; white noise on top.
   gyro_bias_ += normal3(imu_rng_, p.gyro_bias_random_walk_rad_s2_sqrt_hz * std::sqrt(dt));
   accel_bias_ += normal3(imu_rng_, p.accel_bias_random_walk_m_s3_sqrt_hz * std::sqrt(dt));
-  gyro += gyro_bias_ + normal3(imu_rng_, p.gyro_noise_density_rad_s_sqrt_hz / std::sqrt(dt));
-  accel += accel_bias_ + normal3(imu_rng_, p.accel_noise_density_m_s2_sqrt_hz / std::sqrt(dt));
+  const double k = noise_scale(FaultSensor::kImu, in.end_us);
+  gyro += gyro_bias_ + normal3(imu_rng_, k * p.gyro_noise_density_rad_s_sqrt_hz / std::sqrt(dt));
+  accel += accel_bias_ + normal3(imu_rng_, k * p.accel_noise_density_m_s2_sqrt_hz / std::sqrt(dt));
 
   hal::ImuSample s;
   s.timestamp_us = in.end_us;
@@ -199,18 +307,9 @@ void RawSensorModel::sample_imu(const TruthInterval& in) {
   s.gyro_rad_s = to_float3(gyro);
   s.accel_m_s2 = to_float3(accel);
   s.dt_s = static_cast<float>(dt);
-  const bool failed = params_.imu_fault != ImuFault::kNone &&
-                      static_cast<double>(in.end_us) >= params_.imu_fault_time_s * kUsPerS && imu_seq_ > 1;
-  if (failed && params_.imu_fault == ImuFault::kLost) {
-    return;
+  if (apply_fault(FaultSensor::kImu, in.end_us, s, last_imu_, have_imu_)) {
+    imu.push(s);
   }
-  if (failed) {  // kStuck: the last good values again, with this interval's time and sequence
-    s.gyro_rad_s = last_imu_.gyro_rad_s;
-    s.accel_m_s2 = last_imu_.accel_m_s2;
-  } else {
-    last_imu_ = s;
-  }
-  imu.push(s);
 }
 
 void RawSensorModel::sample_baro(const PlantState& x, std::uint64_t t_us) {
@@ -220,10 +319,12 @@ void RawSensorModel::sample_baro(const PlantState& x, std::uint64_t t_us) {
   s.timestamp_us = t_us;
   s.sequence = baro_seq_++;
   s.valid = true;
-  const double noise_Pa = p.noise_Pa * baro_rng_.normal();
+  const double noise_Pa = noise_scale(FaultSensor::kBaro, t_us) * p.noise_Pa * baro_rng_.normal();
   s.pressure_Pa = static_cast<float>(isa_pressure_Pa(p.origin_altitude_m + x.position_m.z()) + baro_drift_Pa_ + noise_Pa);
   s.temperature_K = static_cast<float>(p.die_temperature_K);
-  baro.push(s);
+  if (apply_fault(FaultSensor::kBaro, t_us, s, last_baro_, have_baro_)) {
+    baro.push(s);
+  }
 }
 
 void RawSensorModel::sample_mag(const PlantState& x, std::uint64_t t_us) {
@@ -231,13 +332,15 @@ void RawSensorModel::sample_mag(const PlantState& x, std::uint64_t t_us) {
   const Eigen::Quaterniond q = attitude_quaternion(x.attitude_rad);
   const Eigen::Vector3d hard_iron(p.hard_iron_residual_gauss[0], p.hard_iron_residual_gauss[1],
                                   p.hard_iron_residual_gauss[2]);
-  const Eigen::Vector3d body = q.conjugate() * field_world_ + hard_iron + normal3(mag_rng_, p.noise_gauss);
+  const Eigen::Vector3d body = q.conjugate() * field_world_ + hard_iron + normal3(mag_rng_, noise_scale(FaultSensor::kMag, t_us) * p.noise_gauss);
   hal::MagSample s;
   s.timestamp_us = t_us;
   s.sequence = mag_seq_++;
   s.valid = true;
   s.field_gauss = to_float3(body);
-  mag.push(s);
+  if (apply_fault(FaultSensor::kMag, t_us, s, last_mag_, have_mag_)) {
+    mag.push(s);
+  }
 }
 
 // Receiver error: a first-order Gauss-Markov process per axis (stationary sigma as configured,
@@ -253,9 +356,10 @@ void RawSensorModel::sample_gnss(const PlantState& x, std::uint64_t t_us) {
   for (int i = 0; i < 3; ++i) {
     gnss_slow_error_m_(i) = phi * gnss_slow_error_m_(i) + drive * sigma(i) * gnss_rng_.normal();
   }
-  gnss_error_m_ = gnss_slow_error_m_ + normal3(gnss_rng_, p.white_position_noise_m);
+  const double k = noise_scale(FaultSensor::kGnss, t_us);
+  gnss_error_m_ = gnss_slow_error_m_ + normal3(gnss_rng_, k * p.white_position_noise_m);
   const Eigen::Vector3d position = x.position_m + gnss_error_m_;
-  const Eigen::Vector3d velocity = x.velocity_m_s + normal3(gnss_rng_, p.velocity_sigma_m_s);
+  const Eigen::Vector3d velocity = x.velocity_m_s + normal3(gnss_rng_, k * p.velocity_sigma_m_s);
 
   hal::GnssSample s;
   s.fix_time_us = t_us;
@@ -269,7 +373,9 @@ void RawSensorModel::sample_gnss(const PlantState& x, std::uint64_t t_us) {
   s.horizontal_accuracy_m = static_cast<float>(std::hypot(p.horizontal_sigma_m, p.white_position_noise_m));
   s.vertical_accuracy_m = static_cast<float>(std::hypot(p.vertical_sigma_m, p.white_position_noise_m));
   s.speed_accuracy_m_s = static_cast<float>(p.velocity_sigma_m_s);
-  gnss_pending_.push(s);
+  if (apply_fault(FaultSensor::kGnss, t_us, s, last_gnss_, have_gnss_)) {
+    gnss_pending_.push(s);
+  }
 }
 
 void RawSensorModel::sample_ext(const PlantState& x, std::uint64_t t_us) {
@@ -279,7 +385,7 @@ void RawSensorModel::sample_ext(const PlantState& x, std::uint64_t t_us) {
   s.timestamp_us = t_us + static_cast<std::uint64_t>(std::llround(p.latency_s * kUsPerS));
   s.sequence = ext_seq_++;
   s.valid = true;
-  s.position_m = to_float3(x.position_m + normal3(ext_rng_, p.position_sigma_m));
+  s.position_m = to_float3(x.position_m + normal3(ext_rng_, noise_scale(FaultSensor::kExt, t_us) * p.position_sigma_m));
   s.position_std_m = {static_cast<float>(p.position_sigma_m), static_cast<float>(p.position_sigma_m),
                       static_cast<float>(p.position_sigma_m)};
   // Yaw of the attitude as Z-Y-X Euler angles, wrapped to [-pi, pi] as a tracker reports it.
@@ -287,7 +393,9 @@ void RawSensorModel::sample_ext(const PlantState& x, std::uint64_t t_us) {
   s.yaw_rad = static_cast<float>(yaw);
   s.yaw_std_rad = static_cast<float>(p.yaw_sigma_rad);
   s.yaw_valid = true;
-  ext_pending_.push(s);
+  if (apply_fault(FaultSensor::kExt, t_us, s, last_ext_, have_ext_)) {
+    ext_pending_.push(s);
+  }
 }
 
 void RawSensorModel::deliver_pending(std::uint64_t up_to_us) {

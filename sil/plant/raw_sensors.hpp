@@ -87,15 +87,32 @@ enum class SensorProfile : std::uint8_t {
   kIndoor = 1,   // IMU, barometer, magnetometer, motion capture (no GNSS)
 };
 
-// An injected IMU failure (the fault flights): from fault_time_s of board time on, the IMU
-// repeats its last reading with fresh timestamps (a frozen register or driver: kStuck) or sends
-// nothing (kLost).
-enum class ImuFault : std::uint8_t { kNone = 0, kStuck = 1, kLost = 2 };
+// An injected sensor failure (the fault flights, as PX4's simulator offers them), active from
+// start_s of board time for duration_s (0: to the end of the flight):
+//   kStuck  the last good reading again, with fresh timestamps (a frozen register or driver)
+//   kLost   no samples at all
+//   kOffset magnitude added: IMU gyro x (rad/s), barometer pressure (Pa), magnetometer field x
+//           (gauss), GNSS or motion-capture position north (m: a jump)
+//   kNoise  the sensor's white noise multiplied by magnitude
+enum class FaultSensor : std::uint8_t { kImu = 0, kBaro, kMag, kGnss, kExt };
+enum class FaultKind : std::uint8_t { kNone = 0, kStuck, kLost, kOffset, kNoise };
+
+struct SensorFault {
+  FaultSensor sensor{FaultSensor::kImu};
+  FaultKind kind{FaultKind::kNone};
+  double start_s{0.0};
+  double duration_s{0.0};
+  double magnitude{0.0};
+};
+inline constexpr std::size_t kMaxSensorFaults = 4;
+
+// "imu", "baro", "mag", "gnss", "ext"; "stuck", "lost", "offset", "noise".
+[[nodiscard]] const char* fault_sensor_name(FaultSensor sensor);
+[[nodiscard]] const char* fault_kind_name(FaultKind kind);
 
 struct RawSensorParams {
   SensorProfile profile{SensorProfile::kOutdoor};
-  ImuFault imu_fault{ImuFault::kNone};
-  double imu_fault_time_s{0.0};
+  std::array<SensorFault, kMaxSensorFaults> faults{};  // kind kNone: unused
   ImuModelParams imu{};
   BaroModelParams baro{};
   MagModelParams mag{};
@@ -243,7 +260,24 @@ class RawSensorModel {
   std::uint64_t next_gnss_us_{0};
   std::uint64_t next_ext_us_{0};
   std::uint64_t last_gnss_us_{0};
+  // The fault active for `sensor` at board time t_us (null if none), and the last good sample
+  // of each sensor for kStuck.
+  [[nodiscard]] const SensorFault* fault_at(FaultSensor sensor, std::uint64_t t_us) const;
+  [[nodiscard]] double noise_scale(FaultSensor sensor, std::uint64_t t_us) const;
+  // Applies a stuck, lost or offset fault to a sample about to be queued; false: do not queue it.
+  template <typename Sample>
+  bool apply_fault(FaultSensor sensor, std::uint64_t t_us, Sample& sample, Sample& last_good, bool& have_good);
+
   hal::ImuSample last_imu_{};
+  hal::BaroSample last_baro_{};
+  hal::MagSample last_mag_{};
+  hal::GnssSample last_gnss_{};
+  hal::ExtPositionSample last_ext_{};
+  bool have_imu_{false};
+  bool have_baro_{false};
+  bool have_mag_{false};
+  bool have_gnss_{false};
+  bool have_ext_{false};
   std::uint32_t imu_seq_{0};
   std::uint32_t baro_seq_{0};
   std::uint32_t mag_seq_{0};

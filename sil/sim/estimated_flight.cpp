@@ -43,9 +43,11 @@ std::string unflyable_reason(const estimation::Health& h) {
   return "no height";
 }
 
-// An IMU fault is given in mission time; the sensors run on board time, preflight_s ahead.
+// Faults are given in mission time; the sensors run on board time, preflight_s ahead.
 RawSensorParams with_fault_on_board_time(RawSensorParams p, double preflight_s) {
-  p.imu_fault_time_s += preflight_s;
+  for (SensorFault& f : p.faults) {
+    f.start_s += preflight_s;
+  }
   return p;
 }
 

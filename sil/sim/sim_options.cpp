@@ -57,6 +57,45 @@ std::string one_of(const std::string& option, const std::string& text, const std
 
 }  // namespace
 
+SensorFault parse_sensor_fault(const std::string& spec) {
+  std::vector<std::string> parts;
+  std::size_t from = 0;
+  while (true) {
+    const std::size_t colon = spec.find(':', from);
+    parts.push_back(spec.substr(from, colon == std::string::npos ? std::string::npos : colon - from));
+    if (colon == std::string::npos) {
+      break;
+    }
+    from = colon + 1;
+  }
+  const std::string option = "--sensor-fault " + spec;
+  if (parts.size() < 3 || parts.size() > 5) {
+    throw UsageError(option + ": expected SENSOR:KIND:START_S[:DURATION_S[:MAGNITUDE]], e.g. gnss:offset:10:2:20");
+  }
+  SensorFault f;
+  const std::string sensor = one_of(option + ": SENSOR", parts[0], {"imu", "baro", "mag", "gnss", "ext"});
+  f.sensor = sensor == "imu"    ? FaultSensor::kImu
+             : sensor == "baro" ? FaultSensor::kBaro
+             : sensor == "mag"  ? FaultSensor::kMag
+             : sensor == "gnss" ? FaultSensor::kGnss
+                                : FaultSensor::kExt;
+  const std::string kind = one_of(option + ": KIND", parts[1], {"stuck", "lost", "offset", "noise"});
+  f.kind = kind == "stuck" ? FaultKind::kStuck : kind == "lost" ? FaultKind::kLost
+           : kind == "offset" ? FaultKind::kOffset : FaultKind::kNoise;
+  f.start_s = parse_number(option + ": START_S", parts[2], 0.0, 3600.0);
+  f.duration_s = parts.size() > 3 ? parse_number(option + ": DURATION_S", parts[3], 0.0, 3600.0) : 0.0;
+  if (parts.size() > 4) {
+    f.magnitude = parse_number(option + ": MAGNITUDE", parts[4], -1e5, 1e5);
+  }
+  if ((f.kind == FaultKind::kOffset || f.kind == FaultKind::kNoise) && parts.size() < 5) {
+    throw UsageError(option + ": " + kind + " needs a MAGNITUDE (the fifth field)");
+  }
+  if (f.kind == FaultKind::kNoise && f.magnitude < 0.0) {
+    throw UsageError(option + ": a noise factor must be >= 0");
+  }
+  return f;
+}
+
 std::string sim_usage() {
   std::string s =
       "usage: windhover-sim [--scenario NAME] --out DIR [options]\n"
@@ -87,6 +126,11 @@ std::string sim_usage() {
       "  --sensors P          estimate only: outdoor (GNSS) or indoor (motion capture); default outdoor\n"
       "  --preflight-s S      estimate only: still time before the mission for alignment, 1.5 to 60\n"
       "                       (default 5)\n"
+      "  --sensor-fault F     estimate only, up to 4: SENSOR:KIND:START_S[:DURATION_S[:MAGNITUDE]] with\n"
+      "                       SENSOR imu|baro|mag|gnss|ext and KIND stuck|lost|offset|noise, times in\n"
+      "                       mission seconds (duration 0: to the end); offset adds MAGNITUDE (imu:\n"
+      "                       gyro x rad/s, baro: Pa, mag: field x gauss, gnss/ext: metres north, a\n"
+      "                       jump), noise multiplies the sensor's noise by it\n"
       "  --list               list the scenarios\n"
       "  --help               this text\n";
   return s;
@@ -146,14 +190,22 @@ SimOptions parse_sim_options(const std::vector<std::string>& args, bool require_
       o.state_source = one_of(a, value(), {"truth", "estimate"});
     } else if (a == "--sensors") {
       o.sensors = one_of(a, value(), {"outdoor", "indoor"});
+    } else if (a == "--sensor-fault") {
+      const std::string spec = value();
+      if (o.sensor_faults.size() == kMaxSensorFaults) {
+        throw UsageError("--sensor-fault: at most " + std::to_string(kMaxSensorFaults) + " faults per flight");
+      }
+      (void)parse_sensor_fault(spec);  // checked here, so that the error names the option
+      o.sensor_faults.push_back(spec);
     } else if (a == "--preflight-s") {
       o.preflight_s = parse_number(a, value(), 1.5, 60.0);
     } else {
       throw UsageError("unknown option '" + a + "'; see --help");
     }
   }
-  if (o.state_source == "truth" && (o.sensors != "outdoor" || o.preflight_s)) {
-    throw UsageError("--sensors and --preflight-s apply to the estimator's flight; add --state-source estimate");
+  if (o.state_source == "truth" && (o.sensors != "outdoor" || o.preflight_s || !o.sensor_faults.empty())) {
+    throw UsageError("--sensors, --preflight-s and --sensor-fault apply to the estimator's flight; add "
+                     "--state-source estimate");
   }
   if (o.state_source == "estimate" && (o.noise || o.delay_steps != 0)) {
     throw UsageError("--noise and --delay-steps act on the true state; with --state-source estimate the noise and "
@@ -216,6 +268,9 @@ RunConfig make_run_config(const SimOptions& o) {
   cfg.state_source = o.state_source == "estimate" ? StateSource::kEstimate : StateSource::kTruth;
   cfg.sensors.profile = o.sensors == "indoor" ? SensorProfile::kIndoor : SensorProfile::kOutdoor;
   cfg.preflight_s = o.preflight_s.value_or(cfg.preflight_s);
+  for (std::size_t i = 0; i < o.sensor_faults.size(); ++i) {
+    cfg.sensors.faults[i] = parse_sensor_fault(o.sensor_faults[i]);
+  }
   return cfg;
 }
 

@@ -35,6 +35,7 @@ struct SimOptions {
   std::string state_source{"truth"};  // truth | estimate
   std::string sensors{"outdoor"};     // outdoor | indoor (estimate only)
   std::optional<double> preflight_s;
+  std::vector<std::string> sensor_faults;  // SENSOR:KIND:START_S[:DURATION_S[:MAGNITUDE]], estimate only
 };
 
 // Throws UsageError. require_out: --out DIR must be given (windhover-sim; the plant node has none).
@@ -46,5 +47,9 @@ struct RunConfig;
 [[nodiscard]] RunConfig make_run_config(const SimOptions& options);
 
 [[nodiscard]] std::string sim_usage();
+
+// One --sensor-fault value; throws UsageError naming what is wrong.
+struct SensorFault;
+[[nodiscard]] SensorFault parse_sensor_fault(const std::string& spec);
 
 }  // namespace windhover::sil

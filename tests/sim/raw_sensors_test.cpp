@@ -246,11 +246,10 @@ TEST(RawSensors, MotionCaptureIndoorsArrivesLateAndNoGnss) {
 }
 
 TEST(RawSensors, StuckImuRepeatsItsValuesAndLostImuSendsNothing) {
-  for (const ImuFault fault : {ImuFault::kStuck, ImuFault::kLost}) {
+  for (const FaultKind fault : {FaultKind::kStuck, FaultKind::kLost}) {
     RawSensorParams p = quiet();
     p.imu.gyro_noise_density_rad_s_sqrt_hz = 4.887e-5;
-    p.imu_fault = fault;
-    p.imu_fault_time_s = 0.0105;
+    p.faults[0] = SensorFault{FaultSensor::kImu, fault, 0.0105, 0.0, 0.0};
     RawSensorModel m(p, kG, 1);
     const PlantState x = at({0, 0, 0});
     hal::ImuSample last_good;
@@ -262,7 +261,7 @@ TEST(RawSensors, StuckImuRepeatsItsValuesAndLostImuSendsNothing) {
       if (t + 1000 < 10500) {
         ASSERT_TRUE(got);
         last_good = s;
-      } else if (fault == ImuFault::kLost) {
+      } else if (fault == FaultKind::kLost) {
         EXPECT_FALSE(got) << t;
       } else {
         ASSERT_TRUE(got);
@@ -271,7 +270,7 @@ TEST(RawSensors, StuckImuRepeatsItsValuesAndLostImuSendsNothing) {
         ++after;
       }
     }
-    EXPECT_EQ(after, fault == ImuFault::kStuck ? 10 : 0);
+    EXPECT_EQ(after, fault == FaultKind::kStuck ? 10 : 0);
   }
 }
 

@@ -48,8 +48,37 @@ INSTANTIATE_TEST_SUITE_P(
         BadOption{{"--out", "x", "--scenario", "loop"}, "unknown scenario 'loop'; known scenarios: paper, hover"},
         BadOption{{"--out", "x", "--fidelity", "high"}, "--fidelity = 'high' is not one of: nominal, full"},
         BadOption{{"--out", "x", "--substeps", "2.5"}, "--substeps expects a whole number"},
-        BadOption{{"--out", "x", "--delay-steps", "65"}, "--delay-steps = 65 is out of range [0, 64]"}),
+        BadOption{{"--out", "x", "--delay-steps", "65"}, "--delay-steps = 65 is out of range [0, 64]"},
+        BadOption{{"--out", "x", "--state-source", "estimate", "--delay-steps", "2"},
+                  "--noise and --delay-steps act on the true state"},
+        BadOption{{"--out", "x", "--preflight-s", "3"}, "add --state-source estimate"},
+        BadOption{{"--out", "x", "--state-source", "estimate", "--sensor-fault", "gnss:melt:3"},
+                  "--sensor-fault gnss:melt:3: KIND = 'melt' is not one of: stuck, lost, offset, noise"},
+        BadOption{{"--out", "x", "--state-source", "estimate", "--sensor-fault", "gnss:lost:-1"},
+                  "--sensor-fault gnss:lost:-1: START_S = -1 is out of range [0, 3600]"},
+        BadOption{{"--out", "x", "--state-source", "estimate", "--sensor-fault", "a:b:1", "--sensor-fault", "a"},
+                  "--sensor-fault a:b:1: SENSOR = 'a' is not one of"}),
     [](const ::testing::TestParamInfo<BadOption>& p) { return "case" + std::to_string(p.index); });
+
+TEST(SimOptions, SensorFaultsParseIntoTheRun) {
+  const SimOptions o = parse_sim_options({"--out", "d", "--state-source", "estimate", "--sensors", "indoor",
+                                          "--sensor-fault", "ext:offset:10:0.5:0.25", "--sensor-fault", "baro:lost:3"});
+  const RunConfig cfg = make_run_config(o);
+  EXPECT_EQ(cfg.state_source, StateSource::kEstimate);
+  EXPECT_EQ(cfg.sensors.profile, SensorProfile::kIndoor);
+  EXPECT_EQ(cfg.sensors.faults[0].sensor, FaultSensor::kExt);
+  EXPECT_EQ(cfg.sensors.faults[0].kind, FaultKind::kOffset);
+  EXPECT_DOUBLE_EQ(cfg.sensors.faults[0].start_s, 10.0);
+  EXPECT_DOUBLE_EQ(cfg.sensors.faults[0].duration_s, 0.5);
+  EXPECT_DOUBLE_EQ(cfg.sensors.faults[0].magnitude, 0.25);
+  EXPECT_EQ(cfg.sensors.faults[1].sensor, FaultSensor::kBaro);
+  EXPECT_EQ(cfg.sensors.faults[1].kind, FaultKind::kLost);
+  EXPECT_EQ(cfg.sensors.faults[2].kind, FaultKind::kNone);
+  EXPECT_THROW((void)parse_sim_options({"--out", "d", "--state-source", "estimate", "--sensor-fault", "imu:lost:1",
+                                        "--sensor-fault", "imu:lost:2", "--sensor-fault", "imu:lost:3",
+                                        "--sensor-fault", "imu:lost:4", "--sensor-fault", "imu:lost:5"}),
+               UsageError);
+}
 
 TEST(SimOptions, DefaultsAndOverridesParse) {
   const SimOptions o = parse_sim_options({"--out", "d", "--scenario", "figure8", "--rate-hz", "400", "--seed", "7"});
