@@ -2,12 +2,12 @@
 # flight computer's can0 with boards/linux-aarch64).
 add_library(windhover_fc_options fc_options.cpp)
 target_include_directories(windhover_fc_options PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(windhover_fc_options PUBLIC windhover_compiled_settings windhover_hal_linux_can windhover_hal_linux
+target_link_libraries(windhover_fc_options PUBLIC windhover_compiled_settings windhover_estimation windhover_hal_linux_can windhover_hal_linux
   windhover_dronecan)
 windhover_strict_warnings(windhover_fc_options)
 
 add_executable(windhover-fc fc_main.cpp)
-target_link_libraries(windhover-fc PRIVATE windhover_fc_options windhover_app windhover_hal_linux windhover_dronecan
+target_link_libraries(windhover-fc PRIVATE windhover_fc_options windhover_app windhover_estimation windhover_hal_linux windhover_dronecan
   windhover_build_revision)
 windhover_strict_warnings(windhover-fc)
 install(TARGETS windhover-fc)

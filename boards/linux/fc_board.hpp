@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "firmware/app/estimated_state.hpp"
 #include "firmware/app/fc_node.hpp"
 #include "firmware/app/telemetry_record.hpp"
 #include "hal/can.hpp"
@@ -18,9 +19,28 @@ using hal::posix::SocketCanPort;
 
 using Node = app::FcNode<SocketCanPort>;
 
+// The state input: the plant's VehicleState as the node received it ...
 struct NodeState {
   Node* node;
+  void service(std::uint64_t /*now_us*/) {}
   [[nodiscard]] bool latest(hal::StateSample& out) const { return node->latest(out); }
+};
+
+// ... or the on-board estimator on the node's sensor queues, with the ESC telemetry's rotor speeds.
+using NodeEstimator = app::EstimatedState<decltype(app::FcSensorQueues::imu), decltype(app::FcSensorQueues::baro),
+                                          decltype(app::FcSensorQueues::mag), decltype(app::FcSensorQueues::gnss),
+                                          decltype(app::FcSensorQueues::ext)>;
+struct EstimatorState {
+  Node* node;
+  NodeEstimator* estimator;
+  void service(std::uint64_t now_us) { estimator->service(now_us); }
+  [[nodiscard]] bool latest(hal::StateSample& out) const {
+    if (!estimator->latest(out)) {
+      return false;
+    }
+    node->add_rotor_speeds(out);
+    return true;
+  }
 };
 struct NodeEsc {
   Node* node;
@@ -99,10 +119,10 @@ class LockstepClock {
   std::uint64_t now_ns_{1'000'000'000ULL};
 };
 
-template <typename Clock>
+template <typename Clock, typename State = NodeState>
 struct FcBoard {
   Clock clock;
-  NodeState state;
+  State state;
   NodeEsc esc;
   AutoArm arming;
   hal::posix::StreamTelemetry<app::TelemetryRecord>& telemetry;
@@ -110,6 +130,7 @@ struct FcBoard {
 
   void service(std::uint64_t now_us) {
     node->service(now_us);
+    state.service(now_us);
     arming.update(now_us, armed_seen);
   }
   bool armed_seen{false};

@@ -100,13 +100,13 @@ class StepLog {
   std::uint64_t rows_{0};
 };
 
-template <typename Clock>
-int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, const control::VehicleParams<float>& airframe,
-        const control::ControllerConfig& gains, std::FILE* log_file) {
+template <typename Clock, typename State>
+int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State state,
+        const control::VehicleParams<float>& airframe, const control::ControllerConfig& gains, std::FILE* log_file) {
   hal::posix::StreamTelemetry<app::TelemetryRecord> telemetry(stderr, &print_record);
-  using Board = FcBoard<Clock>;
+  using Board = FcBoard<Clock, State>;
   static_assert(hal::FlightBoard<Board, app::TelemetryRecord>);
-  Board board{clock, NodeState{&node}, NodeEsc{&node}, AutoArm(o.arm, static_cast<std::uint64_t>(o.arm_after_s * 1e6)),
+  Board board{clock, state, NodeEsc{&node}, AutoArm(o.arm, static_cast<std::uint64_t>(o.arm_after_s * 1e6)),
               telemetry, &node};
   auto loop = std::make_unique<app::FlightLoop<Board>>(board);
   app::LoopConfig config;
@@ -191,6 +191,13 @@ int main(int argc, char** argv) {
   node_config.esc_node_id = static_cast<std::uint8_t>(o.plant_node_id);
   node_config.esc_rate_hz = static_cast<float>(o.lockstep ? o.rate_hz : o.esc_rate_hz);
   node_config.use_frame_timestamps = !o.lockstep;
+  node_config.sensor_node_id = static_cast<std::uint8_t>(o.sensor_node_id);
+  node_config.gnss_delay_us = static_cast<std::uint64_t>(o.gnss_delay_ms * 1000.0);
+  node_config.ext_delay_us = static_cast<std::uint64_t>(o.ext_delay_ms * 1000.0);
+  if (o.gnss_origin) {
+    node_config.gnss_origin = *o.gnss_origin;
+    node_config.gnss_origin_set = true;
+  }
   static Node node(can, node_config);
   std::fprintf(stderr, "windhover-fc: node %d on %s, airframe %s, gains %s, %s at %.0f Hz, RawCommand at %.0f Hz, mission %s\n",
                o.node_id, o.iface.c_str(), o.airframe.c_str(), o.gains.c_str(), o.lockstep ? "lockstep" : "real time",
@@ -199,8 +206,33 @@ int main(int argc, char** argv) {
                static_cast<int>(node_config.identity.name.size()), node_config.identity.name.data(),
                node_config.identity.software_major, node_config.identity.software_minor, build::kVcsRevisionText,
                hal::posix::unique_id_hex(unique_id.id).c_str(), unique_id.source.c_str());
-  if (o.lockstep) {
-    return fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), airframe, gains, log_file);
+  if (o.estimate) {
+    // The on-board estimator (firmware/estimation) on the sensor node's messages. Site settings
+    // a user gives: the declination and local gravity (the airframe's); the rest are the
+    // estimator's defaults (docs/estimator.md, section 8).
+    static estimation::Eskf filter;
+    estimation::EskfConfig ec;
+    ec.gravity_m_s2 = airframe.gravity_m_s2;
+    ec.mag_declination_rad = static_cast<float>(o.mag_declination_deg * 3.14159265358979323846 / 180.0);
+    const control::ConfigIssue bad = filter.configure(ec);
+    if (!bad.ok()) {
+      std::fprintf(stderr, "windhover-fc: estimator configuration rejected: key '%s' = %g outside [%g, %g]\n", bad.key,
+                   bad.value, bad.min, bad.max);
+      return 2;
+    }
+    app::FcSensorQueues& q = node.sensors();
+    static NodeEstimator estimator(filter, q.imu, q.baro, q.mag, q.gnss, q.ext);
+    const EstimatorState state{&node, &estimator};
+    std::fprintf(stderr, "windhover-fc: flying on the on-board estimate (sensors from node %d, GNSS origin %s)\n",
+                 o.sensor_node_id, o.gnss_origin ? "given" : "the first 3-D fix");
+    if (o.lockstep) {
+      return fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), state, airframe, gains, log_file);
+    }
+    return fly(o, can, node, hal::posix::MonotonicClock{}, state, airframe, gains, log_file);
   }
-  return fly(o, can, node, hal::posix::MonotonicClock{}, airframe, gains, log_file);
+  if (o.lockstep) {
+    return fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), NodeState{&node}, airframe, gains,
+               log_file);
+  }
+  return fly(o, can, node, hal::posix::MonotonicClock{}, NodeState{&node}, airframe, gains, log_file);
 }

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "firmware/app/settings.hpp"
+#include "hal/linux/geodetic_option.hpp"
 #include "hal/linux/host_identity.hpp"
 #include "windhover/compiled_settings.hpp"
 
@@ -92,6 +93,15 @@ std::string fc_usage() {
          "  --telemetry-every N   one telemetry line every N steps on stderr, 0 for none (default 400)\n"
          "  --plant-timeout-ms MS lockstep: how long to wait for the plant's next state (default 1000)\n"
          "  --stale-limit-periods N  a state older than N periods is stale (default 3)\n"
+         "  --state-source S      vehicle-state (the plant's windhover.sil.VehicleState, default) or\n"
+         "                        estimate (the on-board estimator on RawIMU, StaticPressure,\n"
+         "                        MagneticFieldStrength2, Fix2 or ExternalPose from the sensor node)\n"
+         "  --sensor-node-id N    estimate: the node whose sensor messages are taken (default 20)\n"
+         "  --gnss-origin LAT,LON,ALT  estimate: the local frame's origin (default: the first 3-D fix)\n"
+         "  --gnss-delay-ms MS    estimate: a fix was measured this long before it arrived, 0 to 300\n"
+         "                        (default 110)\n"
+         "  --ext-delay-ms MS     estimate: the same for ExternalPose, 0 to 300 (default 10)\n"
+         "  --mag-declination-deg D  estimate: magnetic north east of true north, -180 to 180 (default 0)\n"
          "  --help                this text\n";
 }
 
@@ -136,6 +146,26 @@ FcOptions parse_fc_options(const std::vector<std::string>& args) {
       o.node_id = whole(a, value(), 1, 127);
     } else if (a == "--plant-node-id") {
       o.plant_node_id = whole(a, value(), 1, 127);
+    } else if (a == "--state-source") {
+      const std::string v = value();
+      if (v != "vehicle-state" && v != "estimate") {
+        throw FcUsageError("--state-source = '" + v + "' is not one of: vehicle-state, estimate");
+      }
+      o.estimate = v == "estimate";
+    } else if (a == "--sensor-node-id") {
+      o.sensor_node_id = whole(a, value(), 1, 127);
+    } else if (a == "--gnss-origin") {
+      const hal::posix::GeodeticOriginOption g = hal::posix::parse_geodetic_origin(a, value());
+      if (!g.origin) {
+        throw FcUsageError(g.error);
+      }
+      o.gnss_origin = g.origin;
+    } else if (a == "--gnss-delay-ms") {
+      o.gnss_delay_ms = number(a, value(), 0.0, 300.0);
+    } else if (a == "--ext-delay-ms") {
+      o.ext_delay_ms = number(a, value(), 0.0, 300.0);
+    } else if (a == "--mag-declination-deg") {
+      o.mag_declination_deg = number(a, value(), -180.0, 180.0);
     } else if (a == "--unique-id") {
       const hal::posix::UniqueIdOption id = hal::posix::parse_unique_id_option(a, value());
       if (!id.id) {
@@ -167,6 +197,9 @@ FcOptions parse_fc_options(const std::vector<std::string>& args) {
   }
   if (o.node_id == o.plant_node_id) {
     throw FcUsageError("--node-id and --plant-node-id must differ (both " + std::to_string(o.node_id) + ")");
+  }
+  if (o.node_id == o.sensor_node_id) {
+    throw FcUsageError("--node-id and --sensor-node-id must differ (both " + std::to_string(o.node_id) + ")");
   }
   return o;
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "boards/linux/fc_board.hpp"
+#include "firmware/app/gnss_local.hpp"
 #include "firmware/app/mission.hpp"
 #include "firmware/app/node_unique_id.hpp"
 #include "firmware/control/controller_config.hpp"
@@ -39,6 +40,14 @@ struct FcOptions {
   std::uint32_t telemetry_every_steps{400};
   std::int64_t plant_timeout_ms{1000};
   double stale_limit_periods{3.0};
+  // What the loop flies on: the plant's windhover.sil.VehicleState, or the on-board estimator on
+  // the sensor messages of the sensor node (firmware/app/sensor_messages.hpp).
+  bool estimate{false};
+  int sensor_node_id{20};
+  std::optional<app::GeodeticOrigin> gnss_origin;  // unset: the first 3-D fix
+  double gnss_delay_ms{110.0};
+  double ext_delay_ms{10.0};
+  double mag_declination_deg{0.0};
 };
 
 [[nodiscard]] FcOptions parse_fc_options(const std::vector<std::string>& args);

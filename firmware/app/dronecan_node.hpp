@@ -57,7 +57,10 @@ struct NodeTxCounters {
   std::uint64_t encode_failures{0};
 };
 
-template <hal::CanPort Can>
+// kMaxFrames: the largest broadcast's frame count (the flight controller's 7-frame VehicleState
+// by default; a sensor node's Fix2 needs more); kTransferIdSlots: how many message types it sends
+// (each keeps its own transfer ID counter).
+template <hal::CanPort Can, std::size_t kMaxFrames = 8, std::size_t kTransferIdSlots = 8>
 class NodeCore {
  public:
   NodeCore(Can& can, const NodeIdentity& identity) : can_(can), identity_(identity) {}
@@ -156,13 +159,13 @@ class NodeCore {
   }
   bool send_frames(const dronecan::TxResult& result) { return send_frames(result, frames_); }
 
-  static constexpr std::size_t kMaxMessageFrames = 8;  // the largest broadcast here (7 frames)
+  static constexpr std::size_t kMaxMessageFrames = kMaxFrames;
   static constexpr std::size_t kMaxResponseFrames =
       dronecan::frame_count_for_payload(dronecan::GetNodeInfoResponse::kMaxPayloadBytes);
 
   Can& can_;
   NodeIdentity identity_;
-  dronecan::TransferIdCounters<8> transfer_ids_{};
+  dronecan::TransferIdCounters<kTransferIdSlots> transfer_ids_{};
   std::array<hal::CanFrame, kMaxMessageFrames> frames_{};
   std::array<hal::CanFrame, kMaxResponseFrames> response_frames_{};
   dronecan::NodeStatus status_{};

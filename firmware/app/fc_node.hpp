@@ -3,12 +3,15 @@
 //
 //   receives  windhover.sil.VehicleState  -> the state input (latest())
 //             uavcan.equipment.esc.Status -> rotor speeds from ESC rpm telemetry
+//             the sensor messages of firmware/app/sensor_messages.hpp (RawIMU, StaticPressure,
+//             StaticTemperature, MagneticFieldStrength2, Fix2, ExternalPose) -> the sensor
+//             queues (sensors()), which the on-board estimator drains
 //             uavcan.protocol.GetNodeInfo -> answered
 //   sends     uavcan.equipment.esc.RawCommand at esc_rate_hz (<= the loop rate)
 //             uavcan.equipment.safety.ArmingStatus at 5 Hz and on every change
 //             uavcan.protocol.NodeStatus at 1 Hz
-// State and ESC telemetry are accepted only from their configured source nodes; transfers of those
-// types from any other node are counted (untrusted) and dropped.
+// State, ESC telemetry and sensor data are accepted only from their configured source nodes;
+// transfers of those types from any other node are counted (untrusted) and dropped.
 #pragma once
 
 #include <array>
@@ -16,6 +19,9 @@
 #include <cstdint>
 
 #include "firmware/app/dronecan_node.hpp"
+#include "firmware/app/gnss_local.hpp"
+#include "firmware/app/sample_queue.hpp"
+#include "firmware/app/sensor_messages.hpp"
 #include "firmware/protocol/messages/standard_types.hpp"
 #include "firmware/protocol/receiver.hpp"
 #include "hal/can.hpp"
@@ -32,6 +38,11 @@ struct FcNodeConfig {
   std::uint64_t esc_telemetry_timeout_us{100'000};  // older rpm is not used
   bool use_frame_timestamps{true};        // state time = reception of its first frame (real time);
                                           // false: the time service() was given (lockstep)
+  std::uint8_t sensor_node_id{20};        // the node whose sensor messages are taken
+  std::uint64_t gnss_delay_us{110'000};   // fix time = arrival - this (EKF2_GPS_DELAY's role)
+  std::uint64_t ext_delay_us{10'000};     // pose time = arrival - this (EKF2_EV_DELAY's role)
+  GeodeticOrigin gnss_origin{};           // the local frame's origin ...
+  bool gnss_origin_set{false};            // ... or, when not set, the first 3-D fix
 };
 
 struct FcNodeCounters {
@@ -41,6 +52,23 @@ struct FcNodeCounters {
   std::uint64_t untrusted{0};        // state or ESC telemetry from a node not configured for it
   std::uint64_t decode_failures{0};  // a delivered transfer whose payload did not decode
   std::uint64_t bad_esc_index{0};
+  std::uint64_t imu_samples{0};
+  std::uint64_t baro_samples{0};
+  std::uint64_t mag_samples{0};
+  std::uint64_t gnss_fixes{0};
+  std::uint64_t ext_poses{0};
+  std::uint64_t unusable_sensor_data{0};  // decoded, but not a usable sample (no interval, no 3-D fix)
+};
+
+// The sensor queues the node fills and the estimator drains (hal/sensor_input.hpp's next()).
+// Sizes: what arrives between two loop steps with room to spare (one IMU sample per plant step
+// in SIL; the others at 10 to 200 Hz).
+struct FcSensorQueues {
+  SampleQueue<hal::ImuSample, 8> imu;
+  SampleQueue<hal::BaroSample, 4> baro;
+  SampleQueue<hal::MagSample, 4> mag;
+  SampleQueue<hal::GnssSample, 4> gnss;
+  SampleQueue<hal::ExtPositionSample, 8> ext;
 };
 
 template <hal::CanPort Can>
@@ -49,11 +77,22 @@ class FcNode {
   static constexpr std::array kAcceptedTypes{dronecan::accepted_type_of<dronecan::VehicleState>(),
                                              dronecan::accepted_type_of<dronecan::EscStatus>(),
                                              dronecan::accepted_type_of<dronecan::GetNodeInfoRequest>(),
-                                             dronecan::accepted_type_of<dronecan::NodeStatus>()};
+                                             dronecan::accepted_type_of<dronecan::NodeStatus>(),
+                                             dronecan::accepted_type_of<dronecan::RawImu>(),
+                                             dronecan::accepted_type_of<dronecan::StaticPressure>(),
+                                             dronecan::accepted_type_of<dronecan::StaticTemperature>(),
+                                             dronecan::accepted_type_of<dronecan::MagneticFieldStrength2>(),
+                                             dronecan::accepted_type_of<dronecan::GnssFix2>(),
+                                             dronecan::accepted_type_of<dronecan::ExternalPose>()};
+  // The largest accepted payload (Fix2 with both covariances and its ECEF solution).
+  static constexpr std::size_t kMaxPayloadBytes = dronecan::GnssFix2::kMaxPayloadBytes;
 
   FcNode(Can& can, const FcNodeConfig& config)
       : can_(can), config_(config), core_(can, config.identity), receiver_(receiver_config(config)) {
     esc_period_us_ = static_cast<std::uint64_t>(1.0e6F / config.esc_rate_hz + 0.5F);
+    if (config.gnss_origin_set) {
+      plane_.set_origin(config.gnss_origin);
+    }
   }
 
   // Takes what the receive queue holds (up to kMaxFramesPerService frames, dronecan_node.hpp),
@@ -83,6 +122,13 @@ class FcNode {
       return false;
     }
     out = sample_;
+    add_rotor_speeds(out);
+    return true;
+  }
+
+  // The rotor speeds of ESC telemetry into a sample (valid when every ESC's is fresh): for a
+  // state that comes from elsewhere, the on-board estimator's.
+  void add_rotor_speeds(hal::StateSample& out) const {
     bool rotors = true;
     for (std::size_t i = 0; i < hal::kEscCount; ++i) {
       const std::uint64_t age_us = now_us_ > esc_time_us_[i] ? now_us_ - esc_time_us_[i] : 0;
@@ -90,7 +136,6 @@ class FcNode {
     }
     out.rotor_speed_valid = rotors;
     out.rotor_speed_rad_s = rotor_speed_rad_s_;
-    return true;
   }
 
   // hal::EscOutput: keeps the command; RawCommand goes out when due and at once when the armed
@@ -121,6 +166,14 @@ class FcNode {
   [[nodiscard]] const dronecan::RxCounters& rx_counters() const { return receiver_.counters(); }
   [[nodiscard]] const NodeTxCounters& tx_counters() const { return core_.tx_counters(); }
   [[nodiscard]] const NodeIdentity& identity() const { return core_.identity(); }
+  [[nodiscard]] FcSensorQueues& sensors() { return sensors_; }
+  [[nodiscard]] const LocalTangentPlane& gnss_plane() const { return plane_; }
+  // Sensor samples taken so far (every kind): the lockstep clock's "new data" signal when the
+  // controller flies on its estimate.
+  [[nodiscard]] std::uint64_t sensor_samples() const {
+    return counters_.imu_samples + counters_.baro_samples + counters_.mag_samples + counters_.gnss_fixes +
+           counters_.ext_poses;
+  }
   [[nodiscard]] std::uint32_t last_state_sequence() const { return sample_.sequence; }
   [[nodiscard]] bool has_state() const { return has_state_; }
 
@@ -174,8 +227,103 @@ class FcNode {
       esc_time_us_[m.esc_index] = time_us;
       esc_seen_[m.esc_index] = true;
       ++counters_.esc_status;
+    } else if (t.kind == dronecan::TransferKind::kMessage && is_sensor_type(t.data_type_id)) {
+      if (t.source_node_id != config_.sensor_node_id) {
+        ++counters_.untrusted;
+        return;
+      }
+      take_sensor(t, time_us);
     }
     // NodeStatus of other nodes: accepted (no error counted), nothing to do with it here.
+  }
+
+  static constexpr bool is_sensor_type(std::uint16_t id) {
+    return id == dronecan::RawImu::kDataTypeId || id == dronecan::StaticPressure::kDataTypeId ||
+           id == dronecan::StaticTemperature::kDataTypeId || id == dronecan::MagneticFieldStrength2::kDataTypeId ||
+           id == dronecan::GnssFix2::kDataTypeId || id == dronecan::ExternalPose::kDataTypeId;
+  }
+
+  template <typename Message>
+  bool decode_or_count(const dronecan::RxTransfer& t, Message& m) {
+    if (decode(t.payload, m) != dronecan::CodecError::kNone) {
+      ++counters_.decode_failures;
+      return false;
+    }
+    return true;
+  }
+
+  // One sensor transfer into its queue (firmware/app/sensor_messages.hpp does the conversion).
+  void take_sensor(const dronecan::RxTransfer& t, std::uint64_t time_us) {
+    switch (t.data_type_id) {
+      case dronecan::RawImu::kDataTypeId: {
+        dronecan::RawImu m;
+        hal::ImuSample s;
+        if (!decode_or_count(t, m)) {
+          return;
+        }
+        if (!from_raw_imu(m, time_us, static_cast<std::uint32_t>(counters_.imu_samples), s)) {
+          ++counters_.unusable_sensor_data;
+          return;
+        }
+        sensors_.imu.push(s);
+        ++counters_.imu_samples;
+        return;
+      }
+      case dronecan::StaticTemperature::kDataTypeId: {
+        dronecan::StaticTemperature m;
+        if (decode_or_count(t, m)) {
+          baro_temperature_K_ = m.static_temperature;
+        }
+        return;
+      }
+      case dronecan::StaticPressure::kDataTypeId: {
+        dronecan::StaticPressure m;
+        if (decode_or_count(t, m)) {
+          sensors_.baro.push(from_static_pressure(m, baro_temperature_K_, time_us,
+                                                  static_cast<std::uint32_t>(counters_.baro_samples)));
+          ++counters_.baro_samples;
+        }
+        return;
+      }
+      case dronecan::MagneticFieldStrength2::kDataTypeId: {
+        dronecan::MagneticFieldStrength2 m;
+        if (decode_or_count(t, m)) {
+          sensors_.mag.push(from_magnetic_field(m, time_us, static_cast<std::uint32_t>(counters_.mag_samples)));
+          ++counters_.mag_samples;
+        }
+        return;
+      }
+      case dronecan::GnssFix2::kDataTypeId: {
+        dronecan::GnssFix2 m;
+        if (!decode_or_count(t, m)) {
+          return;
+        }
+        if (!plane_.has_origin() && m.status == dronecan::GnssFix2::kStatus3dFix) {
+          plane_.set_origin(GeodeticOrigin{static_cast<double>(m.latitude_deg_1e8) * 1e-8,
+                                           static_cast<double>(m.longitude_deg_1e8) * 1e-8,
+                                           static_cast<double>(m.height_msl_mm) * 1e-3});
+        }
+        hal::GnssSample s;
+        if (!from_fix2(m, plane_, time_us, config_.gnss_delay_us, static_cast<std::uint32_t>(counters_.gnss_fixes), s)) {
+          ++counters_.unusable_sensor_data;
+          return;
+        }
+        sensors_.gnss.push(s);
+        ++counters_.gnss_fixes;
+        return;
+      }
+      case dronecan::ExternalPose::kDataTypeId: {
+        dronecan::ExternalPose m;
+        if (decode_or_count(t, m)) {
+          sensors_.ext.push(
+              from_external_pose(m, time_us, config_.ext_delay_us, static_cast<std::uint32_t>(counters_.ext_poses)));
+          ++counters_.ext_poses;
+        }
+        return;
+      }
+      default:
+        return;
+    }
   }
 
   void publish_arming_status() {
@@ -188,7 +336,10 @@ class FcNode {
   Can& can_;
   FcNodeConfig config_;
   NodeCore<Can> core_;
-  dronecan::Receiver<8, dronecan::VehicleState::kMaxPayloadBytes> receiver_;
+  dronecan::Receiver<8, kMaxPayloadBytes> receiver_;
+  FcSensorQueues sensors_{};
+  LocalTangentPlane plane_{};
+  float baro_temperature_K_{0.0F};
   hal::StateSample sample_{};
   bool has_state_{false};
   std::array<float, hal::kEscCount> rotor_speed_rad_s_{};

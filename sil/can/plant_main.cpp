@@ -16,13 +16,16 @@
 #include <vector>
 
 #include "firmware/app/dronecan_node.hpp"
+#include "firmware/app/sensor_messages.hpp"
 #include "firmware/protocol/messages/standard_types.hpp"
 #include "firmware/protocol/receiver.hpp"
+#include "hal/linux/geodetic_option.hpp"
 #include "hal/linux/host_identity.hpp"
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
 #include "sil/can/esc_emulator.hpp"
 #include "sil/config/json_fields.hpp"
+#include "sil/plant/raw_sensors.hpp"
 #include "sil/sim/plant_harness.hpp"
 #include "sil/sim/sim_options.hpp"
 #include "windhover/build_revision.hpp"
@@ -47,6 +50,8 @@ struct PlantOptions {
   std::string log_file;
   double fc_timeout_s{2.0};    // lockstep: give up when the controller is silent this long
   double arm_timeout_s{60.0};  // real time: give up when the controller has not armed after this long
+  // --state-source estimate: the raw sensors' messages too; the world origin's geodetic position.
+  app::GeodeticOrigin gnss_origin{47.397742, 8.545594, 488.0};
 };
 
 std::string plant_usage() {
@@ -68,6 +73,14 @@ std::string plant_usage() {
          "                        until it arms the vehicle is held at its start point. Lockstep: how long\n"
          "                        to wait for its first command (the first state is sent again every 0.1 s)\n"
          "  --log FILE            one CSV row per plant step (for windhover-sil-report)\n"
+         "  --gnss-origin LAT,LON,ALT  with --state-source estimate: where the world origin is\n"
+         "                        (default 47.397742,8.545594,488)\n"
+         "\n"
+         "With --state-source estimate the node also sends what a DroneCAN IMU, GNSS/compass/baro module\n"
+         "or motion-capture bridge would (--sensors outdoor|indoor): RawIMU once per plant step,\n"
+         "StaticPressure and StaticTemperature at 50 Hz, MagneticFieldStrength2 at 50 Hz, and Fix2 at\n"
+         "10 Hz or ExternalPose at 100 Hz when their latency has passed; VehicleState stays on the bus as\n"
+         "the truth (windhover-fc --state-source estimate flies on the sensors).\n"
          "\n"
          "plant options (as windhover-sim; --rate-hz is the plant step and state rate, default 400):\n" +
          sim_usage().substr(sim_usage().find("  --scenario"));
@@ -118,6 +131,12 @@ PlantOptions parse_plant_options(const std::vector<std::string>& args) {
       o.arm_timeout_s = whole(1, 3600);
     } else if (a == "--log") {
       o.log_file = value();
+    } else if (a == "--gnss-origin") {
+      const hal::posix::GeodeticOriginOption g = hal::posix::parse_geodetic_origin(a, value());
+      if (!g.origin) {
+        throw UsageError(g.error);
+      }
+      o.gnss_origin = *g.origin;
     } else {
       rest.push_back(a);
     }
@@ -218,6 +237,32 @@ class PlantNode {
     }
   }
 
+  // The raw sensors' samples of one step as their DroneCAN messages (firmware/app/sensor_messages.hpp).
+  void publish_sensors(RawSensorModel& sensors, const app::LocalTangentPlane& plane) {
+    hal::ImuSample imu;
+    while (sensors.imu.next(imu)) {
+      (void)core_.publish(app::to_raw_imu(imu), app::kPriorityState);
+    }
+    hal::BaroSample baro;
+    while (sensors.baro.next(baro)) {
+      (void)core_.publish(app::to_static_temperature(baro), app::kPriorityStatus);
+      (void)core_.publish(app::to_static_pressure(baro, static_cast<float>(sensors.params().baro.noise_Pa)),
+                          app::kPriorityStatus);
+    }
+    hal::MagSample mag;
+    while (sensors.mag.next(mag)) {
+      (void)core_.publish(app::to_magnetic_field(mag), app::kPriorityStatus);
+    }
+    hal::GnssSample fix;
+    while (sensors.gnss.next(fix)) {
+      (void)core_.publish(app::to_fix2(fix, plane), app::kPriorityStatus);
+    }
+    hal::ExtPositionSample pose;
+    while (sensors.ext.next(pose)) {
+      (void)core_.publish(app::to_external_pose(pose), app::kPriorityState);
+    }
+  }
+
   EscEmulator& escs() { return escs_; }
   [[nodiscard]] std::uint64_t untrusted() const { return untrusted_; }
   [[nodiscard]] std::uint64_t undecodable() const { return undecodable_; }
@@ -244,7 +289,8 @@ class PlantNode {
 
   Can& can_;
   std::uint8_t fc_node_id_;
-  app::NodeCore<Can> core_;
+  // Fix2 with its covariance is 8 frames, at most 32; ten message types with their transfer IDs.
+  app::NodeCore<Can, dronecan::max_frame_count_of<dronecan::GnssFix2>(), 16> core_;
   dronecan::Receiver<8, 8> receiver_;
   EscEmulator escs_;
   std::uint64_t untrusted_{0};
@@ -353,6 +399,25 @@ int main(int argc, char** argv) {
                identity.software_minor, build::kVcsRevisionText, hal::posix::unique_id_hex(identity.unique_id).c_str(),
                unique_id.source.c_str());
 
+  // --state-source estimate: the raw sensors, on the plant's own time base (one period per loop
+  // turn, held or flying), their fixes placed about the world origin's geodetic position.
+  std::unique_ptr<RawSensorModel> sensors;
+  if (cfg.state_source == StateSource::kEstimate) {
+    sensors = std::make_unique<RawSensorModel>(cfg.sensors, vehicle.truth().gravity_m_s2, cfg.seed);
+  }
+  const app::LocalTangentPlane plane(o.gnss_origin);
+  std::uint64_t sensor_ticks = 0;
+  auto sensor_time_us = [&](std::uint64_t tick) {
+    return static_cast<std::uint64_t>(std::llround(static_cast<double>(tick) * 1e6 / cfg.rate_hz));
+  };
+  auto sample_sensors = [&](const PlantState& before, const PlantState& after) {
+    if (sensors) {
+      sensors->sample(TruthInterval{before, after, sensor_time_us(sensor_ticks), sensor_time_us(sensor_ticks + 1)});
+      ++sensor_ticks;
+      node->publish_sensors(*sensors, plane);
+    }
+  };
+
   hal::posix::MonotonicClock wall;
   // Time on the bus side: sim time in lockstep (deterministic), the wall clock in real time.
   auto bus_time_us = [&](std::uint64_t k) {
@@ -436,21 +501,26 @@ int main(int argc, char** argv) {
       if (log != nullptr) {
         write_log_row(log, seq, vehicle, throttle);
       }
+      can.hold();
+      sample_sensors(vehicle.state(), vehicle.state());  // held: the vehicle stands still
       node->publish_state(vehicle.measure(), seq);
+      can.flush();
       continue;
     }
     throttle = node->escs().throttle(bus_time_us(k));
+    const PlantState before = vehicle.state();
     vehicle.step_throttle(throttle, dt_s);
     ++k;
     ++seq;
     if (log != nullptr) {
       write_log_row(log, seq, vehicle, throttle);
     }
-    can.hold();  // this step's ESC telemetry and state leave in one system call
+    can.hold();  // this step's ESC telemetry, sensor messages and state leave in one system call
     if (k % esc_every == 0) {
       node->publish_esc_status(vehicle.state().rotor_speed_rad_s, dt_s * static_cast<double>(esc_every));
     }
-    node->publish_state(vehicle.measure(), seq);
+    sample_sensors(before, vehicle.state());
+    node->publish_state(vehicle.measure(), seq);  // last: in lockstep it tells the controller the step is complete
     can.flush();
   }
   if (log != nullptr) {

@@ -16,11 +16,14 @@
 #include <cstdint>
 #include <string>
 
+#include "firmware/app/sample_queue.hpp"
 #include "hal/sensor_input.hpp"
 #include "sil/plant/plant_types.hpp"
 #include "sil/plant/random.hpp"
 
 namespace windhover::sil {
+
+using app::SampleQueue;
 
 // TDK InvenSense ICM-42688-P class IMU (datasheet DS-000347).
 struct ImuModelParams {
@@ -59,7 +62,7 @@ struct MagModelParams {
   std::array<double, 3> hard_iron_residual_gauss{0.003, -0.002, 0.002};  // chosen: after calibration
   double field_strength_gauss{0.50};              // chosen site: central Europe
   double inclination_rad{1.117};                  // 64 deg, field pointing down
-  double declination_rad{0.0524};                 // 3 deg east
+  double declination_rad{0.05235987755982988};   // 3 deg east
 };
 
 // GNSS receiver: u-blox M9 class (NEO-M9N) at 10 Hz.
@@ -154,42 +157,6 @@ constexpr void for_each_raw_sensor_field(Params& p, F&& f) {
   f("ext.position_sigma_m", p.ext.position_sigma_m, 0.0, 1.0);
   f("ext.yaw_sigma_rad", p.ext.yaw_sigma_rad, 0.0, 1.0);
 }
-
-// A fixed queue of one sample type, oldest first: the simulated driver's receive queue, with
-// next() as the HAL contracts ask. A full queue drops the oldest sample and counts it.
-template <typename Sample, std::size_t N>
-class SampleQueue {
- public:
-  void push(const Sample& s) {
-    if (count_ == N) {
-      head_ = (head_ + 1) % N;
-      --count_;
-      ++dropped_;
-    }
-    ring_[(head_ + count_) % N] = s;
-    ++count_;
-  }
-  bool next(Sample& out) {
-    if (count_ == 0) {
-      return false;
-    }
-    out = ring_[head_];
-    head_ = (head_ + 1) % N;
-    --count_;
-    return true;
-  }
-  // The oldest sample, or null when empty.
-  [[nodiscard]] const Sample* front() const { return count_ == 0 ? nullptr : &ring_[head_]; }
-  [[nodiscard]] std::size_t size() const { return count_; }
-  [[nodiscard]] std::uint64_t dropped() const { return dropped_; }
-  void clear() { head_ = count_ = 0; }
-
- private:
-  std::array<Sample, N> ring_{};
-  std::size_t head_{0};
-  std::size_t count_{0};
-  std::uint64_t dropped_{0};
-};
 
 // One interval of the truth: the plant's state at its start and end (one plant step).
 struct TruthInterval {

@@ -6,6 +6,11 @@ windhover_add_gtest(app_loop_test
 
 # GetNodeInfo identity: SHA-256 / HMAC-SHA256 known answers, unique_id derivation, chip UID, and
 # the answer on the wire as windhover-candump decodes it.
+windhover_add_gtest(app_sensor_messages_test
+  SOURCES sensor_messages_test.cpp
+  LIBS windhover_app windhover_hal_memory windhover_dronecan
+  LABELS app)
+
 windhover_add_gtest(app_node_identity_test
   SOURCES node_identity_test.cpp node_info_wire_test.cpp
   LIBS windhover_app windhover_hal_memory windhover_dronecan windhover_candump

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <cstring>
 #include <deque>
+#include <optional>
 #include <vector>
 
 #include "firmware/app/fc_node.hpp"
@@ -89,6 +90,27 @@ struct Expected {
   std::array<float, 4> rotor_speed{};
 };
 
+// For a sensor message type: whether the payload decodes; nullopt for any other type.
+std::optional<bool> sensor_payload_decodes(std::uint16_t id, std::span<const std::uint8_t> payload) {
+  auto ok = [&](auto message) { return decode(payload, message) == CodecError::kNone; };
+  switch (id) {
+    case RawImu::kDataTypeId:
+      return ok(RawImu{});
+    case StaticPressure::kDataTypeId:
+      return ok(StaticPressure{});
+    case StaticTemperature::kDataTypeId:
+      return ok(StaticTemperature{});
+    case MagneticFieldStrength2::kDataTypeId:
+      return ok(MagneticFieldStrength2{});
+    case GnssFix2::kDataTypeId:
+      return ok(GnssFix2{});
+    case ExternalPose::kDataTypeId:
+      return ok(ExternalPose{});
+    default:
+      return std::nullopt;
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -102,7 +124,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ReceiverConfig ref_config;
   ref_config.accepted_types = Node::kAcceptedTypes;
   ref_config.local_node_id = kFc;
-  Receiver<8, VehicleState::kMaxPayloadBytes> reference(ref_config);
+  Receiver<8, Node::kMaxPayloadBytes> reference(ref_config);
   ReceiverConfig monitor_config;
   monitor_config.accepted_types = kStandardAcceptedTypes;
   Receiver<8, 512> monitor(monitor_config);
@@ -220,6 +242,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             ex.esc_time_us[m.esc_index] = t;
             ex.rotor_speed[m.esc_index] = std::fabs(static_cast<float>(m.rpm)) * (6.28318530717959F / 60.0F);
             ++ex.esc_status;
+          } else if (x.kind == TransferKind::kMessage && sensor_payload_decodes(x.data_type_id, x.payload).has_value()) {
+            // The sensor messages: trusted from the sensor node only (node 20 by default), and
+            // counted as undecodable when their payload does not decode.
+            if (x.source_node_id != kPlant) {
+              ++ex.untrusted;
+            } else if (!*sensor_payload_decodes(x.data_type_id, x.payload)) {
+              ++ex.decode_failures;
+            }
           }
         }
         (void)reference.expire(now_us);

@@ -345,7 +345,7 @@ struct Stations {
     return c;
   }
 
-  Harness<8, VehicleState::kMaxPayloadBytes> fc;  // as FcNode
+  Harness<8, app::FcNode<NullPort>::kMaxPayloadBytes> fc;  // as FcNode
   Harness<3, 512> monitor;
   Harness<8, 8> plant;  // as PlantNode
   std::array<std::uint64_t, 3> delivered{};

@@ -152,7 +152,7 @@ TEST(RawSensors, MagnetometerReadsTheWorldFieldInTheBody) {
   const Eigen::Vector3d w = m.world_field_gauss();
   EXPECT_NEAR(w.norm(), 0.50, 1e-12);
   EXPECT_LT(w.z(), 0.0);                                  // pointing down (z up)
-  EXPECT_NEAR(-std::atan2(w.y(), w.x()), 0.0524, 1e-12);  // declination east (east is -y)
+  EXPECT_NEAR(-std::atan2(w.y(), w.x()), 3.0 * 3.141592653589793 / 180.0, 1e-12);  // declination east (east is -y)
   const Eigen::Vector3d euler(0.2, -0.1, 1.0);
   const PlantState x = at(euler);
   m.sample(TruthInterval{x, x, 0, 1000});
