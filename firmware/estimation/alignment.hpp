@@ -72,9 +72,11 @@ class Alignment {
     return mag_heading_rad(mag_sum_ / static_cast<float>(mag_count_), roll_rad(), pitch_rad(), declination_rad);
   }
   [[nodiscard]] std::uint32_t restarts() const { return restarts_; }
+  // The averages the alignment levelled with (valid once ready()).
+  [[nodiscard]] Vec3f mean_accel() const { return accel_sum_ / static_cast<float>(accel_count_); }
+  [[nodiscard]] Vec3f mean_mag() const { return mag_sum_ / static_cast<float>(mag_count_); }
 
  private:
-  [[nodiscard]] Vec3f mean_accel() const { return accel_sum_ / static_cast<float>(accel_count_); }
   void restart() {
     accel_sum_.setZero();
     mag_sum_.setZero();

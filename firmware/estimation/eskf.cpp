@@ -122,14 +122,35 @@ void Eskf::finish_alignment() {
   P_.setZero();
   P_.diagonal().segment<3>(err::kPos).setConstant(square(config_.init_position_std_m));
   P_.diagonal().segment<3>(err::kVel).setConstant(square(config_.init_velocity_std_m_s));
-  // The local angle error's x, y are tilt and its z is heading when level; for a tilted start
-  // the split is approximate, and the initial values are generous anyway.
-  P_(err::kTheta + 0, err::kTheta + 0) = square(config_.init_tilt_std_rad);
-  P_(err::kTheta + 1, err::kTheta + 1) = square(config_.init_tilt_std_rad);
-  P_(err::kTheta + 2, err::kTheta + 2) = square(config_.init_yaw_std_rad);
   P_.diagonal().segment<3>(err::kGyroBias).setConstant(square(config_.init_gyro_bias_std_rad_s));
-  P_.diagonal().segment<3>(err::kAccelBias).setConstant(square(config_.init_accel_bias_std_m_s2));
   P_(err::kBaro, err::kBaro) = square(config_.init_position_std_m);
+
+  // Attitude and accelerometer bias, with the correlations the alignment makes (docs/estimator.md,
+  // section 3). Levelling on f_m = R^T g_up + b_a makes the local tilt error
+  // dtheta = [f0]x b_a / g^2 (f0 = R^T g_up, the levelled specific force; the accelerometer bias
+  // error is the bias itself, the estimate starting at zero), and the heading levelled with that
+  // tilt carries its leak (section 4.4): the world-z error is -(c_x dtheta_w.x + c_y dtheta_w.y) with
+  // c from the mean field. So P = J Sigma_ba J^T, J = [dtheta/db_a; I], plus an independent tilt
+  // (init_tilt_std_rad, also leaked into the heading) and heading (init_yaw_std_rad) part.
+  const Mat3f R = x_.attitude.toRotationMatrix();
+  const float g = config_.gravity_m_s2;
+  const Vec3f f0 = R.transpose() * Vec3f(0.0F, 0.0F, g);
+  Mat3f leak = Mat3f::Identity();  // world tilt (x, y) -> world angle error incl. heading
+  leak(2, 2) = 0.0F;
+  const Vec3f m_w = R * alignment_.mean_mag();
+  const float h2 = m_w.x() * m_w.x() + m_w.y() * m_w.y();
+  if (h2 >= 1e-4F * m_w.squaredNorm()) {
+    leak(2, 0) = m_w.z() * m_w.x() / h2;
+    leak(2, 1) = m_w.z() * m_w.y() / h2;
+  }
+  Eigen::Matrix<float, kErrorStateCount, 3> J = Eigen::Matrix<float, kErrorStateCount, 3>::Zero();
+  J.block<3, 3>(err::kTheta, 0) = R.transpose() * leak * R * skew(f0) / (g * g);
+  J.block<3, 3>(err::kAccelBias, 0).setIdentity();
+  P_.noalias() += square(config_.init_accel_bias_std_m_s2) * J * J.transpose();
+  const float tilt_var = square(config_.init_tilt_std_rad);
+  Mat3f P_world = leak * Vec3f(tilt_var, tilt_var, 0.0F).asDiagonal() * leak.transpose();
+  P_world(2, 2) += square(config_.init_yaw_std_rad);
+  P_.block<3, 3>(err::kTheta, err::kTheta) += R.transpose() * P_world * R;
   mode_ = Mode::kRunning;
   record_present();
 }
@@ -245,7 +266,7 @@ bool Eskf::state_at(std::uint64_t time_us, StateSnapshot& out) {
 template <int M>
 bool Eskf::fuse(Sensor sensor, const Eigen::Matrix<float, M, kErrorStateCount>& H,
                 const Eigen::Matrix<float, M, 1>& innovation, const Eigen::Matrix<float, M, 1>& noise_var,
-                std::uint64_t arrival_us) {
+                std::uint64_t arrival_us, const Mat3f* heading_only_attitude) {
   using MatM = Eigen::Matrix<float, M, M>;
   using MatKM = Eigen::Matrix<float, kErrorStateCount, M>;
   const MatKM PHt = P_ * H.transpose();
@@ -274,8 +295,19 @@ bool Eskf::fuse(Sensor sensor, const Eigen::Matrix<float, M, kErrorStateCount>& 
   // Kalman gain and update (Sola section 6.1): K = P H^T (H P H^T + V)^-1, dx = K y, and the
   // covariance in the Joseph form P = (I - K H) P (I - K H)^T + K V K^T, which stays symmetric
   // and positive semi-definite under float round-off where (I - K H) P does not
-  // (docs/estimator.md, 4.5).
-  const MatKM K = PHt * S_inv;
+  // (docs/estimator.md, 4.5), and which is the covariance of the updated error for any gain K, not
+  // only the optimal one: that is what makes the constrained gain below consistent.
+  MatKM K = PHt * S_inv;
+  if (heading_only_attitude != nullptr) {
+    // Consider update (docs/estimator.md, 4.4): the measurement's model H is complete (it includes
+    // the tilt), but the tilt and the accelerometer bias are not corrected by it. The local angle
+    // correction keeps only its world-z part, R^T e_z e_z^T R dtheta, and the accelerometer bias
+    // rows are zero; the other rows are the optimal gain's.
+    const Mat3f& R = *heading_only_attitude;
+    const Mat3f keep_heading = R.row(2).transpose() * R.row(2);
+    K.template middleRows<3>(err::kTheta) = (keep_heading * K.template middleRows<3>(err::kTheta)).eval();
+    K.template middleRows<3>(err::kAccelBias).setZero();
+  }
   const Vec16f dx = K * innovation;
   Mat16f IKH = Mat16f::Identity();
   IKH.noalias() -= K * H;
@@ -404,27 +436,29 @@ void Eskf::add_mag(const hal::MagSample& s) {
   if (!state_at(s.timestamp_us, past)) {
     return;
   }
-  // Heading from the field levelled with the estimate's tilt (docs/estimator.md, 4.4). The update
-  // observes the rotation about world z only, H = e_z^T R (the world-frame component of the
-  // local error), so that the magnetometer corrects heading and never tilt, as EKF2's heading
-  // fusion. The levelling with the estimated tilt leaks the tilt error into the measurement by
-  // (V/H) times itself (mag_heading_jacobian() gives the exact row); that leak is added to the
-  // noise as the variance it has under P, instead of letting the heading update steer the tilt.
+  // Heading from the field levelled with the estimate's tilt (docs/estimator.md, 4.4). The
+  // levelling with the estimated tilt puts the tilt error into the measurement, (V/H) times
+  // itself: y = c_w . (R dtheta) + noise, c_w = [-(V/H) cos(decl), (V/H) sin(decl), 1]. That row is
+  // the model (H, S and the Joseph form use it), evaluated at the prediction (the field's azimuth
+  // at -declination, not the noisy sample's: mag_heading_jacobian_predicted()), and the update is a
+  // consider update: it corrects the heading, the gyro bias, velocity and position through their
+  // correlations, but neither the tilt nor the accelerometer bias, so that a magnetic disturbance
+  // does not tilt the attitude directly (as EKF2's heading fusion, EKF2 docs: magnetometer heading
+  // fusion; the gyro bias it corrects can, slowly).
   const Vec3f euler = euler_zyx(past.attitude);
   const float yaw_measured = mag_heading_rad(field, euler.x(), euler.y(), config_.mag_declination_rad);
   const Mat3f R = past.attitude.toRotationMatrix();
-  Eigen::Matrix<float, 1, 3> H_exact;
-  if (!mag_heading_jacobian(R, field, H_exact)) {
+  Eigen::Matrix<float, 1, 3> H_theta;
+  if (!mag_heading_jacobian_predicted(R, field, config_.mag_declination_rad, H_theta)) {
     return;
   }
-  const Eigen::Matrix<float, 1, 3> H_heading = R.row(2);
-  const Eigen::Matrix<float, 1, 3> leak = H_exact - H_heading;
-  const float leak_var = leak * P_.block<3, 3>(err::kTheta, err::kTheta) * leak.transpose();
   Eigen::Matrix<float, 1, kErrorStateCount> H = Eigen::Matrix<float, 1, kErrorStateCount>::Zero();
-  H.block<1, 3>(0, err::kTheta) = H_heading;
+  H.block<1, 3>(0, err::kTheta) = H_theta;
   const Eigen::Matrix<float, 1, 1> y(wrap_pi(yaw_measured - euler.z()));
-  fuse<1>(Sensor::kMag, H, y, Eigen::Matrix<float, 1, 1>(square(config_.mag_heading_noise_rad) + leak_var),
-          s.timestamp_us);
+  // The correction is applied to the present state: its attitude selects the heading axis.
+  const Mat3f R_present = x_.attitude.toRotationMatrix();
+  fuse<1>(Sensor::kMag, H, y, Eigen::Matrix<float, 1, 1>(square(config_.mag_heading_noise_rad)), s.timestamp_us,
+          &R_present);
 }
 
 void Eskf::add_gnss(const hal::GnssSample& s) {

@@ -108,7 +108,7 @@ class Eskf {
   template <int M>
   bool fuse(Sensor sensor, const Eigen::Matrix<float, M, kErrorStateCount>& H,
             const Eigen::Matrix<float, M, 1>& innovation, const Eigen::Matrix<float, M, 1>& noise_var,
-            std::uint64_t arrival_us);
+            std::uint64_t arrival_us, const Mat3f* heading_only_attitude = nullptr);
   void inject(const Vec16f& dx);
   void reset_position(const Vec3f& dp_m, const Vec3f& position_var_m2);
   void reset_velocity(const Vec3f& dv_m_s, const Vec3f& velocity_var);

@@ -26,7 +26,11 @@ struct EskfConfig {
 
   // Initial 1-sigma uncertainties. Bias: ICM-42688-P zero-rate offset +-0.5 dps (8.7e-3 rad/s)
   // and accelerometer zero-g offset +-20 mg (0.196 m/s^2), DS-000347 tables 1 and 2.
-  float init_tilt_std_rad{0.02F};
+  // The alignment's tilt error from the accelerometer bias, and its leak into the heading, come
+  // from init_accel_bias_std_m_s2 with their correlations (docs/estimator.md, section 3); these two
+  // are the parts independent of it: tilt (averaging noise, vibration, residual motion) and heading
+  // (magnetometer calibration, local disturbance).
+  float init_tilt_std_rad{0.002F};
   float init_yaw_std_rad{0.05F};
   float init_velocity_std_m_s{0.5F};
   float init_position_std_m{10.0F};

@@ -80,6 +80,43 @@ TEST(MagHeading, JacobianMatchesFiniteDifference) {
   EXPECT_FALSE(mag_heading_jacobian(Mat3f::Identity(), Vec3f(0.0F, 0.0F, -0.5F), H));
 }
 
+// The row the filter fuses, evaluated at the prediction (docs/estimator.md, 4.4): it linearizes the
+// same measurement (finite difference as above), and a field error that turns the measured heading
+// (horizontal, across the field) does not turn the row; with the row taken from the sample it
+// does, by V/H times the heading change, which correlates the gain with the innovation (the static
+// divergence of section 4.4).
+TEST(MagHeading, PredictedJacobianLinearizesAndIgnoresHeadingNoise) {
+  const float decl = 0.08F;
+  const Vec3f field_world(0.2F * std::cos(-decl), 0.2F * std::sin(-decl), -0.45F);
+  const Quatf q_est = quat_from_euler_zyx(0.07F, -0.05F, 0.5F);
+  const Mat3f R = q_est.toRotationMatrix();
+  const Vec3f e = euler_zyx(q_est);
+  Eigen::Matrix<float, 1, 3> H;
+  for (int k = 0; k < 3; ++k) {
+    Vec3f d = Vec3f::Zero();
+    d(k) = 2e-3F;
+    const Vec3f body = (q_est * quat_exp(d)).conjugate() * field_world;
+    ASSERT_TRUE(mag_heading_jacobian_predicted(R, body, decl, H));
+    const float y = wrap_pi(mag_heading_rad(body, e.x(), e.y(), decl) - e.z());
+    EXPECT_NEAR(y, H.dot(d.transpose()), 0.03F * 2e-3F + 2e-5F) << "axis " << k;
+  }
+  // 4 mgauss across the horizontal field, in the world frame: the heading moves by 0.02 rad.
+  const Vec3f across_w(std::sin(-decl), -std::cos(-decl), 0.0F);
+  const Vec3f body_clean = q_est.conjugate() * field_world;
+  const Vec3f body_noisy = q_est.conjugate() * (field_world + 0.004F * across_w);
+  Eigen::Matrix<float, 1, 3> H_clean, H_noisy, H_sample_clean, H_sample_noisy;
+  ASSERT_TRUE(mag_heading_jacobian_predicted(R, body_clean, decl, H_clean));
+  ASSERT_TRUE(mag_heading_jacobian_predicted(R, body_noisy, decl, H_noisy));
+  ASSERT_TRUE(mag_heading_jacobian(R, body_clean, H_sample_clean));
+  ASSERT_TRUE(mag_heading_jacobian(R, body_noisy, H_sample_noisy));
+  EXPECT_GT(std::fabs(mag_heading_rad(body_noisy, e.x(), e.y(), decl) - mag_heading_rad(body_clean, e.x(), e.y(), decl)),
+            0.015F);
+  EXPECT_LT((H_noisy - H_clean).norm(), 1e-3F);            // only V/H, to second order
+  EXPECT_LT((H_clean - H_sample_clean).norm(), 1e-4F);      // the same row without noise
+  EXPECT_GT((H_sample_noisy - H_sample_clean).norm(), 0.03F);  // ~ V/H x 0.02 rad
+  EXPECT_FALSE(mag_heading_jacobian_predicted(Mat3f::Identity(), Vec3f(0.0F, 0.0F, -0.5F), decl, H));
+}
+
 TEST(Atmosphere, IsaHeight) {
   EXPECT_NEAR(isa_height_m(101325.0F), 0.0F, 1e-3F);
   EXPECT_NEAR(isa_height_m(89874.6F), 1000.0F, 0.5F);  // ISA table: 1000 m, 898.746 hPa

@@ -33,10 +33,10 @@ double block_nees(const Eigen::Matrix<double, kErrorStateCount, 1>& e, const Eig
 }
 
 struct NeesResult {
-  Fraction all, pos, vel, att;
+  Fraction all, pos, vel, att, gyro_bias, accel_bias, baro;
 };
 
-// 30 runs of 20 s, NEES every 0.1 s from 5 s on; computed once for both tests below.
+// 30 runs of 20 s, NEES every 0.1 s from 5 s on; computed once.
 const NeesResult& monte_carlo() {
   static const NeesResult result = [] {
   constexpr int kRuns = 30;
@@ -74,33 +74,41 @@ const NeesResult& monte_carlo() {
         pos.add(block_nees(e, P, err::kPos), 0.216, 9.348);
         vel.add(block_nees(e, P, err::kVel), 0.216, 9.348);
         att.add(block_nees(e, P, err::kTheta), 0.216, 9.348);
+        r.gyro_bias.add(block_nees(e, P, err::kGyroBias), 0.216, 9.348);
+        r.accel_bias.add(block_nees(e, P, err::kAccelBias), 0.216, 9.348);
+        r.baro.add(e(err::kBaro) * e(err::kBaro) / P(err::kBaro, err::kBaro), 0.00098, 5.024);
       }
     }
   }
-  std::printf("NEES over %d runs x %llu samples: 16-dof inside [6.908, 28.845] %.1f %% (mean %.2f, expected 16); "
-              "position %.1f %% (mean %.2f), velocity %.1f %% (mean %.2f), attitude %.1f %% (mean %.2f) inside "
+  std::printf("NEES over %d runs x %llu samples: 16-dof inside [6.908, 28.845] %.2f %% (mean %.2f, expected 16); "
+              "position %.2f %% (mean %.2f), velocity %.2f %% (mean %.2f), attitude %.2f %% (mean %.2f) inside "
               "[0.216, 9.348] (expected mean 3)\n",
               kRuns, static_cast<unsigned long long>(all.total / kRuns), 100.0 * all.fraction(), all.mean(),
               100.0 * pos.fraction(), pos.mean(), 100.0 * vel.fraction(), vel.mean(), 100.0 * att.fraction(), att.mean());
+  std::printf("NEES, not asserted: gyro bias %.2f %% (mean %.2f), accel bias %.2f %% (mean %.2f) inside [0.216, 9.348]; "
+              "baro offset %.2f %% (mean %.2f, expected 1) inside [0.00098, 5.024]\n",
+              100.0 * r.gyro_bias.fraction(), r.gyro_bias.mean(), 100.0 * r.accel_bias.fraction(), r.accel_bias.mean(),
+              100.0 * r.baro.fraction(), r.baro.mean());
   return r;
   }();
   return result;
 }
 
-// What the filter achieves today, as a floor that catches a regression: position and velocity
-// blocks (measured 88.3 % and 70.1 %).
-TEST(EskfConsistency, NeesPositionVelocityFloorsMonteCarlo) {
+// The project's goal: at least 90 % of the samples of each block, and of the 16-dof NEES, inside
+// their 95 % bounds (docs/estimator.md, section 9). The floors are the measured fractions
+// (truncated to 0.1 %), so that a change that makes the filter less consistent shows.
+TEST(EskfConsistency, NeesInsideBoundsMonteCarlo) {
   const NeesResult& r = monte_carlo();
   ASSERT_GT(r.all.total, 4000U);
-  EXPECT_GE(r.pos.fraction(), 0.85);
-  EXPECT_GE(r.vel.fraction(), 0.65);
-  EXPECT_LT(r.pos.mean(), 9.0);
+  EXPECT_GE(r.all.fraction(), 0.934);  // measured 93.44 %
+  EXPECT_GE(r.pos.fraction(), 0.947);  // measured 94.79 %
+  EXPECT_GE(r.vel.fraction(), 0.956);  // measured 95.65 %
+  EXPECT_GE(r.att.fraction(), 0.948);  // measured 94.83 %
+  // Means near their dof (16 and 3): neither overconfident nor much too cautious.
+  EXPECT_LT(r.all.mean(), 20.0);
+  EXPECT_LT(r.att.mean(), 4.0);
+  EXPECT_GT(r.att.mean(), 2.0);
 }
-
-// The project's goal (90 % of every block inside its 95 % bounds) is not met yet: measured 6.7 % of
-// the 16-dof samples and 11.4 % of the attitude samples (mean attitude NEES 500 for 3); the
-// attitude covariance is overconfident, for the reason docs/estimator.md (4.4 and 10) gives. The
-// figures print above; the floors test guards what holds today.
 
 }  // namespace
 }  // namespace windhover::estimation::test
