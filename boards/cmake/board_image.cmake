@@ -8,7 +8,8 @@
 #                        heap (malloc, free, _sbrk, operator new), exceptions or RTTI, or printf
 #   <target>.size.txt    flash and RAM per memory region (image_report.py), against the budgets
 #   <target>.stack.txt   the worst stack depth from each STACK_ROOTS function (stack_report.py,
-#                        from the -fstack-usage/-fcallgraph-info=su files of every object)
+#                        from the -fstack-usage/-fcallgraph-info=su files of the objects the
+#                        map says the image links)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 function(windhover_board_image target)
@@ -56,6 +57,7 @@ function(windhover_board_image target)
   set(outputs ${dir}/${target}.bin ${dir}/${target}.hex ${dir}/${target}.checked ${dir}/${target}.size.txt)
   if(ARG_STACK_ROOTS)
     set(stack_args --objdump ${CMAKE_OBJDUMP} --elf ${elf} --ci-root ${CMAKE_BINARY_DIR}
+                   --map $<TARGET_FILE_DIR:${target}>/${target}.map --link-dir ${dir}
                    --out ${dir}/${target}.stack.txt)
     foreach(r IN LISTS ARG_STACK_ROOTS)
       list(APPEND stack_args --root ${r})

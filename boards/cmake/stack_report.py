@@ -12,7 +12,10 @@ its caller's frame (that is what GCC reports). Recursion, dynamic frames (alloca
 indirect calls make a bound unsound: they are listed, and --strict makes them an error.
 
   stack_report.py --objdump arm-none-eabi-objdump --elf app.elf --ci-root build \
-      --root main --root 'FlightLoop<.*>::step' [--extra 'exception frame=104'] --out app.stack.txt
+      [--map app.map --link-dir DIR] --root main --root 'FlightLoop<.*>::step' \
+      [--extra 'exception frame=104'] --out app.stack.txt
+With --map, only the .ci files of the objects the map lists are read (a build tree with several
+images, each with its own main, would otherwise mix their frames).
 A root is a symbol name or a regular expression matched against demangled names.
 """
 import argparse
@@ -44,9 +47,41 @@ def symbol_of(title):
     return title.rsplit(":", 1)[-1]
 
 
-def read_ci(graph, root):
+MAP_OBJECT = re.compile(r"(\S+\.a)\(([^)\s]+\.(?:o|obj))\)|(\S+\.(?:o|obj))\b")
+
+
+def linked_objects(map_path, link_dir):
+    """The objects a linker map says were linked: plain objects as absolute paths, archive
+    members as (absolute archive directory, member name)."""
+    plain, members = set(), set()
+    with open(map_path, encoding="utf-8", errors="replace") as f:
+        for line in f:
+            for m in MAP_OBJECT.finditer(line):
+                if m.group(1):
+                    archive = os.path.normpath(os.path.join(link_dir, m.group(1)))
+                    members.add((os.path.dirname(archive), m.group(2)))
+                else:
+                    plain.add(os.path.normpath(os.path.join(link_dir, m.group(3))))
+    return plain, members
+
+
+def ci_belongs(path, plain, members):
+    """Whether the .ci file is that of a linked object (<object>.ci sits next to <object>.obj;
+    an archive's objects are under the archive's directory)."""
+    stem = path[: -len(".ci")]
+    if stem + ".obj" in plain or stem + ".o" in plain:
+        return True
+    return any(os.path.basename(stem + ext) == member and path.startswith(adir + os.sep)
+               for adir, member in members for ext in (".obj", ".o"))
+
+
+def read_ci(graph, root, linked=None):
     for path in glob.glob(os.path.join(root, "**", "*.ci"), recursive=True):
         if "CompilerId" in path:
+            continue
+        # Other images of the same build tree have functions of the same name (main): with a map,
+        # only the objects of this image count.
+        if linked is not None and not ci_belongs(os.path.abspath(path), *linked):
             continue
         with open(path, encoding="utf-8", errors="replace") as f:
             for line in f:
@@ -166,10 +201,13 @@ def main():
     ap.add_argument("--extra", action="append", default=[], help="NAME=BYTES added to every total (e.g. an ISR)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--strict", action="store_true")
+    ap.add_argument("--map", help="the image's linker map: read only the .ci files of the objects it links")
+    ap.add_argument("--link-dir", default=".", help="directory the map's relative object paths are relative to")
     args = ap.parse_args()
 
     graph = Graph()
-    read_ci(graph, args.ci_root)
+    linked = linked_objects(args.map, os.path.abspath(args.link_dir)) if args.map else None
+    read_ci(graph, args.ci_root, linked)
     in_image = read_disassembly(graph, args.objdump, args.elf)
     readable = demangle(sorted(in_image))
     extra = [(e.split("=")[0], int(e.split("=")[1])) for e in args.extra]
