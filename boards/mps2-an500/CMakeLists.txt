@@ -1,7 +1,7 @@
 # Board mps2-an500: the Cortex-M7 the flight code runs on, emulated by qemu-system-arm.
 #   cmake --preset mps2-an500 && cmake --build --preset mps2-an500 && ctest --preset mps2-an500
-# The test replays a stimulus recorded by the host build (build the host-release preset first):
-# WINDHOVER_STIMULUS_FILE says where it is.
+# The tests replay stimuli recorded by the host build (build the host-release preset first):
+# WINDHOVER_STIMULUS_FILE (controller) and WINDHOVER_ESTIMATOR_STIMULUS_FILE (estimator) say where.
 include(${PROJECT_SOURCE_DIR}/boards/cmake/board_image.cmake)
 add_subdirectory(${PROJECT_SOURCE_DIR}/boards/common ${CMAKE_BINARY_DIR}/boards/common)
 
@@ -17,6 +17,9 @@ windhover_firmware_target(windhover_board_mps2)
 
 set(WINDHOVER_STIMULUS_FILE "${PROJECT_SOURCE_DIR}/build/host-release/tests/boards/equivalence/stimulus.bin"
     CACHE FILEPATH "Stimulus recorded by the host build (target windhover_stimulus of the host-release preset)")
+set(WINDHOVER_ESTIMATOR_STIMULUS_FILE
+    "${PROJECT_SOURCE_DIR}/build/host-release/tests/boards/equivalence/estimator_stimulus.bin"
+    CACHE FILEPATH "Estimator stimulus recorded by the host build (target windhover_estimator_stimulus of host-release)")
 find_program(WINDHOVER_QEMU_SYSTEM_ARM qemu-system-arm REQUIRED)
 
 set(WINDHOVER_MPS2_LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an500.ld)

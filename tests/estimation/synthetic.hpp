@@ -210,8 +210,10 @@ class Flight {
   }
 
   // The next IMU sample (interval (t - dt, t], values at mid-interval) and the other samples due
-  // by then. Returns the IMU sample it made; deliver() hands them all to the filter.
-  void step(Eskf& eskf) {
+  // by then, handed to the filter in arrival order. Filter: Eskf, or anything with its add_*()
+  // and aligned() (the board test's recorder wraps one).
+  template <typename Filter = Eskf>
+  void step(Filter& eskf) {
     ++tick_;
     const double dt = 1.0 / setup_.imu_rate_hz;
     const double t = time_s();
@@ -324,7 +326,8 @@ class Flight {
     }
   }
 
-  void run_for(Eskf& eskf, double seconds) {
+  template <typename Filter = Eskf>
+  void run_for(Filter& eskf, double seconds) {
     const auto steps = static_cast<std::uint64_t>(std::llround(seconds * setup_.imu_rate_hz));
     for (std::uint64_t i = 0; i < steps; ++i) {
       step(eskf);

@@ -20,6 +20,7 @@
 #include "tests/boards/equivalence/equivalence.hpp"
 #include "tests/boards/equivalence/loop_replay.hpp"
 #include "tests/boards/equivalence/replay.hpp"
+#include "tests/boards/qemu/measurement.hpp"
 
 #ifndef WINDHOVER_STEP_BUDGET_INSTRUCTIONS
 #define WINDHOVER_STEP_BUDGET_INSTRUCTIONS 5000
@@ -30,67 +31,21 @@ namespace {
 namespace eq = windhover::boards::equivalence;
 namespace mps2 = windhover::boards::mps2;
 namespace cortex_m = windhover::boards::cortex_m;
+namespace qemu = windhover::boards::qemu;
 using windhover::control::Cascade;
 
-// Under -icount shift=0 one instruction is 1 ns of virtual time; the timer ticks at 25 MHz.
-constexpr std::uint32_t kInstructionsPerTick = 1'000'000'000U / mps2::kPclkHz;
-
-class SemihostingFile {
- public:
-  explicit SemihostingFile(int handle) : handle_(handle) {}
-  std::size_t read(std::span<std::uint8_t> out) { return mps2::read_file(handle_, out); }
-
- private:
-  int handle_;
-};
-
-// Loop of exactly 2 instructions per iteration (SUBS, BNE), to check the timer's instruction rate.
-[[gnu::noinline]] void spin(std::uint32_t iterations) {
-  asm volatile(
-      "1: subs %0, %0, #1\n"
-      "   bne 1b\n"
-      : "+r"(iterations)
-      :
-      : "cc");
-}
-
-// The second word of the command line ("<elf> <stimulus>").
-const char* stimulus_path(std::span<char> cmdline) {
-  if (!mps2::command_line(cmdline)) {
-    return nullptr;
-  }
-  char* p = cmdline.data();
-  while (*p != '\0' && *p != ' ') {
-    ++p;
-  }
-  while (*p == ' ') {
-    ++p;
-  }
-  return *p == '\0' ? nullptr : p;
-}
+using qemu::kInstructionsPerTick;
+using qemu::SemihostingFile;
+using qemu::StepTimes;
 
 // Static: their size is counted as RAM, not as stack.
 Cascade g_cascade;
 eq::LoopReplay g_loop;
 
-struct StepTimes {
-  std::uint64_t total_ticks{0};
-  std::uint32_t min_ticks{0xFFFFFFFFU};
-  std::uint32_t max_ticks{0};
-  void add(std::uint32_t ticks) {
-    total_ticks += ticks;
-    min_ticks = ticks < min_ticks ? ticks : min_ticks;
-    max_ticks = ticks > max_ticks ? ticks : max_ticks;
-  }
-  [[nodiscard]] std::uint64_t mean_instructions(std::uint32_t steps) const {
-    return (total_ticks * kInstructionsPerTick + steps / 2U) / (steps > 0U ? steps : 1U);
-  }
-};
-
-void print_times(mps2::Console& out, const char* what, const StepTimes& t, std::uint32_t steps) {
-  out.text("instructions per ").text(what).text(": mean ").u64(t.mean_instructions(steps)).text(", min ")
-      .u64(static_cast<std::uint64_t>(t.min_ticks) * kInstructionsPerTick).text(", max ")
-      .u64(static_cast<std::uint64_t>(t.max_ticks) * kInstructionsPerTick).text(" (budget ")
+void print_times(mps2::Console& out, const char* what, const StepTimes& t) {
+  out.text("instructions per ").text(what).text(": mean ").u64(t.mean_instructions()).text(", min ")
+      .u64(t.min_instructions()).text(", max ")
+      .u64(t.max_instructions()).text(" (budget ")
       .u64(WINDHOVER_STEP_BUDGET_INSTRUCTIONS).text(", resolution ").u64(kInstructionsPerTick).text(")").end_line();
 }
 
@@ -99,7 +54,7 @@ void print_times(mps2::Console& out, const char* what, const StepTimes& t, std::
 int main() {
   mps2::Console out;
   std::array<char, 512> cmdline{};
-  const char* path = stimulus_path(cmdline);
+  const char* path = qemu::stimulus_path(cmdline);
   if (path == nullptr) {
     out.text("equivalence: no stimulus file on the command line (-semihosting-config arg=app.elf,arg=FILE)").end_line();
     mps2::exit(2);
@@ -128,17 +83,8 @@ int main() {
   timer.start();
   const bool dwt_counts = cortex_m::start_cycle_counter();
 
-  // Calibration: 2,000,000 instructions of known length.
-  constexpr std::uint32_t kSpinIterations = 1'000'000U;
-  const std::uint32_t cal0 = mps2::TickCounter::ticks();
-  spin(kSpinIterations);
-  const std::uint32_t cal1 = mps2::TickCounter::ticks();
-  const std::uint64_t calibration_instructions = static_cast<std::uint64_t>(cal1 - cal0) * kInstructionsPerTick;
-
-  // Cost of the measurement itself (two timer reads back to back).
-  const std::uint32_t z0 = mps2::TickCounter::ticks();
-  const std::uint32_t z1 = mps2::TickCounter::ticks();
-  const std::uint32_t overhead_ticks = z1 - z0;
+  qemu::TimerCalibration calibration;
+  calibration.run();
 
   eq::Comparison comparison;
   eq::StepInputs inputs;
@@ -180,18 +126,17 @@ int main() {
     out.end_line();
   }
 
-  out.text("timer calibration: ").u64(calibration_instructions).text(" counted for ").u64(2U * kSpinIterations)
-      .text(" executed instructions").end_line();
-  out.text("timer read overhead: ").u64(static_cast<std::uint64_t>(overhead_ticks) * kInstructionsPerTick)
+  out.text("timer calibration: ").u64(calibration.counted_instructions).text(" counted for ")
+      .u64(2U * qemu::TimerCalibration::kSpinIterations).text(" executed instructions").end_line();
+  out.text("timer read overhead: ").u64(static_cast<std::uint64_t>(calibration.overhead_ticks) * kInstructionsPerTick)
       .text(" instructions (not subtracted)").end_line();
   out.text("DWT CYCCNT: ").text(dwt_counts ? "counts" : "does not count under qemu (not emulated)").end_line();
-  print_times(out, "Cascade::step", cascade_times, step);
-  print_times(out, "FlightLoop::step (memory HAL, telemetry every 10th step)", loop_times, step);
+  print_times(out, "Cascade::step", cascade_times);
+  print_times(out, "FlightLoop::step (memory HAL, telemetry every 10th step)", loop_times);
 
-  const bool calibrated = calibration_instructions + 2U * kInstructionsPerTick >= 2U * kSpinIterations &&
-                          calibration_instructions <= 2U * kSpinIterations + 2U * kInstructionsPerTick;
-  const bool within_budget = cascade_times.mean_instructions(step) <= WINDHOVER_STEP_BUDGET_INSTRUCTIONS &&
-                             loop_times.mean_instructions(step) <= WINDHOVER_STEP_BUDGET_INSTRUCTIONS;
+  const bool calibrated = calibration.calibrated();
+  const bool within_budget = cascade_times.mean_instructions() <= WINDHOVER_STEP_BUDGET_INSTRUCTIONS &&
+                             loop_times.mean_instructions() <= WINDHOVER_STEP_BUDGET_INSTRUCTIONS;
   const bool passed = comparison.passed() && calibrated && within_budget;
   if (!calibrated) {
     out.text("FAIL: the timer does not count 1 instruction per ns (run qemu with -icount shift=0)").end_line();
