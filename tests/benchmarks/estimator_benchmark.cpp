@@ -1,13 +1,17 @@
 // Cost of the estimator's steps in float (firmware/estimation/eskf.hpp): one IMU prediction, one
 // GNSS fusion (velocity and position, 3-D each, against the state history), one baro fusion, one
-// magnetometer heading fusion. The filter is aligned and running on a figure-eight first.
+// magnetometer heading fusion. The filter is aligned and running on a figure-eight first. And the
+// 1 ms step of a 1 kHz loop on a recorded synthetic flight: IMU every step, baro and magnetometer
+// every 20th, GNSS every 100th (110 ms late), state_sample() for the controller.
 #include <benchmark/benchmark.h>
 
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "firmware/estimation/atmosphere.hpp"
 #include "firmware/estimation/eskf.hpp"
+#include "tests/estimation/synthetic.hpp"
 
 namespace windhover::estimation {
 namespace {
@@ -154,6 +158,106 @@ void BM_EskfMagFusion(benchmark::State& bench) {
       [](Eskf& e, const hal::MagSample& m) { e.add_mag(m); }, Sensor::kMag);
 }
 BENCHMARK(BM_EskfMagFusion);
+
+// One recorded 1 ms step: the IMU sample and whatever else arrived in it.
+struct RecordedStep {
+  hal::ImuSample imu{};
+  bool has_baro{false};
+  bool has_mag{false};
+  bool has_gnss{false};
+  hal::BaroSample baro{};
+  hal::MagSample mag{};
+  hal::GnssSample gnss{};
+};
+
+// Notes what synthetic.hpp's Flight hands the filter, and passes it on.
+struct RecordingFilter {
+  Eskf* eskf;
+  std::vector<RecordedStep>* steps;
+  void add_imu(const hal::ImuSample& s) {
+    steps->push_back(RecordedStep{});
+    steps->back().imu = s;
+    eskf->add_imu(s);
+  }
+  void add_baro(const hal::BaroSample& s) {
+    steps->back().has_baro = true;
+    steps->back().baro = s;
+    eskf->add_baro(s);
+  }
+  void add_mag(const hal::MagSample& s) {
+    steps->back().has_mag = true;
+    steps->back().mag = s;
+    eskf->add_mag(s);
+  }
+  void add_gnss(const hal::GnssSample& s) {
+    steps->back().has_gnss = true;
+    steps->back().gnss = s;
+    eskf->add_gnss(s);
+  }
+  void add_ext_position(const hal::ExtPositionSample& s) { eskf->add_ext_position(s); }
+  [[nodiscard]] bool aligned() const { return eskf->aligned(); }
+};
+
+// The flight of the Cortex-M7 estimator test (tests/boards/equivalence/record_estimator_stimulus):
+// figure-eight from 2 s, IMU 1 kHz, baro and mag 50 Hz, GNSS 10 Hz 110 ms late, gyro and
+// accelerometer biases. The filter after 6 s (aligned, converged) and the next 20 s of samples.
+struct RecordedFlight {
+  Eskf start{};
+  std::vector<RecordedStep> steps;
+
+  RecordedFlight() {
+    test::Scenario sc;
+    sc.trajectory.path = test::Path::kFigureEight;
+    sc.trajectory.start_s = 2.0;
+    sc.setup.gnss_rate_hz = 10.0;
+    sc.setup.gnss_latency_s = 0.110;
+    sc.setup.gyro_bias_rad_s = test::Vec3d(0.003, -0.002, 0.001);
+    sc.setup.accel_bias_m_s2 = test::Vec3d(0.05, -0.03, 0.02);
+    sc.seed = 7;
+    (void)start.configure(test::matching_config(sc.setup, sc.noise));
+    test::Flight flight(sc.trajectory, sc.setup, sc.noise, sc.seed);
+    std::vector<RecordedStep> warm_up;
+    RecordingFilter warm{&start, &warm_up};
+    flight.run_for(warm, 6.0);
+    Eskf running = start;
+    RecordingFilter rec{&running, &steps};
+    steps.reserve(20000);
+    flight.run_for(rec, 20.0);
+  }
+};
+
+// The whole 1 ms step on average over the recorded 20 s (the filter restarts from the 6 s state
+// at the end of the recording, outside the timing).
+void BM_EskfStep1ms(benchmark::State& bench) {
+  static const RecordedFlight flight;
+  static Eskf eskf;
+  eskf = flight.start;
+  std::size_t i = 0;
+  std::uint64_t gnss = 0;
+  for (auto _ : bench) {
+    if (i == flight.steps.size()) {
+      bench.PauseTiming();
+      eskf = flight.start;
+      i = 0;
+      bench.ResumeTiming();
+    }
+    const RecordedStep& s = flight.steps[i++];
+    eskf.add_imu(s.imu);
+    if (s.has_baro) {
+      eskf.add_baro(s.baro);
+    }
+    if (s.has_mag) {
+      eskf.add_mag(s.mag);
+    }
+    if (s.has_gnss) {
+      eskf.add_gnss(s.gnss);
+      ++gnss;
+    }
+    benchmark::DoNotOptimize(eskf.state_sample(s.imu.timestamp_us));
+  }
+  bench.counters["gnss_per_step"] = static_cast<double>(gnss) / static_cast<double>(bench.iterations());
+}
+BENCHMARK(BM_EskfStep1ms);
 
 }  // namespace
 }  // namespace windhover::estimation
