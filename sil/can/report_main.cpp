@@ -74,9 +74,11 @@ Table read_csv(const std::string& path) {
 constexpr const char* kUsage =
     "usage: windhover-sil-report --plant-log FILE --fc-log FILE --out DIR --scenario NAME --airframe NAME "
     "--gains NAME --rate-hz HZ [--mode lockstep|realtime] [--wall-time-s S] [--log-rate-hz HZ] [--interrupted]\n"
+    "  [--state-source truth|estimate]\n"
     "Joins a SIL flight's plant and controller logs (windhover-plant --log, windhover-fc --log) on the state\n"
     "sequence into DIR/log.csv and DIR/summary.json, as windhover-sim writes them. --interrupted marks a\n"
-    "flight that was stopped early (summary.json: \"interrupted\": true).\n";
+    "flight that was stopped early (summary.json: \"interrupted\": true). --state-source says what the\n"
+    "controller flew on (summary.json's state_source; default truth).\n";
 
 int usage(const std::string& why) {
   std::cerr << "windhover-sil-report: " << why << "\n" << kUsage;
@@ -102,7 +104,8 @@ int main(int argc, char** argv) {
   std::map<std::string, std::string> opt;
   bool interrupted = false;
   const std::vector<std::string> known{"plant-log", "fc-log",      "out",         "scenario", "airframe",
-                                       "gains",     "rate-hz",     "mode",        "wall-time-s", "log-rate-hz"};
+                                       "gains",     "rate-hz",     "mode",        "wall-time-s", "log-rate-hz",
+                                       "state-source"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -139,6 +142,9 @@ int main(int argc, char** argv) {
     }
     if (opt.count("mode") && opt["mode"] != "lockstep" && opt["mode"] != "realtime") {
       throw std::invalid_argument("--mode = '" + opt["mode"] + "' is not one of: lockstep, realtime");
+    }
+    if (opt.count("state-source") && opt["state-source"] != "truth" && opt["state-source"] != "estimate") {
+      throw std::invalid_argument("--state-source = '" + opt["state-source"] + "' is not one of: truth, estimate");
     }
   } catch (const std::invalid_argument& e) {
     return usage(e.what());
@@ -181,6 +187,7 @@ int main(int argc, char** argv) {
     summary.airframe = opt["airframe"];
     summary.gains = opt["gains"];
     summary.fidelity = "full";
+    summary.state_source = opt.count("state-source") != 0 ? opt["state-source"] : "truth";
     summary.control_rate_hz = rate_hz;
     summary.settle_s = spec.settle_s;
     Metrics metrics(spec.settle_s);

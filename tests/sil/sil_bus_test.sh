@@ -4,7 +4,7 @@
 # WINDHOVER_VCAN_MODE forces one). A machine that can provide no bus skips (exit 77), except
 # under CI=true, where that is a failure.
 #
-#   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | raw-rate | esc-stop | realtime
+#   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | estimate | raw-rate | esc-stop | realtime
 set -u -o pipefail
 build=$1 case=$2
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -56,6 +56,37 @@ for axis, floor in (("x_m", 1e-7), ("y_m", 1e-7), ("z_m", 1e-7),
     assert abs(a - b) <= floor + 0.05 * b, f"{axis}: bus {a} vs sim {b}: more than 5 % apart"
 print("lockstep agrees with windhover-sim:", {k: (round(bus["rms_error"][k], 5), round(sim["rms_error"][k], 5)) for k in sim["rms_error"]})
 PY
+    ;;
+  estimate)
+    # The controller flies on its own estimator over the bus (windhover-fc --state-source
+    # estimate): the plant sends RawIMU every step, StaticPressure/StaticTemperature and
+    # MagneticFieldStrength2 at 50 Hz and ExternalPose at 100 Hz (indoor profile), lockstep. It
+    # must arm on its own (once the estimate is flyable: alignment and the first pose), fly the
+    # figure-eight without a failsafe within the indoor goal (0.10 m RMS, docs/estimator.md
+    # section 12), and every sensor message must decode with windhover-candump.
+    "$root/tools/sil-flight" --build "$build" --scenario figure8 --rate-hz 400 --duration-s 10 --out "$out" --no-plots \
+      --state-source estimate --sensors indoor >"$out/sil-flight.txt" 2>&1 || { cat "$out/sil-flight.txt"; fail "sil-flight"; }
+    $py - "$out/summary.json" <<'PY' || fail "estimate flight out of bounds"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert not s["diverged"], f"diverged: {s.get('diverged_reason')}"
+assert s["state_source"] == "estimate", s["state_source"]
+assert s["position_rms_error_m"] <= 0.10, f"position RMS {s['position_rms_error_m']} > 0.10 m"
+assert s["sil"]["joined_steps"] >= 3990, s["sil"]
+print("flown on the estimate over the bus: position RMS", round(s["position_rms_error_m"], 4), "m")
+PY
+    grep -q " 0 failsafes" "$out/fc.txt" || { cat "$out/fc.txt"; fail "the controller failed safe"; }
+    grep -q "flying on the on-board estimate" "$out/fc.txt" || fail "windhover-fc did not fly on its estimate"
+    "$build/tools/candump/windhover-candump" "$out/candump.log" >"$out/decoded.txt" || fail "windhover-candump"
+    # (windhover-candump prints each transfer as "src=N TYPE tid=...", TYPE without "uavcan.equipment.")
+    for t in ahrs.RawIMU air_data.StaticPressure air_data.StaticTemperature ahrs.MagneticFieldStrength2 \
+             windhover.ExternalPose; do
+      n=$(grep -c " $t tid=" "$out/decoded.txt")
+      echo "$t: $n transfers decoded"
+      [ "$n" -ge 400 ] || fail "only $n $t transfers decoded"
+    done
+    imu=$(grep -c " ahrs.RawIMU tid=" "$out/decoded.txt")
+    [ "$imu" -ge 4000 ] || fail "RawIMU: $imu transfers for 4000 flown steps (one per plant step)"
     ;;
   raw-rate)
     # candump captures decodable RawCommand frames at the configured rate (real time, 400 Hz).

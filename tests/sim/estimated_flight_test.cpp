@@ -132,10 +132,12 @@ TEST(EstimatedFlight, SensorFaultsAreAbsorbedOrFailSafeInTime) {
       {"mag:noise:10:0:30", "outdoor", true, 0.02, 0.0, ""},
       // 10x IMU noise: flies on.
       {"imu:noise:10:0:10", "outdoor", true, 0.02, 0.0, ""},
-      // A 0.2 deg/s gyro bias step is not taken up by the bias state (its random walk,
-      // 2e-5 rad/s^2/sqrt(Hz), is made for slow drift): the tilt error grows until the GNSS fixes
-      // are rejected for 1 s and the vehicle fails safe, 15 s later (docs/estimator.md section 12).
-      {"imu:offset:10:0:0.0035", "outdoor", false, 0.0, 16.0, "no position fix"},
+      // Gyro bias steps are taken up only slowly by the bias state (its random walk,
+      // 2e-5 rad/s^2/sqrt(Hz), is made for slow drift; docs/estimator.md section 12): 0.2 deg/s
+      // flies on with the tracking 1.3 m worse (a 1.1 deg roll error while the bias is learnt);
+      // 0.5 deg/s grows a tilt error until the fixes are rejected for 1 s: failsafe 12.3 s later.
+      {"imu:offset:10:0:0.0035", "outdoor", true, 1.4, 0.0, ""},
+      {"imu:offset:10:0:0.0087", "outdoor", false, 0.0, 13.0, "no position fix"},
       // Motion capture lost or frozen indoors: no position after 1 s.
       {"ext:lost:10", "indoor", false, 0.0, 1.0 + 0.01 + 0.005, "no position fix"},
       {"ext:stuck:10", "indoor", false, 0.0, 1.0 + 0.1 + 0.01 + 0.005, "no position fix"},
