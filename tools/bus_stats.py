@@ -2,6 +2,7 @@
 """Figures of a SIL flight's CAN traffic from its candump log (candump -l / -L format).
 
   tools/bus_stats.py candump.log [--bitrate 1000000] [--fc-node 10] [--plant-node 20]
+                     [--sim-seconds S]
 
 Prints, per message type, frames per second over the flight; the total frame rate; the bus load
 a classic CAN bus of the given bit rate would carry (frame bits counted as canbusload counts them
@@ -9,6 +10,10 @@ without bit stuffing, and with the worst-case stuffing bound); the RawCommand ra
 latency from each state estimate (the last frame of a windhover.sil.VehicleState transfer) to the
 next RawCommand on the bus: the state -> command round trip of the flight controller.
 canbusload itself measures live interfaces: replay the log with canplayer while it runs (README).
+--sim-seconds S: rates per second of simulated flight (a lockstep log runs slower or faster than
+real time; S is the flight's simulated length). It also prints the load of the traffic that would
+cross a real board's bus: everything but the SIL's ground truth (windhover.sil.VehicleState) and
+the IMU (RawIMU: on a flight board the IMU sits on SPI, boards/stm32h743/drivers/icm42688.hpp).
 Standard library only.
 """
 import argparse
@@ -16,7 +21,10 @@ import statistics
 import sys
 
 NAMES = {341: "NodeStatus", 1030: "esc.RawCommand", 1034: "esc.Status", 1100: "ArmingStatus",
-         20917: "windhover.sil.VehicleState", 1: "GetNodeInfo"}
+         20917: "windhover.sil.VehicleState", 1: "GetNodeInfo", 1003: "ahrs.RawIMU",
+         1028: "air_data.StaticPressure", 1029: "air_data.StaticTemperature",
+         1002: "ahrs.MagneticFieldStrength2", 1063: "gnss.Fix2", 20918: "windhover.sil.ExternalPose"}
+NOT_ON_A_REAL_BUS = {20917, 1003}
 
 
 def frame_bits(dlc, stuffed):
@@ -35,6 +43,7 @@ def main():
     ap.add_argument("--bitrate", type=int, default=1_000_000)
     ap.add_argument("--fc-node", type=int, default=10)
     ap.add_argument("--plant-node", type=int, default=20)
+    ap.add_argument("--sim-seconds", type=float, default=0.0)
     a = ap.parse_args()
     try:
         lines = open(a.log).read().splitlines()
@@ -54,7 +63,13 @@ def main():
         print(f"bus_stats.py: {a.log} has fewer than two frames", file=sys.stderr)
         return 2
     span = frames[-1][0] - frames[0][0]
+    if a.sim_seconds < 0:
+        print("bus_stats.py: --sim-seconds must be positive", file=sys.stderr)
+        return 2
+    if a.sim_seconds > 0:
+        span = a.sim_seconds
     per_type, bits_plain, bits_stuffed = {}, 0, 0
+    real_plain, real_stuffed = 0, 0
     raw_times, state_end_times = [], []
     for t, ident, dlc, data in frames:
         service = (ident >> 7) & 1
@@ -64,18 +79,26 @@ def main():
         per_type[name] = per_type.get(name, 0) + 1
         bits_plain += frame_bits(dlc, False)
         bits_stuffed += frame_bits(dlc, True)
+        if service or dtid not in NOT_ON_A_REAL_BUS:
+            real_plain += frame_bits(dlc, False)
+            real_stuffed += frame_bits(dlc, True)
         tail = data[-1] if data else 0
         if not service and dtid == 1030 and src == a.fc_node and tail & 0x80:
             raw_times.append(t)
         if not service and dtid == 20917 and src == a.plant_node and tail & 0x40:
             state_end_times.append(t)
-    print(f"{len(frames)} frames over {span:.2f} s: {len(frames) / span:.0f} frames/s")
+    per = "simulated s" if a.sim_seconds > 0 else "s"
+    print(f"{len(frames)} frames over {span:.2f} {per}: {len(frames) / span:.0f} frames/s")
     for name, count in sorted(per_type.items(), key=lambda kv: -kv[1]):
         print(f"  {name:32s} {count / span:8.1f} frames/s")
     load_plain = bits_plain / span / a.bitrate * 100
     load_stuffed = bits_stuffed / span / a.bitrate * 100
     print(f"bus load at {a.bitrate / 1e6:g} Mbit/s: {load_plain:.1f}% without stuff bits, "
           f"{load_stuffed:.1f}% with the worst-case stuffing bound")
+    if per_type:
+        print(f"a real board's bus (no VehicleState, IMU on SPI) at {a.bitrate / 1e6:g} Mbit/s: "
+              f"{real_plain / span / a.bitrate * 100:.1f}% without stuff bits, "
+              f"{real_stuffed / span / a.bitrate * 100:.1f}% with the worst-case stuffing bound")
     if len(raw_times) > 1:
         print(f"RawCommand from node {a.fc_node}: {(len(raw_times) - 1) / (raw_times[-1] - raw_times[0]):.1f} Hz")
     latencies, j = [], 0
