@@ -93,7 +93,6 @@ class EstimatedFlight {
   double vertical_sum_sq_{0.0};
   double gnss_sum_sq_{0.0};
   std::uint64_t gnss_samples_{0};
-  std::uint32_t last_gnss_seq_{0xFFFFFFFFU};
   std::uint64_t samples_{0};
   std::uint64_t invalid_steps_{0};
   std::string first_invalid_reason_;

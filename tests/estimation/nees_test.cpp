@@ -95,15 +95,17 @@ const NeesResult& monte_carlo() {
 }
 
 // The project's goal: at least 90 % of the samples of each block, and of the 16-dof NEES, inside
-// their 95 % bounds (docs/estimator.md, section 9). The floors are the measured fractions
-// (truncated to 0.1 %), so that a change that makes the filter less consistent shows.
+// their 95 % bounds (docs/estimator.md, section 9). The floors are one point below the lower of
+// the fractions measured with gcc (Release) and with clang under the sanitizers, whose float code
+// differs (gcc: 93.44 / 94.79 / 95.65 / 94.83 %, clang: 93.66 / 96.14 / 95.61 / 94.70 %), so that
+// a change that makes the filter less consistent shows and a compiler's rounding does not.
 TEST(EskfConsistency, NeesInsideBoundsMonteCarlo) {
   const NeesResult& r = monte_carlo();
   ASSERT_GT(r.all.total, 4000U);
-  EXPECT_GE(r.all.fraction(), 0.934);  // measured 93.44 %
-  EXPECT_GE(r.pos.fraction(), 0.947);  // measured 94.79 %
-  EXPECT_GE(r.vel.fraction(), 0.956);  // measured 95.65 %
-  EXPECT_GE(r.att.fraction(), 0.948);  // measured 94.83 %
+  EXPECT_GE(r.all.fraction(), 0.924);
+  EXPECT_GE(r.pos.fraction(), 0.937);
+  EXPECT_GE(r.vel.fraction(), 0.946);
+  EXPECT_GE(r.att.fraction(), 0.937);
   // Means near their dof (16 and 3): neither overconfident nor much too cautious.
   EXPECT_LT(r.all.mean(), 20.0);
   EXPECT_LT(r.att.mean(), 4.0);
