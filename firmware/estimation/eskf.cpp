@@ -146,7 +146,8 @@ void Eskf::finish_alignment() {
   Eigen::Matrix<float, kErrorStateCount, 3> J = Eigen::Matrix<float, kErrorStateCount, 3>::Zero();
   J.block<3, 3>(err::kTheta, 0) = R.transpose() * leak * R * skew(f0) / (g * g);
   J.block<3, 3>(err::kAccelBias, 0).setIdentity();
-  P_.noalias() += square(config_.init_accel_bias_std_m_s2) * J * J.transpose();
+  const Eigen::Matrix<float, kErrorStateCount, 3> J_scaled = square(config_.init_accel_bias_std_m_s2) * J;
+  P_.noalias() += J_scaled.lazyProduct(J.transpose());  // coefficient-based: see fuse()
   const float tilt_var = square(config_.init_tilt_std_rad);
   Mat3f P_world = leak * Vec3f(tilt_var, tilt_var, 0.0F).asDiagonal() * leak.transpose();
   P_world(2, 2) += square(config_.init_yaw_std_rad);
@@ -305,14 +306,20 @@ bool Eskf::fuse(Sensor sensor, const Eigen::Matrix<float, M, kErrorStateCount>& 
     // rows are zero; the other rows are the optimal gain's.
     const Mat3f& R = *heading_only_attitude;
     const Mat3f keep_heading = R.row(2).transpose() * R.row(2);
-    K.template middleRows<3>(err::kTheta) = (keep_heading * K.template middleRows<3>(err::kTheta)).eval();
-    K.template middleRows<3>(err::kAccelBias).setZero();
+    const Eigen::Matrix<float, 3, M> k_theta = keep_heading * K.template block<3, M>(err::kTheta, 0);
+    K.template block<3, M>(err::kTheta, 0) = k_theta;
+    K.template block<3, M>(err::kAccelBias, 0).setZero();
   }
   const Vec16f dx = K * innovation;
   Mat16f IKH = Mat16f::Identity();
   IKH.noalias() -= K * H;
-  Mat16f P_new = IKH * P_ * IKH.transpose();
-  P_new.noalias() += K * noise_var.asDiagonal() * K.transpose();
+  // Coefficient-based products (lazyProduct): Eigen's blocked GEMM, which it picks for 16x16,
+  // carries a heap fallback for its packing buffers that a firmware image must not link
+  // (boards/cmake: the no-heap rule), and at this size the packing does not pay anyway.
+  const Mat16f IKH_P = IKH.lazyProduct(P_);
+  Mat16f P_new = IKH_P.lazyProduct(IKH.transpose());
+  const MatKM KV = K * noise_var.asDiagonal();
+  P_new.noalias() += KV.lazyProduct(K.transpose());
   P_ = P_new;
   inject(dx);
   condition_covariance();
