@@ -11,26 +11,14 @@
 #include "firmware/protocol/messages/message_tx.hpp"
 #include "firmware/protocol/receiver.hpp"
 #include "hal/memory/memory_hal.hpp"
+#include "tests/app/inject_message.hpp"
 
 namespace windhover::app {
 namespace {
 
 using Port = hal::memory::MemoryCanPort<>;
 
-template <typename Message>
-void inject(Port& port, const Message& m, std::uint8_t source, std::uint8_t transfer_id, std::uint64_t t_us) {
-  std::array<hal::CanFrame, 16> frames{};
-  dronecan::TxHeader h;
-  h.priority = 8;
-  h.source_node_id = source;
-  h.transfer_id = transfer_id;
-  const dronecan::TxResult r = dronecan::make_message_frames(m, h, frames);
-  ASSERT_TRUE(r.ok());
-  for (std::size_t i = 0; i < r.frame_count; ++i) {
-    frames[i].timestamp_us = t_us;
-    ASSERT_TRUE(port.inject(frames[i]));
-  }
-}
+using test::inject;
 
 dronecan::VehicleState state_message(std::uint32_t seq) {
   dronecan::VehicleState m;

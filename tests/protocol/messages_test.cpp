@@ -9,24 +9,14 @@
 
 #include "firmware/protocol/messages/standard_types.hpp"
 #include "firmware/protocol/transfer.hpp"
+#include "tests/protocol/codec_helpers.hpp"
 
 namespace windhover::dronecan {
 namespace {
 
-using Bytes = std::vector<std::uint8_t>;
-
-template <typename Message>
-Bytes encoded(const Message& message) {
-  std::array<std::uint8_t, Message::kMaxPayloadBytes + 1U> buffer{};
-  const EncodeResult result = encode(message, std::span<std::uint8_t>(buffer));
-  EXPECT_TRUE(result.ok()) << codec_error_name(result.error);
-  return Bytes(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(result.payload_bytes));
-}
-
-template <typename Message>
-CodecError decoded(const Bytes& payload, Message& out) {
-  return decode(std::span<const std::uint8_t>(payload.data(), payload.size()), out);
-}
+using test::Bytes;
+using test::decoded;
+using test::encoded;
 
 // ---------------------------------------------------------------- constants
 

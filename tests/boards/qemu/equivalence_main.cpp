@@ -53,17 +53,7 @@ void print_times(mps2::Console& out, const char* what, const StepTimes& t) {
 
 int main() {
   mps2::Console out;
-  std::array<char, 512> cmdline{};
-  const char* path = qemu::stimulus_path(cmdline);
-  if (path == nullptr) {
-    out.text("equivalence: no stimulus file on the command line (-semihosting-config arg=app.elf,arg=FILE)").end_line();
-    mps2::exit(2);
-  }
-  const int handle = mps2::open_file(path, 1U);
-  if (handle < 0) {
-    out.text("equivalence: cannot open ").text(path).end_line();
-    mps2::exit(2);
-  }
+  const int handle = qemu::open_stimulus(out, "equivalence");
   SemihostingFile file(handle);
   eq::StimulusReader<SemihostingFile> reader(file);
   const eq::ReplayError open_error = reader.open(g_cascade);

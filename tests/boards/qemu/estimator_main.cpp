@@ -74,17 +74,7 @@ bool finite(const est::NominalState& x) {
 
 int main() {
   mps2::Console out;
-  std::array<char, 512> cmdline{};
-  const char* path = qemu::stimulus_path(cmdline);
-  if (path == nullptr) {
-    out.text("estimator: no stimulus file on the command line (-semihosting-config arg=app.elf,arg=FILE)").end_line();
-    mps2::exit(2);
-  }
-  const int handle = mps2::open_file(path, 1U);
-  if (handle < 0) {
-    out.text("estimator: cannot open ").text(path).end_line();
-    mps2::exit(2);
-  }
+  const int handle = qemu::open_stimulus(out, "estimator");
   qemu::SemihostingFile file(handle);
   eq::EstimatorStimulusReader<qemu::SemihostingFile> reader(file);
   const eq::EstimatorReplayError open_error = reader.open(g_eskf);

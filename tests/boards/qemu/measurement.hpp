@@ -4,10 +4,12 @@
 // loop of known length), with min/mean/max per measured call.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 
 #include "boards/mps2-an500/cmsdk_timer.hpp"
+#include "boards/mps2-an500/console.hpp"
 #include "boards/mps2-an500/semihosting.hpp"
 
 namespace windhover::boards::qemu {
@@ -49,6 +51,24 @@ inline const char* stimulus_path(std::span<char> cmdline) {
     ++p;
   }
   return *p == '\0' ? nullptr : p;
+}
+
+// Opens the stimulus file named on the command line for reading; on failure says what is missing
+// (prefixed with `program`) and ends the run with status 2.
+inline int open_stimulus(mps2::Console& out, const char* program) {
+  std::array<char, 512> cmdline{};
+  const char* path = stimulus_path(cmdline);
+  if (path == nullptr) {
+    out.text(program).text(": no stimulus file on the command line (-semihosting-config arg=app.elf,arg=FILE)")
+        .end_line();
+    mps2::exit(2);
+  }
+  const int handle = mps2::open_file(path, 1U);
+  if (handle < 0) {
+    out.text(program).text(": cannot open ").text(path).end_line();
+    mps2::exit(2);
+  }
+  return handle;
 }
 
 // Instructions per call of one measured function: count, total, min, max (in timer ticks).
