@@ -88,8 +88,7 @@ const SensorFault* RawSensorModel::fault_at(FaultSensor sensor, std::uint64_t t_
   return nullptr;
 }
 
-double RawSensorModel::noise_scale(FaultSensor sensor, std::uint64_t t_us) const {
-  const SensorFault* f = fault_at(sensor, t_us);
+double RawSensorModel::noise_scale(const SensorFault* f) {
   return f != nullptr && f->kind == FaultKind::kNoise ? f->magnitude : 1.0;
 }
 
@@ -122,9 +121,8 @@ void keep_readings(hal::ExtPositionSample& s, const hal::ExtPositionSample& good
 }  // namespace
 
 template <typename Sample>
-bool RawSensorModel::apply_fault(FaultSensor sensor, std::uint64_t t_us, Sample& sample, Sample& last_good,
+bool RawSensorModel::apply_fault(const SensorFault* f, Sample& sample, Sample& last_good,
                                  bool& have_good) {
-  const SensorFault* f = fault_at(sensor, t_us);
   const FaultKind kind = f != nullptr ? f->kind : FaultKind::kNone;
   if (kind == FaultKind::kLost) {
     return false;
@@ -296,7 +294,8 @@ void RawSensorModel::sample_imu(const TruthInterval& in) {
   // Bias instability as a random walk; white noise on top.
   gyro_bias_ += normal3(imu_rng_, p.gyro_bias_random_walk_rad_s2_sqrt_hz * std::sqrt(dt));
   accel_bias_ += normal3(imu_rng_, p.accel_bias_random_walk_m_s3_sqrt_hz * std::sqrt(dt));
-  const double k = noise_scale(FaultSensor::kImu, in.end_us);
+  const SensorFault* fault = fault_at(FaultSensor::kImu, in.end_us);
+  const double k = noise_scale(fault);
   gyro += gyro_bias_ + normal3(imu_rng_, k * p.gyro_noise_density_rad_s_sqrt_hz / std::sqrt(dt));
   accel += accel_bias_ + normal3(imu_rng_, k * p.accel_noise_density_m_s2_sqrt_hz / std::sqrt(dt));
 
@@ -307,7 +306,7 @@ void RawSensorModel::sample_imu(const TruthInterval& in) {
   s.gyro_rad_s = to_float3(gyro);
   s.accel_m_s2 = to_float3(accel);
   s.dt_s = static_cast<float>(dt);
-  if (apply_fault(FaultSensor::kImu, in.end_us, s, last_imu_, have_imu_)) {
+  if (apply_fault(fault, s, last_imu_, have_imu_)) {
     imu.push(s);
   }
 }
@@ -319,10 +318,11 @@ void RawSensorModel::sample_baro(const PlantState& x, std::uint64_t t_us) {
   s.timestamp_us = t_us;
   s.sequence = baro_seq_++;
   s.valid = true;
-  const double noise_Pa = noise_scale(FaultSensor::kBaro, t_us) * p.noise_Pa * baro_rng_.normal();
+  const SensorFault* fault = fault_at(FaultSensor::kBaro, t_us);
+  const double noise_Pa = noise_scale(fault) * p.noise_Pa * baro_rng_.normal();
   s.pressure_Pa = static_cast<float>(isa_pressure_Pa(p.origin_altitude_m + x.position_m.z()) + baro_drift_Pa_ + noise_Pa);
   s.temperature_K = static_cast<float>(p.die_temperature_K);
-  if (apply_fault(FaultSensor::kBaro, t_us, s, last_baro_, have_baro_)) {
+  if (apply_fault(fault, s, last_baro_, have_baro_)) {
     baro.push(s);
   }
 }
@@ -332,13 +332,15 @@ void RawSensorModel::sample_mag(const PlantState& x, std::uint64_t t_us) {
   const Eigen::Quaterniond q = attitude_quaternion(x.attitude_rad);
   const Eigen::Vector3d hard_iron(p.hard_iron_residual_gauss[0], p.hard_iron_residual_gauss[1],
                                   p.hard_iron_residual_gauss[2]);
-  const Eigen::Vector3d body = q.conjugate() * field_world_ + hard_iron + normal3(mag_rng_, noise_scale(FaultSensor::kMag, t_us) * p.noise_gauss);
+  const SensorFault* fault = fault_at(FaultSensor::kMag, t_us);
+  const Eigen::Vector3d body =
+      q.conjugate() * field_world_ + hard_iron + normal3(mag_rng_, noise_scale(fault) * p.noise_gauss);
   hal::MagSample s;
   s.timestamp_us = t_us;
   s.sequence = mag_seq_++;
   s.valid = true;
   s.field_gauss = to_float3(body);
-  if (apply_fault(FaultSensor::kMag, t_us, s, last_mag_, have_mag_)) {
+  if (apply_fault(fault, s, last_mag_, have_mag_)) {
     mag.push(s);
   }
 }
@@ -356,7 +358,8 @@ void RawSensorModel::sample_gnss(const PlantState& x, std::uint64_t t_us) {
   for (int i = 0; i < 3; ++i) {
     gnss_slow_error_m_(i) = phi * gnss_slow_error_m_(i) + drive * sigma(i) * gnss_rng_.normal();
   }
-  const double k = noise_scale(FaultSensor::kGnss, t_us);
+  const SensorFault* fault = fault_at(FaultSensor::kGnss, t_us);
+  const double k = noise_scale(fault);
   gnss_error_m_ = gnss_slow_error_m_ + normal3(gnss_rng_, k * p.white_position_noise_m);
   const Eigen::Vector3d position = x.position_m + gnss_error_m_;
   const Eigen::Vector3d velocity = x.velocity_m_s + normal3(gnss_rng_, k * p.velocity_sigma_m_s);
@@ -373,7 +376,7 @@ void RawSensorModel::sample_gnss(const PlantState& x, std::uint64_t t_us) {
   s.horizontal_accuracy_m = static_cast<float>(std::hypot(p.horizontal_sigma_m, p.white_position_noise_m));
   s.vertical_accuracy_m = static_cast<float>(std::hypot(p.vertical_sigma_m, p.white_position_noise_m));
   s.speed_accuracy_m_s = static_cast<float>(p.velocity_sigma_m_s);
-  if (apply_fault(FaultSensor::kGnss, t_us, s, last_gnss_, have_gnss_)) {
+  if (apply_fault(fault, s, last_gnss_, have_gnss_)) {
     gnss_pending_.push(s);
   }
 }
@@ -385,7 +388,8 @@ void RawSensorModel::sample_ext(const PlantState& x, std::uint64_t t_us) {
   s.timestamp_us = t_us + static_cast<std::uint64_t>(std::llround(p.latency_s * kUsPerS));
   s.sequence = ext_seq_++;
   s.valid = true;
-  s.position_m = to_float3(x.position_m + normal3(ext_rng_, noise_scale(FaultSensor::kExt, t_us) * p.position_sigma_m));
+  const SensorFault* fault = fault_at(FaultSensor::kExt, t_us);
+  s.position_m = to_float3(x.position_m + normal3(ext_rng_, noise_scale(fault) * p.position_sigma_m));
   s.position_std_m = {static_cast<float>(p.position_sigma_m), static_cast<float>(p.position_sigma_m),
                       static_cast<float>(p.position_sigma_m)};
   // Yaw of the attitude as Z-Y-X Euler angles, wrapped to [-pi, pi] as a tracker reports it.
@@ -393,7 +397,7 @@ void RawSensorModel::sample_ext(const PlantState& x, std::uint64_t t_us) {
   s.yaw_rad = static_cast<float>(yaw);
   s.yaw_std_rad = static_cast<float>(p.yaw_sigma_rad);
   s.yaw_valid = true;
-  if (apply_fault(FaultSensor::kExt, t_us, s, last_ext_, have_ext_)) {
+  if (apply_fault(fault, s, last_ext_, have_ext_)) {
     ext_pending_.push(s);
   }
 }

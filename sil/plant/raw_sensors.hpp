@@ -230,10 +230,10 @@ class RawSensorModel {
   // The fault active for `sensor` at board time t_us (null if none), and the last good sample
   // of each sensor for kStuck.
   [[nodiscard]] const SensorFault* fault_at(FaultSensor sensor, std::uint64_t t_us) const;
-  [[nodiscard]] double noise_scale(FaultSensor sensor, std::uint64_t t_us) const;
+  [[nodiscard]] static double noise_scale(const SensorFault* fault);  // kNoise's factor, else 1
   // Applies a stuck, lost or offset fault to a sample about to be queued; false: do not queue it.
   template <typename Sample>
-  bool apply_fault(FaultSensor sensor, std::uint64_t t_us, Sample& sample, Sample& last_good, bool& have_good);
+  static bool apply_fault(const SensorFault* fault, Sample& sample, Sample& last_good, bool& have_good);
 
   hal::ImuSample last_imu_{};
   hal::BaroSample last_baro_{};

@@ -127,13 +127,13 @@ Summary run_closed_loop(const RunConfig& cfg, std::FILE* log_csv) {
     const control::Setpoint sp = app::mission_setpoint(sc.mission, static_cast<float>(t));
     control::VehicleState measured = vehicle.measure();
     if (estimator) {
-      estimator->score(k, t, vehicle.state(), log_every > 0 && k % log_every == 0 ? cfg.estimate_log_csv : nullptr);
+      estimator->score(t, vehicle.state(), log_every > 0 && k % log_every == 0 ? cfg.estimate_log_csv : nullptr);
       if (!estimator->measure(k, measured)) {
         // The firmware would not fly on this estimate (its safety monitor fails safe): the run
         // ends here as failed, with the estimator's reason.
         summary.diverged = true;
         summary.diverged_at_s = t;
-        summary.diverged_reason = "estimate not flyable: " + estimator->summary().first_invalid_reason;
+        summary.diverged_reason = "estimate not flyable: " + estimator->first_invalid_reason();
         break;
       }
     }

@@ -1,5 +1,7 @@
 #include "sil/sim/estimated_flight.hpp"
 
+#include "sil/config/json_fields.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -64,25 +66,23 @@ EstimatedFlight::EstimatedFlight(const RawSensorParams& sensors, double gravity_
       preflight_steps_(static_cast<std::uint64_t>(std::llround(preflight_s * rate_hz))) {
   const control::ConfigIssue issue = filter_.configure(estimator_config(sensors, gravity_m_s2));
   if (!issue.ok()) {
-    throw std::runtime_error(std::string("estimator configuration: key '") + issue.key + "' = " +
-                             std::to_string(issue.value) + " is outside [" + std::to_string(issue.min) + ", " +
-                             std::to_string(issue.max) + "]");
+    throw std::runtime_error(format_issue("estimator configuration", issue));
   }
 }
 
-// Board time of control step k: the preflight occupies the first preflight_steps periods, so
-// the mission's t = 0 is board time preflight_s. Rounded per step, never accumulated.
-std::uint64_t EstimatedFlight::board_time_us(std::uint64_t k) const {
-  return static_cast<std::uint64_t>(std::llround(static_cast<double>(k + preflight_steps_) * 1e6 / rate_hz_));
+// Board time at the start of period `tick`, counted from the preflight's start: rounded per
+// period, never accumulated. Control step k is period k + preflight_steps, so the mission's
+// t = 0 is board time preflight_s.
+std::uint64_t EstimatedFlight::tick_time_us(std::uint64_t tick) const {
+  return static_cast<std::uint64_t>(std::llround(static_cast<double>(tick) * 1e6 / rate_hz_));
 }
+std::uint64_t EstimatedFlight::board_time_us(std::uint64_t k) const { return tick_time_us(k + preflight_steps_); }
 
 bool EstimatedFlight::preflight(const PlantState& initial, std::string& reason) {
-  // Step i of the preflight samples the interval ending at board time i + 1 periods.
+  // Period i of the preflight samples the interval ending at board time i + 1 periods.
   for (std::uint64_t i = 0; i < preflight_steps_; ++i) {
-    const auto start_us = static_cast<std::uint64_t>(std::llround(static_cast<double>(i) * 1e6 / rate_hz_));
-    const auto end_us = static_cast<std::uint64_t>(std::llround(static_cast<double>(i + 1) * 1e6 / rate_hz_));
-    sensors_.sample(TruthInterval{initial, initial, start_us, end_us});
-    state_.service(end_us);
+    sensors_.sample(TruthInterval{initial, initial, tick_time_us(i), tick_time_us(i + 1)});
+    state_.service(tick_time_us(i + 1));
   }
   if (!app::flyable(state_.health())) {
     reason = unflyable_reason(state_.health()) + " after the preflight";
@@ -123,7 +123,7 @@ void EstimatedFlight::after_step(std::uint64_t k, const PlantState& before, cons
   }
 }
 
-void EstimatedFlight::score(std::uint64_t k, double t_s, const PlantState& truth, std::FILE* log_csv) {
+void EstimatedFlight::score(double t_s, const PlantState& truth, std::FILE* log_csv) {
   const estimation::NominalState& x = filter_.state();
   const Eigen::Vector3f euler = estimation::euler_zyx(x.attitude);
   const std::array<double, 3> att_err{wrap_pi(static_cast<double>(euler.x()) - truth.attitude_rad.x()),
@@ -139,7 +139,6 @@ void EstimatedFlight::score(std::uint64_t k, double t_s, const PlantState& truth
                  static_cast<double>(x.baro_offset_m), h.healthy ? 1 : 0, app::flyable(h) ? 1 : 0,
                  static_cast<unsigned>(h.last_rejected));
   }
-  (void)k;
   if (t_s < settle_s_) {
     return;
   }

@@ -66,15 +66,18 @@ class EstimatedFlight {
   // After the plant advanced from `before` to `after` during step k: sample the sensors.
   void after_step(std::uint64_t k, const PlantState& before, const PlantState& after);
 
-  // Scores the estimate of step k against the truth at that step (before it advanced).
-  void score(std::uint64_t k, double t_s, const PlantState& truth, std::FILE* log_csv);
+  // Scores the estimate of the step at t_s against the truth at that step (before it advanced).
+  void score(double t_s, const PlantState& truth, std::FILE* log_csv);
 
   [[nodiscard]] EstimationSummary summary() const;
+  // Why the first unflyable step was not flyable, and when ("" while every step was).
+  [[nodiscard]] const std::string& first_invalid_reason() const { return first_invalid_reason_; }
   [[nodiscard]] const estimation::Health& health() const { return state_.health(); }
   [[nodiscard]] const estimation::Eskf& filter() const { return filter_; }
   [[nodiscard]] static std::string log_header();
 
  private:
+  [[nodiscard]] std::uint64_t tick_time_us(std::uint64_t tick) const;
   [[nodiscard]] std::uint64_t board_time_us(std::uint64_t k) const;
 
   RawSensorModel sensors_;
