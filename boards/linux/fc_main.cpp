@@ -52,7 +52,7 @@ class StepLog {
                    "theta_hat_roll,theta_hat_pitch,theta_hat_yaw,m_hat_z,m_hat_x,m_hat_y,"
                    "eta_hat_roll,eta_hat_pitch,eta_hat_yaw,eta_hat_z,eta_hat_x,eta_hat_y,S_roll,S_pitch,S_yaw,S_z,S_x,S_y,"
                    "omega1_cmd,omega2_cmd,omega3_cmd,omega4_cmd,sat_roll,sat_pitch,sat_yaw,sat_thrust,tilt_limited,"
-                   "esc1,esc2,esc3,esc4\n");
+                   "esc1,esc2,esc3,esc4,mission_offset_x_m,mission_offset_y_m,mission_offset_z_m\n");
     }
   }
   template <typename Loop>
@@ -78,6 +78,7 @@ class StepLog {
     const control::AxisSaturation& s = out.mixer.saturation;
     std::fprintf(out_, ",%d,%d,%d,%d,%d", s.roll, s.pitch, s.yaw, s.thrust, st.tilt_limited);
     for (std::int16_t e : loop.command().raw) std::fprintf(out_, ",%d", e);
+    for (float m : loop.mission_offset_m()) std::fprintf(out_, ",%.7g", static_cast<double>(m));
     std::fputc('\n', out_);
     // Flush on a row boundary well before the 1 MiB buffer fills (a row is under 1 KiB): stdio
     // never writes half a row by itself, so a process killed outright (SIGKILL, a crash) leaves
@@ -112,6 +113,7 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
   app::LoopConfig config;
   config.rate_hz = static_cast<float>(o.rate_hz);
   config.mission = o.mission;
+  config.mission_frame = o.mission_frame;
   config.telemetry_every_steps = o.telemetry_every_steps;
   config.stale_limit_periods = static_cast<float>(o.stale_limit_periods);
   const control::ConfigIssue issue = loop->configure(airframe, gains, config);

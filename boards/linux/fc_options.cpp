@@ -82,6 +82,9 @@ std::string fc_usage() {
          "  --rate-hz HZ          control rate, 100 to 8000 (default 400)\n"
          "  --esc-rate-hz HZ      RawCommand rate, 50 to the control rate (default 400)\n"
          "  --mission NAME        hold, step, figure8 or paper (default hold)\n"
+         "  --mission-frame F     absolute (the mission in the state's frame, default) or arming (moved\n"
+         "                        so that it starts where the vehicle is when it arms: for a GNSS\n"
+         "                        estimate, whose frame is off by the receiver's error)\n"
          "  --lockstep            one step per state the plant sends (deterministic; plant in --lockstep too)\n"
          "  --duration-s S        stop after S seconds of flight time (default: until SIGINT/SIGTERM)\n"
          "  --log FILE            one CSV row per flown step (for windhover-sil-report)\n"
@@ -136,6 +139,11 @@ FcOptions parse_fc_options(const std::vector<std::string>& args) {
       else if (m == "figure8") o.mission = app::Mission::kFigure8;
       else if (m == "paper") o.mission = app::Mission::kPaper;
       else throw FcUsageError("--mission = '" + m + "' is not one of: hold, step, figure8, paper");
+    } else if (a == "--mission-frame") {
+      const std::string f = value();
+      if (f == "absolute") o.mission_frame = app::MissionFrame::kAbsolute;
+      else if (f == "arming") o.mission_frame = app::MissionFrame::kFromArming;
+      else throw FcUsageError("--mission-frame = '" + f + "' is not one of: absolute, arming");
     } else if (a == "--lockstep") {
       o.lockstep = true;
     } else if (a == "--duration-s") {

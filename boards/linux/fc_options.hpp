@@ -29,6 +29,7 @@ struct FcOptions {
   double rate_hz{400.0};
   double esc_rate_hz{400.0};
   app::Mission mission{app::Mission::kHold};
+  app::MissionFrame mission_frame{app::MissionFrame::kAbsolute};
   bool lockstep{false};
   double duration_s{0.0};  // 0: until SIGINT or SIGTERM
   std::string log_file;

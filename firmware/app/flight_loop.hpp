@@ -8,6 +8,7 @@
 // exceptions, no virtual calls: Board is a template parameter, one per binary.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "firmware/app/loop_config.hpp"
@@ -97,13 +98,16 @@ class FlightLoop {
     in.sample = last_check_;
     in.now_us = now_us;
     in.sample_time_us = sample.timestamp_us;
+    std::array<float, 3> arming_offset_m{};
     if (in.request == hal::ArmRequest::kArm && last_check_ == SampleCheck::kFresh &&
         safety_.mode() == FlightMode::kDisarmed) {
-      in.thrust_demand_ratio = thrust_demand_ratio_at_arming(sample);
+      arming_offset_m = mission_offset_at(sample);
+      in.thrust_demand_ratio = thrust_demand_ratio_at_arming(sample, arming_offset_m);
     }
     const SafetyDecision decision = safety_.update(in);
 
     if (decision.just_armed) {
+      mission_offset_m_ = arming_offset_m;
       cascade_.reset();
       steps_since_arming_ = 0;
       has_flown_ = false;
@@ -156,8 +160,12 @@ class FlightLoop {
   [[nodiscard]] std::uint64_t steps() const { return steps_; }
   [[nodiscard]] std::uint64_t dt_guard_trips() const { return dt_guard_trips_; }
   [[nodiscard]] const LoopConfig& config() const { return config_; }
-  // The setpoint of the last step the controller ran (the mission at its time since arming).
+  // The setpoint of the last step the controller ran (the mission at its time since arming, in
+  // the state's frame).
   [[nodiscard]] const control::Setpoint& setpoint() const { return setpoint_; }
+  // Where the mission's origin is in the state's frame: zero for MissionFrame::kAbsolute, else
+  // fixed at the last arming (the estimate's position then, minus the mission's start point).
+  [[nodiscard]] const std::array<float, 3>& mission_offset_m() const { return mission_offset_m_; }
 
  private:
   void fly(const hal::StateSample& sample) {
@@ -171,7 +179,7 @@ class FlightLoop {
       }
     }
     const float t_s = static_cast<float>(steps_since_arming_) * cascade_.dt_s();
-    setpoint_ = mission_setpoint(config_.mission, t_s);
+    setpoint_ = shifted(mission_setpoint(config_.mission, t_s), mission_offset_m_);
     const control::CascadeOutput& out = cascade_.step(to_vehicle_state(sample), setpoint_);
     command_.raw = out.esc_raw;
     command_.armed = true;
@@ -179,12 +187,24 @@ class FlightLoop {
     last_flown_us_ = sample.timestamp_us;
   }
 
+  // The mission's origin in the state's frame if the loop armed on this sample (mission.hpp).
+  [[nodiscard]] std::array<float, 3> mission_offset_at(const hal::StateSample& sample) const {
+    std::array<float, 3> offset_m{};
+    if (config_.mission_frame == MissionFrame::kFromArming) {
+      const control::Setpoint start = mission_setpoint(config_.mission, 0.0F);
+      offset_m = {sample.position_m[0] - start.x.pos, sample.position_m[1] - start.y.pos,
+                  sample.position_m[2] - start.z.pos};
+    }
+    return offset_m;
+  }
+
   // The thrust the controller would command on the first armed step, over the weight: a dry run
   // of one step from the reset state (the estimates are reset again when arming goes through).
-  float thrust_demand_ratio_at_arming(const hal::StateSample& sample) {
+  float thrust_demand_ratio_at_arming(const hal::StateSample& sample, const std::array<float, 3>& offset_m) {
     cascade_.reset();
     const float thrust_N =
-        cascade_.step(to_vehicle_state(sample), mission_setpoint(config_.mission, 0.0F)).demand.thrust_N;
+        cascade_.step(to_vehicle_state(sample), shifted(mission_setpoint(config_.mission, 0.0F), offset_m))
+            .demand.thrust_N;
     cascade_.reset();
     return thrust_N / weight_N_;
   }
@@ -218,6 +238,7 @@ class FlightLoop {
   LoopSupervisor supervisor_{};
   hal::EscCommand command_{};
   control::Setpoint setpoint_{};
+  std::array<float, 3> mission_offset_m_{};
   std::uint64_t period_ns_{1'000'000};
   std::uint64_t stale_limit_us_{3000};
   float weight_N_{1.0F};

@@ -16,6 +16,7 @@ struct LoopConfig {
   SafetyConfig safety{};
   StateLimits limits{};
   Mission mission{Mission::kHold};
+  MissionFrame mission_frame{MissionFrame::kAbsolute};
   std::uint32_t telemetry_every_steps{10};  // one telemetry record every N steps (0: none)
 
   [[nodiscard]] std::uint64_t period_ns() const { return static_cast<std::uint64_t>(1.0e9F / rate_hz + 0.5F); }

@@ -10,6 +10,7 @@
 //             (the paper gives none; README "Readings of the paper")
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -18,6 +19,25 @@
 namespace windhover::app {
 
 enum class Mission : std::uint8_t { kPaper = 0, kHold = 1, kStep = 2, kFigure8 = 3 };
+
+// Where a mission's coordinates are measured from.
+//   kAbsolute   the state's own frame: right when that frame has a surveyed origin (the simulator's
+//               truth, motion capture), where the vehicle stands at the mission's start point.
+//   kFromArming the mission is moved so that its start point is where the estimate puts the vehicle
+//               when it arms (as PX4 and ArduPilot set home at arming). A GNSS-referenced estimate
+//               has no surveyed origin: its frame is off by the receiver's error, metres vertically,
+//               and that error wanders (docs/estimator.md, section 12), so an absolute mission would
+//               command a jump of that size at arming (which the thrust check refuses) and the
+//               arming would wait for the error to happen to be small. Yaw stays absolute (north).
+enum class MissionFrame : std::uint8_t { kAbsolute = 0, kFromArming = 1 };
+
+// The mission in a frame whose origin is offset_m from the mission's own (kFromArming).
+[[nodiscard]] inline control::Setpoint shifted(control::Setpoint sp, const std::array<float, 3>& offset_m) {
+  sp.x.pos += offset_m[0];
+  sp.y.pos += offset_m[1];
+  sp.z.pos += offset_m[2];
+  return sp;
+}
 
 namespace detail {
 

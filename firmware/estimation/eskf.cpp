@@ -187,19 +187,18 @@ void Eskf::predict(const Vec3f& gyro_rad_s, const Vec3f& accel_m_s2, float dt_s)
   const Mat3f C = dq.toRotationMatrix().transpose();  // dtheta/dtheta
   const float D = -dt_s;                 // dtheta/dw_b (times I)
 
-  // Rows: F P. Only the rows of p, v, theta change.
-  Mat16f FP = P_;
-  FP.middleRows<3>(err::kPos) += dt_s * P_.middleRows<3>(err::kVel);
-  FP.middleRows<3>(err::kVel) += A * P_.middleRows<3>(err::kTheta) + B * P_.middleRows<3>(err::kAccelBias);
-  FP.middleRows<3>(err::kTheta) = C * P_.middleRows<3>(err::kTheta) + D * P_.middleRows<3>(err::kGyroBias);
-  // Columns: (F P) F^T.
-  Mat16f FPFt = FP;
-  FPFt.middleCols<3>(err::kPos) += dt_s * FP.middleCols<3>(err::kVel);
-  FPFt.middleCols<3>(err::kVel) += FP.middleCols<3>(err::kTheta) * A.transpose() +
-                                   FP.middleCols<3>(err::kAccelBias) * B.transpose();
-  FPFt.middleCols<3>(err::kTheta) = FP.middleCols<3>(err::kTheta) * C.transpose() +
-                                    D * FP.middleCols<3>(err::kGyroBias);
-  P_ = FPFt;
+  // Rows: F P, in place (no 16x16 temporary: on the board this runs on the loop's stack). Only the
+  // rows of p, v and theta change, each from rows that have not changed yet: p from v before v is
+  // updated, v from theta before theta is.
+  P_.middleRows<3>(err::kPos) += dt_s * P_.middleRows<3>(err::kVel);
+  P_.middleRows<3>(err::kVel) += A * P_.middleRows<3>(err::kTheta) + B * P_.middleRows<3>(err::kAccelBias);
+  P_.middleRows<3>(err::kTheta) = (C * P_.middleRows<3>(err::kTheta) + D * P_.middleRows<3>(err::kGyroBias)).eval();
+  // Columns: (F P) F^T, in place in the same order.
+  P_.middleCols<3>(err::kPos) += dt_s * P_.middleCols<3>(err::kVel);
+  P_.middleCols<3>(err::kVel) +=
+      P_.middleCols<3>(err::kTheta) * A.transpose() + P_.middleCols<3>(err::kAccelBias) * B.transpose();
+  P_.middleCols<3>(err::kTheta) =
+      (P_.middleCols<3>(err::kTheta) * C.transpose() + D * P_.middleCols<3>(err::kGyroBias)).eval();
 
   // Process noise (Sola section 5.4.3, the random impulses V_i, Theta_i, A_i, Omega_i): for white
   // noise of density n the impulse over dt has variance n^2 dt (Sola states it as sigma^2 dt^2
@@ -223,8 +222,14 @@ void Eskf::predict(const Vec3f& gyro_rad_s, const Vec3f& accel_m_s2, float dt_s)
 // F P F^T and in the update drifts P away from symmetric; a floor on the variances keeps the
 // gains finite and P positive on the diagonal when an observable state's variance collapses.
 void Eskf::condition_covariance() {
-  const Mat16f sym = 0.5F * (P_ + P_.transpose());
-  P_ = sym;
+  // In place, pair by pair (the same sums as 0.5 (P + P^T), without a 16x16 temporary).
+  for (int i = 0; i < kErrorStateCount; ++i) {
+    for (int j = i + 1; j < kErrorStateCount; ++j) {
+      const float mean = 0.5F * (P_(i, j) + P_(j, i));
+      P_(i, j) = mean;
+      P_(j, i) = mean;
+    }
+  }
   for (int i = 0; i < kErrorStateCount; ++i) {
     const float floor = kVarianceFloor[static_cast<std::size_t>(i)];
     if (!(P_(i, i) >= floor)) {
@@ -316,11 +321,12 @@ bool Eskf::fuse(Sensor sensor, const Eigen::Matrix<float, M, kErrorStateCount>& 
   // Coefficient-based products (lazyProduct): Eigen's blocked GEMM, which it picks for 16x16,
   // carries a heap fallback for its packing buffers that a firmware image must not link
   // (boards/cmake: the no-heap rule), and at this size the packing does not pay anyway.
+  // The second product is written straight into P_ (IKH_P no longer refers to it): two 16x16
+  // temporaries on the stack, not three.
   const Mat16f IKH_P = IKH.lazyProduct(P_);
-  Mat16f P_new = IKH_P.lazyProduct(IKH.transpose());
+  P_.noalias() = IKH_P.lazyProduct(IKH.transpose());
   const MatKM KV = K * noise_var.asDiagonal();
-  P_new.noalias() += KV.lazyProduct(K.transpose());
-  P_ = P_new;
+  P_.noalias() += KV.lazyProduct(K.transpose());
   inject(dx);
   condition_covariance();
   return true;

@@ -181,6 +181,11 @@ int main(int argc, char** argv) {
     const std::size_t f_xref = f("x_ref_m"), f_rollref = f("roll_ref_rad"), f_ud = f("U1_demand_Nm"), f_fh = f("F1_hat"),
                       f_th = f("theta_hat_roll"), f_eta = f("eta_hat_roll"), f_s = f("S_roll"), f_wc = f("omega1_cmd"),
                       f_sat = f("sat_roll");
+    // The controller's setpoint is in its state's frame; with --mission-frame arming that frame's
+    // origin sits mission_offset from the mission's (firmware/app/mission.hpp). The truth is scored
+    // against the mission itself: where the vehicle is relative to where it stood at arming (the
+    // plant holds it at the mission's start point until then), as in windhover-sim.
+    const std::size_t f_offset = f("mission_offset_x_m");
 
     Summary summary;
     summary.scenario = spec.name;
@@ -242,7 +247,7 @@ int main(int argc, char** argv) {
         r.euler_rate_rad_s(i) = row[p_droll + k];
       }
       for (std::size_t i = 0; i < 4; ++i) {
-        r.reference[i] = c[f_xref + i];
+        r.reference[i] = c[f_xref + i] - (i < 3 ? c[f_offset + i] : 0.0);
         r.u_applied[i] = row[p_u1 + i];
         r.u_demand[i] = c[f_ud + i];
         r.rotor_speed_rad_s[i] = row[p_w1 + i];

@@ -199,6 +199,43 @@ TEST_F(LoopTest, GapInTheSamplesTripsTheDtGuard) {
   EXPECT_EQ(loop_.dt_guard_trips(), 1U);
 }
 
+TEST_F(LoopTest, MissionFromArmingStartsWhereTheEstimatePutsTheVehicleAndStaysThere) {
+  // An estimate 30 m below the hold point (a frame whose origin is off, as a GNSS estimate's is by
+  // the receiver's error): the absolute mission demands a climb at arming, which the thrust check
+  // refuses; the same mission from the arming point is a hold there.
+  arm_with_fresh_state(-28.5F);
+  ASSERT_EQ(loop_.safety().last_refusal(), ArmRefusal::kThrustTooHigh);
+  config_.mission_frame = MissionFrame::kFromArming;
+  ASSERT_TRUE(loop_.configure(nominal_, gains_, config_).ok());
+  hal::StateSample s = testing::hover_sample(now_us());
+  s.position_m = {0.7F, -0.4F, -28.5F};
+  board_.state.publish(s);
+  board_.arming.request(hal::ArmRequest::kArm);
+  step();
+  ASSERT_EQ(loop_.safety().mode(), FlightMode::kArmed);
+  EXPECT_FLOAT_EQ(loop_.mission_offset_m()[0], 0.7F);
+  EXPECT_FLOAT_EQ(loop_.mission_offset_m()[1], -0.4F);
+  EXPECT_FLOAT_EQ(loop_.mission_offset_m()[2], -30.0F);  // the hold mission starts at z = 1.5 m
+  EXPECT_FLOAT_EQ(loop_.setpoint().x.pos, 0.7F);
+  EXPECT_FLOAT_EQ(loop_.setpoint().z.pos, -28.5F);
+  // Later samples elsewhere do not move the mission's origin: it is fixed at arming.
+  for (int i = 0; i < 5; ++i) {
+    s = testing::hover_sample(now_us(), -28.2F);
+    board_.state.publish(s);
+    step();
+  }
+  EXPECT_FLOAT_EQ(loop_.mission_offset_m()[2], -30.0F);
+  EXPECT_FLOAT_EQ(loop_.setpoint().z.pos, -28.5F);
+  EXPECT_FLOAT_EQ(loop_.setpoint().x.pos, 0.7F);
+}
+
+TEST_F(LoopTest, AbsoluteMissionHasNoOffset) {
+  arm_with_fresh_state(1.4F);
+  ASSERT_EQ(loop_.safety().mode(), FlightMode::kArmed);
+  EXPECT_EQ(loop_.mission_offset_m(), (std::array<float, 3>{}));
+  EXPECT_FLOAT_EQ(loop_.setpoint().z.pos, 1.5F);
+}
+
 TEST(LoopConfigCheck, RateOutsideTheLoopRangeIsNamed) {
   LoopConfig c;
   c.rate_hz = 9000.0F;

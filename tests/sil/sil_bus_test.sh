@@ -4,7 +4,7 @@
 # WINDHOVER_VCAN_MODE forces one). A machine that can provide no bus skips (exit 77), except
 # under CI=true, where that is a failure.
 #
-#   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | estimate | raw-rate | esc-stop | realtime
+#   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | estimate | estimate-outdoor | raw-rate | esc-stop | realtime
 set -u -o pipefail
 build=$1 case=$2
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -87,6 +87,40 @@ PY
     done
     imu=$(grep -c " ahrs.RawIMU tid=" "$out/decoded.txt")
     [ "$imu" -ge 4000 ] || fail "RawIMU: $imu transfers for 4000 flown steps (one per plant step)"
+    ;;
+  estimate-outdoor)
+    # Outdoors on the estimate (GNSS Fix2 at 10 Hz, 110 ms late, with its wandering error): the
+    # mission starts where the vehicle is at arming (windhover-fc --mission-frame arming, as
+    # tools/sil-flight passes it outdoors), so the controller arms as soon as its estimate is
+    # flyable (alignment and the first fix, about 1.3 s: 13 requests 100 ms apart measured), not
+    # when the receiver's error happens to be small (the absolute frame: 290 refusals, 29 s, on
+    # this seed). The truth is scored against the mission from the arming point: measured 0.82 m
+    # RMS, most of it the receiver's vertical error wandering during the flight (docs/estimator.md
+    # section 12).
+    "$root/tools/sil-flight" --build "$build" --scenario hover --rate-hz 400 --duration-s 10 --out "$out" --no-plots \
+      --state-source estimate --sensors outdoor >"$out/sil-flight.txt" 2>&1 || { cat "$out/sil-flight.txt"; fail "sil-flight"; }
+    $py - "$out/summary.json" "$out/fc_log.csv" <<'PY' || fail "outdoor estimate flight out of bounds"
+import csv, json, sys
+s = json.load(open(sys.argv[1]))
+assert not s["diverged"], f"diverged: {s.get('diverged_reason')}"
+assert s["state_source"] == "estimate", s["state_source"]
+assert s["position_rms_error_m"] <= 1.2, f"position RMS {s['position_rms_error_m']} > 1.2 m"
+assert s["sil"]["joined_steps"] >= 3990, s["sil"]
+offsets = {tuple(float(r[k]) for k in ("mission_offset_x_m", "mission_offset_y_m", "mission_offset_z_m"))
+           for r in csv.DictReader(open(sys.argv[2]))}
+assert len(offsets) == 1, f"the mission's origin moved during the flight: {sorted(offsets)[:4]}"
+(off,) = offsets
+assert max(abs(v) for v in off) > 0.05, f"mission offset {off}: the arming point was not taken from the estimate"
+print("outdoor over the bus: position RMS", round(s["position_rms_error_m"], 3), "m; mission origin at", off)
+PY
+    grep -q " 0 failsafes" "$out/fc.txt" || { cat "$out/fc.txt"; fail "the controller failed safe"; }
+    refusals=$(sed -n 's/.* \([0-9]*\) arm refusals.*/\1/p' "$out/fc.txt")
+    echo "arm refusals before arming: $refusals"
+    [ -n "$refusals" ] && [ "$refusals" -le 20 ] || fail "armed only after ${refusals:-?} refusals (> 20: 2 s)"
+    "$build/tools/candump/windhover-candump" "$out/candump.log" >"$out/decoded.txt" || fail "windhover-candump"
+    n=$(grep -c " gnss.Fix2 tid=" "$out/decoded.txt")
+    echo "gnss.Fix2: $n transfers decoded"
+    [ "$n" -ge 100 ] || fail "only $n Fix2 transfers decoded (10 Hz for 10 s of flight)"
     ;;
   raw-rate)
     # candump captures decodable RawCommand frames at the configured rate (real time, 400 Hz).
