@@ -9,9 +9,11 @@ add_subdirectory(${PROJECT_SOURCE_DIR}/boards/common ${CMAKE_BINARY_DIR}/boards/
 # tests/boards/stm32h743 (against register blocks in RAM).
 add_library(windhover_stm32h743_drivers STATIC
   drivers/clock_tree.cpp
+  drivers/data_ready_line.cpp
   drivers/fdcan_port.cpp
   drivers/icm42688.cpp
-  drivers/pwm_output.cpp)
+  drivers/pwm_output.cpp
+  drivers/spi_port.cpp)
 target_include_directories(windhover_stm32h743_drivers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_stm32h743_drivers PUBLIC windhover_hal_contracts)
 windhover_firmware_target(windhover_stm32h743_drivers)
