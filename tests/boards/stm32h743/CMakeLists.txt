@@ -3,15 +3,17 @@
 set(drivers ${PROJECT_SOURCE_DIR}/boards/stm32h743/drivers)
 add_library(windhover_stm32h743_drivers_host STATIC
   ${drivers}/clock_tree.cpp
+  ${drivers}/data_ready_line.cpp
   ${drivers}/fdcan_port.cpp
   ${drivers}/icm42688.cpp
-  ${drivers}/pwm_output.cpp)
+  ${drivers}/pwm_output.cpp
+  ${drivers}/spi_port.cpp)
 target_include_directories(windhover_stm32h743_drivers_host PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_stm32h743_drivers_host PUBLIC windhover_hal_contracts)
 windhover_firmware_target(windhover_stm32h743_drivers_host)
 
 windhover_add_gtest(board_stm32h743_driver_test
   SOURCES clock_tree_test.cpp fdcan_config_test.cpp fdcan_port_test.cpp pwm_output_test.cpp gpio_test.cpp
-    unique_id_test.cpp icm42688_test.cpp
+    unique_id_test.cpp icm42688_test.cpp spi_port_test.cpp
   LIBS windhover_stm32h743_drivers_host windhover_dronecan
   LABELS board)
