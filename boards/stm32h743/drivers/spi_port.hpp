@@ -10,9 +10,11 @@
 //
 // Why one byte in flight at a time (write one, read one) rather than filling the 16-frame FIFO:
 // the RxFIFO then never holds more than one frame, so it cannot overrun whatever the CPU is
-// doing, and there is no RXPLVL/RXWNE bookkeeping. SCK pauses between bytes for the CPU's read
-// and write (tens of ns at 480 MHz); for the IMU's 257-byte burst at 12 MHz that is well under
-// 10 % on top of 171 us. DMA for the burst is left for later.
+// doing, and there is no RXPLVL/RXWNE bookkeeping. The price: SCK pauses between bytes for the
+// CPU's RXDR read, SR poll and TXDR write (a few APB accesses, of the order of 0.1 us; not
+// measured) on top of the 0.64 us a byte takes at 12.5 MHz, so the IMU's 257-byte burst takes
+// somewhat more than its 164 us of clocking. Keeping several frames in the TxFIFO, or DMA, is the
+// optimisation when that matters; neither is done.
 //
 // Register access goes through `Bus` (SpiBus below): SpiMmio on the chip (volatile accesses to
 // the register block and the chip select's BSRR), a model of the peripheral in the host tests
