@@ -32,9 +32,14 @@ set(_windhover_common "${WINDHOVER_CPU_FLAGS} -ffunction-sections -fdata-section
 set(CMAKE_C_FLAGS_INIT "${_windhover_common}")
 set(CMAKE_CXX_FLAGS_INIT "${_windhover_common} -Wno-psabi -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-unwind-tables -fno-asynchronous-unwind-tables")
 set(CMAKE_ASM_FLAGS_INIT "${WINDHOVER_CPU_FLAGS}")
-# -O2: -O3 of the host's Release grows the image by unrolling for little gain on an in-order M7.
-set(CMAKE_C_FLAGS_RELEASE_INIT "-O2 -DNDEBUG")
-set(CMAKE_CXX_FLAGS_RELEASE_INIT "-O2 -DNDEBUG")
+# -O2: -O3 grows the image by unrolling and vectorising for little gain on an in-order M7; -Os
+# does not inline Eigen's fixed-size kernels (measured at -Os: the estimator's 1 ms step 41,708
+# instructions on average against 16,594 at -O2, over its budget). Measured with the estimator in
+# the stm32h743 image: 150.3 KiB of flash at -O3, 111.5 KiB at -O2 (budget 128 KiB), 93.2 at -Os.
+# As cache entries: CMake appends its own "-O3 -DNDEBUG" to a _RELEASE_INIT and the last -O wins
+# (the -O2 that stood here as CMAKE_CXX_FLAGS_RELEASE_INIT was in fact -O3).
+set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Cortex-M7 release flags")
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Cortex-M7 release flags")
 # Our own startup code (no crt0), newlib-nano, and no system calls library: nothing provides
 # _sbrk, so an image that pulls in malloc does not link (boards/common/cortex_m/heap_forbidden.ld).
 set(CMAKE_EXE_LINKER_FLAGS_INIT "${WINDHOVER_CPU_FLAGS} -nostartfiles --specs=nano.specs -Wl,--gc-sections -Wl,--no-warn-rwx-segments")

@@ -26,7 +26,7 @@ windhover_firmware_target(windhover_stm32h743_startup)
 
 add_executable(windhover-stm32h743 app/main.cpp)
 target_link_libraries(windhover-stm32h743 PRIVATE
-  windhover_stm32h743_startup windhover_stm32h743_drivers windhover_app windhover_compiled_settings
+  windhover_stm32h743_startup windhover_stm32h743_drivers windhover_app windhover_estimation windhover_compiled_settings
   windhover_build_revision windhover_dronecan windhover_control windhover_cortex_m)
 windhover_firmware_target(windhover-stm32h743)
 # Budgets of the flight code: 128 KiB of flash, 32 KiB of RAM (static data + stack).

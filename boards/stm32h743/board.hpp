@@ -12,10 +12,19 @@
 #include "boards/stm32h743/drivers/fdcan_config.hpp"
 #include "boards/stm32h743/drivers/gpio_pin.hpp"
 #include "boards/stm32h743/drivers/pwm_output.hpp"
+#include "boards/stm32h743/drivers/spi_pins.hpp"
+#include "boards/stm32h743/drivers/spi_port.hpp"
 
 namespace windhover::boards::stm32h743 {
 
 enum class EscProtocol : std::uint8_t { kDroneCan, kPwm };
+
+// What the flight loop flies on (flight_board.hpp).
+//   kEstimate      the on-board estimator (firmware/estimation): the IMU on SPI, barometer,
+//                  magnetometer and GNSS from a DroneCAN GNSS/compass/baro module. A real airframe.
+//   kVehicleState  windhover.sil.VehicleState from the SIL plant over CAN: hardware in the loop
+//                  against windhover-plant (the board's own IMU would sit still on the bench).
+enum class StateSource : std::uint8_t { kEstimate, kVehicleState };
 
 struct Board {
   static constexpr const char* kName = "stm32h743";
@@ -42,8 +51,28 @@ struct Board {
   static constexpr MessageRamRequest kCanRam{0U, 0U, 8U, 32U, 16U};
   static_assert(layout_message_ram(kCanRam).ok);
   static constexpr std::uint8_t kNodeId = 10U;
-  static constexpr std::uint8_t kStateSourceNodeId = 20U;  // the estimator's node (the SIL plant in HIL)
   static constexpr std::uint8_t kEscNodeId = 20U;
+
+  // State: the on-board estimate by default.
+  static constexpr StateSource kStateSource = StateSource::kEstimate;
+  static constexpr std::uint8_t kStateSourceNodeId = 20U;  // kVehicleState: the SIL plant's node
+  // kEstimate: the node whose StaticPressure, StaticTemperature, MagneticFieldStrength2 and Fix2
+  // are fused (a Here3-class GNSS/compass/baro module; the plant in SIL). Until dynamic node IDs
+  // exist, the module is configured with this ID.
+  static constexpr std::uint8_t kSensorNodeId = 20U;
+  // Site settings of the estimator: magnetic declination (east positive) of where it flies, and
+  // a GNSS receiver's delay (u-blox M8/M9: 110 ms, as EKF2_GPS_DELAY's default). The local frame's
+  // origin is the first 3-D fix.
+  static constexpr float kMagDeclinationDeg = 0.0F;
+  static constexpr std::uint32_t kGnssDelayUs = 110'000U;
+
+  // IMU: ICM-42688-P on SPI1, FMUv6X pin-out (spi_pins.hpp kImuSpi1Pins: SCK PA5, MISO PG9,
+  // MOSI PB5, CS PI9, data-ready PF2 on EXTI line 2), 1 kHz ODR = the loop rate. SPI123's kernel
+  // clock is pll1_q_ck (RCC_D2CCIP1R.SPI123SEL reset value), the FDCAN's too: 80 MHz / 4 = 20 MHz
+  // SCK, under the chip's 24 MHz.
+  static constexpr SpiDevicePins kImuPins = kImuSpi1Pins;
+  static constexpr SpiConfig kImuSpi{kClockPlan.fdcan_kernel_hz, 24'000'000U};
+  static_assert(spi_clock_choice(kImuSpi.kernel_clock_hz, kImuSpi.max_sck_hz).sck_hz == 20'000'000U);
 
   // ESCs: DroneCAN RawCommand by default; PWM on TIM1 channels 1-4 as the alternative.
   static constexpr EscProtocol kEscProtocol = EscProtocol::kDroneCan;

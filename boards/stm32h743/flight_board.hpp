@@ -1,12 +1,14 @@
 // The stm32h743 board as the flight loop sees it (hal/board.hpp FlightBoard): the cycle clock,
-// and the flight controller's DroneCAN node (firmware/app/fc_node.hpp) over FDCAN1 for the state
-// input and the ESC output; PWM on TIM1 instead when the board description says so.
+// the flight controller's DroneCAN node (firmware/app/fc_node.hpp) over FDCAN1, the state input
+// board.hpp chose, and the ESC output (DroneCAN RawCommand, or PWM on TIM1).
 //
 // What is honest about this board today:
-//   * state: windhover.sil.VehicleState from node kStateSourceNodeId over CAN. Nothing on a real
-//     airframe publishes it yet (the estimator is not part of this project); until something
-//     does, latest() has no sample and the loop stays disarmed.
-//   * arming: no arming source is wired (no safety switch, no arming command): poll() never
+//   * state, Board::kStateSource = kEstimate (default): the on-board estimator
+//     (firmware/app/estimated_state.hpp on firmware/estimation) on the ICM-42688-P over SPI1 and
+//     the barometer, magnetometer and GNSS fixes that node Board::kSensorNodeId sends. Until the
+//     estimate is flyable (aligned, with position, velocity and height) the loop refuses to arm.
+//     kVehicleState: windhover.sil.VehicleState from node kStateSourceNodeId (hardware in the loop).
+//   * arming: no arming source is wired (no RC receiver, no arming command yet): poll() never
 //     asks to arm, so the loop always writes the safe command. Adding one = an ArmingInput here.
 //   * telemetry: no link on this board: records are counted and dropped.
 #pragma once
@@ -16,8 +18,13 @@
 
 #include "boards/stm32h743/board.hpp"
 #include "boards/stm32h743/drivers/cycle_clock.hpp"
+#include "boards/stm32h743/drivers/cycle_delay.hpp"
+#include "boards/stm32h743/drivers/data_ready_line.hpp"
 #include "boards/stm32h743/drivers/fdcan_port.hpp"
+#include "boards/stm32h743/drivers/icm42688.hpp"
 #include "boards/stm32h743/drivers/pwm_output.hpp"
+#include "boards/stm32h743/drivers/spi_port.hpp"
+#include "firmware/app/estimated_state.hpp"
 #include "firmware/app/fc_node.hpp"
 #include "firmware/app/telemetry_record.hpp"
 #include "hal/arming_input.hpp"
@@ -27,10 +34,48 @@
 namespace windhover::boards::stm32h743 {
 
 using FlightNode = app::FcNode<FdcanPort>;
+using Imu = Icm42688<SpiPort, CycleDelay>;
+using BoardEstimator =
+    app::EstimatedState<Imu, decltype(app::FcSensorQueues::baro), decltype(app::FcSensorQueues::mag),
+                        decltype(app::FcSensorQueues::gnss), decltype(app::FcSensorQueues::ext)>;
 
+// Board::kVehicleState: the plant's state as the node received it.
 struct NodeStateInput {
   FlightNode* node;
+  void service(std::uint64_t /*now_us*/) {}
   [[nodiscard]] bool latest(hal::StateSample& out) const { return node->latest(out); }
+};
+
+// Board::kEstimate: once per loop period, the IMU's FIFO if its data-ready line fired (polled:
+// data_ready_line.hpp says why there is no interrupt handler), the chip's liveness once a second
+// (Icm42688::check_alive: a reset or a lost power mode makes it unhealthy and its samples stop, so
+// the estimator's IMU timeout fails the estimate), then every queued sample into the estimator.
+// The rotor speeds come from the ESC telemetry, as on Linux (boards/linux/fc_board.hpp).
+struct EstimatorStateInput {
+  static constexpr std::uint64_t kAliveCheckUs = 1'000'000U;
+  FlightNode* node;
+  Imu* imu;
+  DataReadyLine* data_ready;
+  BoardEstimator* estimator;
+  std::uint64_t next_alive_check_us{0};
+
+  void service(std::uint64_t now_us) {
+    if (data_ready->take_pending()) {
+      imu->on_data_ready(now_us);
+    }
+    if (now_us >= next_alive_check_us) {
+      (void)imu->check_alive();  // counted in the driver's health; the estimate reflects it
+      next_alive_check_us = now_us + kAliveCheckUs;
+    }
+    estimator->service(now_us);
+  }
+  [[nodiscard]] bool latest(hal::StateSample& out) const {
+    if (!estimator->latest(out)) {
+      return false;
+    }
+    node->add_rotor_speeds(out);
+    return true;
+  }
 };
 
 struct NodeEscOutput {
@@ -62,10 +107,12 @@ struct DroppingTelemetry {
 };
 
 using EscOutputOf = std::conditional_t<Board::kEscProtocol == EscProtocol::kDroneCan, NodeEscOutput, PwmEscOutput>;
+using StateInputOf =
+    std::conditional_t<Board::kStateSource == StateSource::kEstimate, EstimatorStateInput, NodeStateInput>;
 
 struct FlightBoard {
   CycleClock clock;
-  NodeStateInput state;
+  StateInputOf state;
   EscOutputOf esc;
   NoArmingInput arming;
   DroppingTelemetry telemetry;
@@ -73,10 +120,12 @@ struct FlightBoard {
   FlightNode* node;
 
   // Before each step: FDCAN error logging and bus-off recovery, then the node drains the Rx FIFO
-  // (state, ESC telemetry, GetNodeInfo) and sends NodeStatus / ArmingStatus when due.
+  // (state or sensor messages, ESC telemetry, GetNodeInfo) and sends NodeStatus / ArmingStatus
+  // when due, then the state input takes what it needs (the IMU and the estimator).
   void service(std::uint64_t now_us) {
     can->service();
     node->service(now_us);
+    state.service(now_us);
   }
 };
 

@@ -191,14 +191,17 @@ void Eskf::predict(const Vec3f& gyro_rad_s, const Vec3f& accel_m_s2, float dt_s)
   // rows of p, v and theta change, each from rows that have not changed yet: p from v before v is
   // updated, v from theta before theta is.
   P_.middleRows<3>(err::kPos) += dt_s * P_.middleRows<3>(err::kVel);
-  P_.middleRows<3>(err::kVel) += A * P_.middleRows<3>(err::kTheta) + B * P_.middleRows<3>(err::kAccelBias);
-  P_.middleRows<3>(err::kTheta) = (C * P_.middleRows<3>(err::kTheta) + D * P_.middleRows<3>(err::kGyroBias)).eval();
+  P_.middleRows<3>(err::kVel) +=
+      A.lazyProduct(P_.middleRows<3>(err::kTheta)) + B.lazyProduct(P_.middleRows<3>(err::kAccelBias));
+  P_.middleRows<3>(err::kTheta) =
+      (C.lazyProduct(P_.middleRows<3>(err::kTheta)) + D * P_.middleRows<3>(err::kGyroBias)).eval();
   // Columns: (F P) F^T, in place in the same order.
   P_.middleCols<3>(err::kPos) += dt_s * P_.middleCols<3>(err::kVel);
   P_.middleCols<3>(err::kVel) +=
-      P_.middleCols<3>(err::kTheta) * A.transpose() + P_.middleCols<3>(err::kAccelBias) * B.transpose();
+      P_.middleCols<3>(err::kTheta).lazyProduct(A.transpose()) +
+      P_.middleCols<3>(err::kAccelBias).lazyProduct(B.transpose());
   P_.middleCols<3>(err::kTheta) =
-      (P_.middleCols<3>(err::kTheta) * C.transpose() + D * P_.middleCols<3>(err::kGyroBias)).eval();
+      (P_.middleCols<3>(err::kTheta).lazyProduct(C.transpose()) + D * P_.middleCols<3>(err::kGyroBias)).eval();
 
   // Process noise (Sola section 5.4.3, the random impulses V_i, Theta_i, A_i, Omega_i): for white
   // noise of density n the impulse over dt has variance n^2 dt (Sola states it as sigma^2 dt^2
@@ -275,8 +278,8 @@ bool Eskf::fuse(Sensor sensor, const Eigen::Matrix<float, M, kErrorStateCount>& 
                 std::uint64_t arrival_us, const Mat3f* heading_only_attitude) {
   using MatM = Eigen::Matrix<float, M, M>;
   using MatKM = Eigen::Matrix<float, kErrorStateCount, M>;
-  const MatKM PHt = P_ * H.transpose();
-  MatM S = H * PHt;
+  const MatKM PHt = P_.lazyProduct(H.transpose());
+  MatM S = H.lazyProduct(PHt);
   S.diagonal() += noise_var;
   const MatM S_inv = S.inverse();
   const float nis = innovation.dot(S_inv * innovation);
@@ -303,7 +306,7 @@ bool Eskf::fuse(Sensor sensor, const Eigen::Matrix<float, M, kErrorStateCount>& 
   // and positive semi-definite under float round-off where (I - K H) P does not
   // (docs/estimator.md, 4.5), and which is the covariance of the updated error for any gain K, not
   // only the optimal one: that is what makes the constrained gain below consistent.
-  MatKM K = PHt * S_inv;
+  MatKM K = PHt.lazyProduct(S_inv);
   if (heading_only_attitude != nullptr) {
     // Consider update (docs/estimator.md, 4.4): the measurement's model H is complete (it includes
     // the tilt), but the tilt and the accelerometer bias are not corrected by it. The local angle
@@ -315,12 +318,14 @@ bool Eskf::fuse(Sensor sensor, const Eigen::Matrix<float, M, kErrorStateCount>& 
     K.template block<3, M>(err::kTheta, 0) = k_theta;
     K.template block<3, M>(err::kAccelBias, 0).setZero();
   }
-  const Vec16f dx = K * innovation;
+  const Vec16f dx = K.lazyProduct(innovation);
   Mat16f IKH = Mat16f::Identity();
-  IKH.noalias() -= K * H;
-  // Coefficient-based products (lazyProduct): Eigen's blocked GEMM, which it picks for 16x16,
-  // carries a heap fallback for its packing buffers that a firmware image must not link
-  // (boards/cmake: the no-heap rule), and at this size the packing does not pay anyway.
+  IKH.noalias() -= K.lazyProduct(H);
+  // Coefficient-based products (lazyProduct) here and in every product with a 16-long side in
+  // this file: Eigen's blocked GEMM, which it picks once rows + columns + depth pass 20, carries a
+  // heap fallback for its packing buffers that a firmware image must not link (boards/cmake: the
+  // no-heap rule; at -O2 it is folded away, at -Os it is not), brings its packing kernels into the
+  // image, and at these sizes the packing does not pay anyway.
   // The second product is written straight into P_ (IKH_P no longer refers to it): two 16x16
   // temporaries on the stack, not three.
   const Mat16f IKH_P = IKH.lazyProduct(P_);
@@ -350,8 +355,8 @@ void Eskf::inject(const Vec16f& dx) {
   x_.baro_offset_m += dx(err::kBaro);
 
   const Mat3f G = Mat3f::Identity() - skew(0.5F * dtheta);
-  P_.middleRows<3>(err::kTheta) = (G * P_.middleRows<3>(err::kTheta)).eval();
-  P_.middleCols<3>(err::kTheta) = (P_.middleCols<3>(err::kTheta) * G.transpose()).eval();
+  P_.middleRows<3>(err::kTheta) = G.lazyProduct(P_.middleRows<3>(err::kTheta)).eval();
+  P_.middleCols<3>(err::kTheta) = P_.middleCols<3>(err::kTheta).lazyProduct(G.transpose()).eval();
 
   // World-frame rotation taking the old attitude to the new: q_new = dq_w * q_old.
   const Quatf dq_world = x_.attitude * q_before.conjugate();

@@ -1,18 +1,25 @@
 // The stm32h743 flight image: clocks to 480 MHz, FDCAN1 at 1 Mbit/s with the DroneCAN filters,
-// PWM if the board says so, the cycle clock and its 1 kHz tick, then the flight loop
-// (app::FlightLoop) on the compiled-in airframe and gains, for ever. Any failure before the loop
-// traps (no flying on a half-configured board).
+// PWM if the board says so, the cycle clock and its 1 kHz tick, the ICM-42688-P on SPI1 and the
+// on-board estimator when the board flies on its estimate (board.hpp kStateSource), then the
+// flight loop (app::FlightLoop) on the compiled-in airframe and gains, for ever. Any failure
+// before the loop traps (no flying on a half-configured board).
 #include <array>
 #include <cstdint>
+#include <numbers>
 
 #include "boards/common/cortex_m/core_registers.hpp"
 #include "boards/common/cortex_m/runtime.hpp"
 #include "boards/stm32h743/board.hpp"
+#include "boards/stm32h743/drivers/gpio_io.hpp"
+#include "boards/stm32h743/drivers/spi_pins.hpp"
 #include "boards/stm32h743/drivers/unique_id.hpp"
 #include "boards/stm32h743/flight_board.hpp"
+#include "boards/stm32h743/registers/exti.hpp"
 #include "boards/stm32h743/registers/gpio.hpp"
+#include "boards/stm32h743/registers/spi.hpp"
 #include "firmware/app/flight_loop.hpp"
 #include "firmware/app/settings.hpp"
+#include "firmware/estimation/eskf.hpp"
 #include "windhover/build_revision.hpp"
 #include "windhover/compiled_settings.hpp"
 
@@ -29,13 +36,34 @@ constexpr std::uint32_t kTrapCan = 11U;
 constexpr std::uint32_t kTrapPwm = 12U;
 constexpr std::uint32_t kTrapTick = 13U;
 constexpr std::uint32_t kTrapConfig = 14U;
+constexpr std::uint32_t kTrapImu = 15U;
+constexpr std::uint32_t kTrapEstimator = 16U;
 
-// DroneCAN acceptance: the state, ESC telemetry, NodeStatus, and services to this node.
-constexpr std::array<h7::ExtendedFilter, 4> kCanFilters{
-    h7::dronecan_message_filter(windhover::dronecan::VehicleState::kDataTypeId),
+constexpr bool kEstimate = Board::kStateSource == h7::StateSource::kEstimate;
+
+// DroneCAN acceptance: ESC telemetry, NodeStatus, services to this node, and what the state
+// needs: the plant's VehicleState (hardware in the loop), or the GNSS/compass/baro module's
+// messages (on the estimate; the IMU is on SPI, so RawIMU is not taken from the bus).
+constexpr std::array<h7::ExtendedFilter, 3> kCommonFilters{
     h7::dronecan_message_filter(windhover::dronecan::EscStatus::kDataTypeId),
     h7::dronecan_message_filter(windhover::dronecan::NodeStatus::kDataTypeId),
     h7::dronecan_service_filter(Board::kNodeId)};
+constexpr auto kCanFilters = [] {
+  if constexpr (kEstimate) {
+    return std::array<h7::ExtendedFilter, 7>{
+        kCommonFilters[0],
+        kCommonFilters[1],
+        kCommonFilters[2],
+        h7::dronecan_message_filter(windhover::dronecan::StaticPressure::kDataTypeId),
+        h7::dronecan_message_filter(windhover::dronecan::StaticTemperature::kDataTypeId),
+        h7::dronecan_message_filter(windhover::dronecan::MagneticFieldStrength2::kDataTypeId),
+        h7::dronecan_message_filter(windhover::dronecan::GnssFix2::kDataTypeId)};
+  } else {
+    return std::array<h7::ExtendedFilter, 4>{
+        h7::dronecan_message_filter(windhover::dronecan::VehicleState::kDataTypeId), kCommonFilters[0],
+        kCommonFilters[1], kCommonFilters[2]};
+  }
+}();
 static_assert(kCanFilters.size() <= Board::kCanRam.extended_filters);
 
 template <std::size_t N>
@@ -69,9 +97,33 @@ app::FcNodeConfig node_config() {
   c.state_source_node_id = Board::kStateSourceNodeId;
   c.esc_node_id = Board::kEscNodeId;
   c.esc_rate_hz = Board::kLoopRateHz;
+  c.sensor_node_id = Board::kSensorNodeId;
+  c.gnss_delay_us = Board::kGnssDelayUs;
   return c;
 }
 h7::FlightNode g_node(g_can, node_config());
+
+// The IMU and the estimator: used when the board flies on its estimate (constructed either way).
+h7::SpiPort g_imu_spi{h7::SpiMmio{cm::at<h7::SpiRegisters>(h7::kSpi1Address),
+                                  cm::at<h7::GpioRegisters>(h7::gpio_address(static_cast<unsigned>(
+                                      Board::kImuPins.chip_select.port))),
+                                  Board::kImuPins.chip_select.number}};
+h7::CycleDelay g_delay{{}, Board::kClockPlan.cpu_hz};
+h7::Imu g_imu(g_imu_spi, g_delay);
+h7::DataReadyLine g_imu_ready(cm::at<h7::ExtiRegisters>(h7::kExtiAddress), cm::at<h7::SyscfgRegisters>(h7::kSyscfgAddress),
+                              Board::kImuPins.data_ready);
+windhover::estimation::Eskf g_filter;
+h7::BoardEstimator g_estimator(g_filter, g_imu, g_node.sensors().baro, g_node.sensors().mag, g_node.sensors().gnss,
+                               g_node.sensors().ext);
+
+template <h7::StateSource kSource>
+auto make_state_input() {
+  if constexpr (kSource == h7::StateSource::kEstimate) {
+    return h7::EstimatorStateInput{&g_node, &g_imu, &g_imu_ready, &g_estimator};
+  } else {
+    return h7::NodeStateInput{&g_node};
+  }
+}
 // The ESC output the board description chose (a template, so the other branch is not compiled).
 template <h7::EscProtocol kProtocol>
 auto make_esc_output() {
@@ -81,7 +133,7 @@ auto make_esc_output() {
     return h7::NodeEscOutput{&g_node};
   }
 }
-h7::FlightBoard g_board{h7::CycleClock{}, h7::NodeStateInput{&g_node}, make_esc_output<Board::kEscProtocol>(),
+h7::FlightBoard g_board{h7::CycleClock{}, make_state_input<Board::kStateSource>(), make_esc_output<Board::kEscProtocol>(),
                         h7::NoArmingInput{}, h7::DroppingTelemetry{}, &g_can, &g_node};
 app::FlightLoop<h7::FlightBoard> g_loop(g_board);
 
@@ -106,6 +158,37 @@ void start_pins_and_peripherals() {
                               pin.number, h7::alternate_function(pin, kChannels[i]), false);
     }
   }
+}
+
+[[nodiscard]] h7::GpioRegisters& gpio_of(h7::Pin pin) {
+  return cm::at<h7::GpioRegisters>(h7::gpio_address(static_cast<unsigned>(pin.port)));
+}
+
+// SPI1 and its pins, the data-ready line, the chip's start-up (icm42688.hpp: WHO_AM_I, reset,
+// configuration read back, low-noise mode), the estimator's site settings. False on any failure.
+bool start_imu_and_estimator(const windhover::control::VehicleParams<float>& airframe) {
+  constexpr h7::SpiDevicePins pins = Board::kImuPins;
+  h7::RccRegisters& rcc = cm::at<h7::RccRegisters>(h7::kRccAddress);
+  rcc.AHB4ENR = rcc.AHB4ENR | h7::rcc::ahb4enr_gpio_en(static_cast<unsigned>(pins.sck.port)) |
+                h7::rcc::ahb4enr_gpio_en(static_cast<unsigned>(pins.miso.port)) |
+                h7::rcc::ahb4enr_gpio_en(static_cast<unsigned>(pins.mosi.port)) |
+                h7::rcc::ahb4enr_gpio_en(static_cast<unsigned>(pins.chip_select.port)) |
+                h7::rcc::ahb4enr_gpio_en(static_cast<unsigned>(pins.data_ready.port));
+  rcc.APB2ENR = rcc.APB2ENR | h7::spi::kRccApb2enrSpi1En;
+  rcc.APB4ENR = rcc.APB4ENR | h7::rcc::kApb4enrSyscfgEn;
+  cm::dsb();
+  h7::configure_spi1_pins(gpio_of(pins.sck), gpio_of(pins.miso), gpio_of(pins.mosi), pins);
+  h7::configure_input(gpio_of(pins.data_ready), pins.data_ready.number, h7::GpioPull::kDown);
+  if (g_imu_spi.start(Board::kImuSpi, kSpinLimit) != h7::SpiStartError::kNone || !g_imu_ready.configure()) {
+    return false;
+  }
+  if (!g_imu.start(h7::Icm42688Config{}).ok()) {
+    return false;
+  }
+  windhover::estimation::EskfConfig ec;
+  ec.gravity_m_s2 = airframe.gravity_m_s2;
+  ec.mag_declination_rad = Board::kMagDeclinationDeg * std::numbers::pi_v<float> / 180.0F;
+  return g_filter.configure(ec).ok();
 }
 
 }  // namespace
@@ -144,9 +227,17 @@ int main() {
       !app::apply_gains(gains->settings, config).ok()) {
     cm::trap(kTrapConfig);
   }
+  if constexpr (kEstimate) {
+    if (!start_imu_and_estimator(nominal)) {
+      cm::trap(g_imu.started() ? kTrapEstimator : kTrapImu);
+    }
+  }
   app::LoopConfig loop;
   loop.rate_hz = Board::kLoopRateHz;
   loop.mission = app::Mission::kHold;
+  // On the estimate the frame's origin is the first fix, off by the receiver's error: the hold
+  // point is where the vehicle arms (mission.hpp).
+  loop.mission_frame = kEstimate ? app::MissionFrame::kFromArming : app::MissionFrame::kAbsolute;
   if (!g_loop.configure(nominal, config, loop).ok()) {
     cm::trap(kTrapConfig);
   }
