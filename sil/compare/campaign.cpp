@@ -7,6 +7,7 @@
 #include <memory>
 #include <stdexcept>
 #include <system_error>
+#include <utility>
 
 #include "sil/compare/pid_controller.hpp"
 #include "sil/compare/pid_gains.hpp"
@@ -54,7 +55,65 @@ T required(const nlohmann::json& doc, const char* key, const std::string& contex
   }
 }
 
+// The controller under test, unchanged, and the position error it is given to correct: against the
+// estimate this is the error the controller sees, the true error being that plus the estimate's.
+class SeenErrorController final : public FlightController {
+ public:
+  SeenErrorController(std::unique_ptr<FlightController> inner, double settle_s, double rate_hz)
+      : inner_(std::move(inner)), settle_s_(settle_s), rate_hz_(rate_hz) {}
+  void reset() override { inner_->reset(); }
+  const control::CascadeOutput& step(const control::VehicleState& state, const control::Setpoint& sp) override {
+    if (static_cast<double>(step_) / rate_hz_ >= settle_s_) {
+      const double ex = static_cast<double>(sp.x.pos) - static_cast<double>(state.position_m(0));
+      const double ey = static_cast<double>(sp.y.pos) - static_cast<double>(state.position_m(1));
+      const double ez = static_cast<double>(sp.z.pos) - static_cast<double>(state.position_m(2));
+      sum_sq_ += ex * ex + ey * ey + ez * ez;
+      ++samples_;
+    }
+    ++step_;
+    return inner_->step(state, sp);
+  }
+  [[nodiscard]] const control::CascadeStatus& status() const override { return inner_->status(); }
+
+  // The 3-D RMS over [settle_s, end] of the flight (NaN when no step was in that window).
+  [[nodiscard]] double rms() const { return samples_ > 0 ? std::sqrt(sum_sq_ / static_cast<double>(samples_)) : kNaN; }
+
+ private:
+  std::unique_ptr<FlightController> inner_;
+  double settle_s_;
+  double rate_hz_;
+  std::uint64_t step_{0};
+  std::uint64_t samples_{0};
+  double sum_sq_{0.0};
+};
+
 }  // namespace
+
+StateSource parse_state_source(const std::string& name) {
+  if (name == "truth") {
+    return StateSource::kTruth;
+  }
+  if (name == "estimate") {
+    return StateSource::kEstimate;
+  }
+  throw std::invalid_argument("unknown state source '" + name + "'; allowed: truth, estimate");
+}
+
+SensorProfile parse_sensor_profile(const std::string& name) {
+  if (name == "outdoor") {
+    return SensorProfile::kOutdoor;
+  }
+  if (name == "indoor") {
+    return SensorProfile::kIndoor;
+  }
+  throw std::invalid_argument("unknown sensor profile '" + name + "'; allowed: outdoor, indoor");
+}
+
+std::string sensors_label(StateSource source, SensorProfile sensors) {
+  return source == StateSource::kEstimate ? profile_name(sensors) : "none";
+}
+
+bool flies_on_estimate(const ComparisonScenario& scenario) { return !scenario.noise && scenario.delay_s == 0.0; }
 
 RunDraw draw_run(std::uint64_t campaign_seed, std::uint64_t run) {
   Rng rng(campaign_seed, kDrawStream + run);
@@ -77,7 +136,12 @@ double thrust_coeff_factor_for_margin(const control::VehicleParams<double>& p, d
 
 std::vector<const ComparisonScenario*> campaign_scenarios(const CampaignSpec& spec) {
   for (const std::string& name : spec.scenarios) {
-    (void)find_comparison_scenario(name);  // throws on an unknown name
+    const ComparisonScenario& s = find_comparison_scenario(name);  // throws on an unknown name
+    if (spec.state_source == StateSource::kEstimate && !flies_on_estimate(s)) {
+      throw std::invalid_argument("scenario '" + name +
+                                  "' puts noise and delay on the true state; on the estimate the noise and latency "
+                                  "are the simulated sensors' own (fly it with --state-source truth)");
+    }
   }
   std::vector<const ComparisonScenario*> list;
   for (const ComparisonScenario& s : comparison_scenarios()) {
@@ -182,6 +246,8 @@ RunConfig make_run_config(const Job& job, const RunDraw& draw, const Resources& 
   cfg.duration_s = spec.duration_s.value_or(cfg.scenario.duration_s);
   cfg.seed = draw.seed;
   cfg.log_rate_hz = 0.0;
+  cfg.state_source = spec.state_source;
+  cfg.sensors.profile = spec.sensors;
 
   const bool paper = cs.base == "paper";
   const control::ControllerConfig& base = paper ? resources.paper : af.tuned;
@@ -216,6 +282,22 @@ RunResult run_job(const Job& job, const Resources& resources, const CampaignSpec
   RunConfig cfg = make_run_config(job, draw, resources, spec);
   RunMeter meter(std::min(cfg.scenario.settle_s, cfg.duration_s), 1.0 / cfg.rate_hz);
   cfg.on_step = [&meter](const StepSample& s) { meter.record(s); };
+  const bool estimate = spec.state_source == StateSource::kEstimate;
+  SeenErrorController* seen = nullptr;
+  if (estimate) {
+    // The same controller as make_run_config() chose, behind the meter of what it is given.
+    auto make_inner = cfg.make_controller;
+    const control::ControllerConfig gains = cfg.gains;
+    const double settle_s = cfg.scenario.settle_s;
+    cfg.make_controller = [make_inner, gains, settle_s, &seen](const control::VehicleParams<float>& nominal,
+                                                               float rate_hz) {
+      std::unique_ptr<FlightController> inner =
+          make_inner ? make_inner(nominal, rate_hz) : std::make_unique<CascadeController>(nominal, gains, rate_hz);
+      auto wrapped = std::make_unique<SeenErrorController>(std::move(inner), settle_s, static_cast<double>(rate_hz));
+      seen = wrapped.get();
+      return std::unique_ptr<FlightController>(std::move(wrapped));
+    };
+  }
   const Summary s = run_closed_loop(cfg, nullptr);
 
   RunResult r;
@@ -224,6 +306,8 @@ RunResult run_job(const Job& job, const Resources& resources, const CampaignSpec
   r.airframe = job.airframe;
   r.rate_hz = job.rate_hz;
   r.controller = controller_name(job.controller);
+  r.state_source = state_source_name(spec.state_source);
+  r.sensors = sensors_label(spec.state_source, spec.sensors);
   r.run = job.run;
   r.seed = cfg.seed;
   r.mass_factor = cfg.mismatch.mass;
@@ -235,6 +319,9 @@ RunResult run_job(const Job& job, const Resources& resources, const CampaignSpec
   r.delay_steps = static_cast<std::uint64_t>(cfg.delay_steps);
   r.diverged = s.diverged;
   r.diverged_at_s = s.diverged_at_s;
+  r.end_reason = s.diverged ? s.diverged_reason : "";
+  std::replace(r.end_reason.begin(), r.end_reason.end(), ',', ';');  // one CSV field
+  std::replace(r.end_reason.begin(), r.end_reason.end(), '\n', ' ');
   r.steps = s.steps;
   r.rms_error = s.rms_error;
   r.max_abs_error = s.max_abs_error;
@@ -251,6 +338,16 @@ RunResult run_job(const Job& job, const Resources& resources, const CampaignSpec
   r.tilt_limited_fraction = s.tilt_limited_fraction;
   r.energy_aero_J = meter.energy_aero_J();
   r.energy_electric_J = meter.energy_electric_J();
+  if (estimate && s.estimation) {
+    const EstimationSummary& e = *s.estimation;
+    // Ended by an unflyable estimate (before take-off or during the flight), not by the plant.
+    r.failsafe = s.diverged && (e.invalid_steps > 0 || s.steps == 0);
+    r.seen_position_rms_m = seen != nullptr ? seen->rms() : kNaN;
+    r.estimate_tilt_rms_rad = 0.5 * (e.attitude_rms_rad[0] + e.attitude_rms_rad[1]);
+    r.estimate_yaw_rms_rad = e.attitude_rms_rad[2];
+    r.estimate_velocity_rms_m_s = e.velocity_rms_m_s;
+    r.estimate_position_rms_m = std::hypot(e.horizontal_position_rms_m, e.vertical_position_rms_m);
+  }
   return r;
 }
 
@@ -272,6 +369,10 @@ nlohmann::json campaign_to_json(const CampaignSpec& spec, const Shard& shard, st
   doc["airframes"] = spec.airframes;
   doc["rates"] = spec.rates;
   doc["duration_s"] = spec.duration_s ? nlohmann::json(*spec.duration_s) : nlohmann::json(nullptr);
+  if (spec.state_source == StateSource::kEstimate) {  // absent: truth (campaign.hpp)
+    doc["state_source"] = state_source_name(spec.state_source);
+    doc["sensors"] = profile_name(spec.sensors);
+  }
   doc["jobs"] = jobs;
   doc["shard"] = std::to_string(shard.index) + "/" + std::to_string(shard.count);
   return doc;
@@ -297,6 +398,16 @@ CampaignFile campaign_from_json(const nlohmann::json& doc, const std::string& co
   f.spec.rates = required<std::vector<std::string>>(doc, "rates", context);
   if (doc.contains("duration_s") && !doc.at("duration_s").is_null()) {
     f.spec.duration_s = required<double>(doc, "duration_s", context);
+  }
+  try {
+    if (doc.contains("state_source")) {
+      f.spec.state_source = parse_state_source(required<std::string>(doc, "state_source", context));
+      if (f.spec.state_source == StateSource::kEstimate) {
+        f.spec.sensors = parse_sensor_profile(required<std::string>(doc, "sensors", context));
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(context + ": " + e.what());
   }
   f.jobs = required<std::uint64_t>(doc, "jobs", context);
   const std::string shard = required<std::string>(doc, "shard", context);

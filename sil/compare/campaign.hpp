@@ -8,6 +8,13 @@
 //
 // So any subset of the jobs, in any order, on any machine, gives the same rows: shards
 // (job index mod N == i) and a thread pool cannot change a result.
+//
+// state_source says what every controller of the campaign flies on: the true state (through the
+// scenario's SensorModel noise and delay), or the on-board estimator (sil/sim/estimated_flight.hpp)
+// fed by the simulated raw sensors of the chosen profile. In estimate mode each flight has its own
+// estimator and sensors, seeded by the run's seed: the controllers of one run see the same sensor
+// noise, and a flight still repeats bit for bit. A flight whose estimate stops being flyable ends
+// there as a failsafe (RunResult::failsafe), as the firmware's safety monitor would end it.
 #pragma once
 
 #include <cstdint>
@@ -23,7 +30,9 @@
 #include "sil/compare/controllers.hpp"
 #include "sil/compare/run_result.hpp"
 #include "sil/compare/scenarios.hpp"
+#include "sil/plant/raw_sensors.hpp"
 #include "sil/sim/closed_loop.hpp"
+#include "sil/sim/estimated_flight.hpp"
 
 namespace windhover::sil {
 
@@ -45,9 +54,17 @@ struct CampaignSpec {
   std::vector<std::string> airframes{"iris", "os4"};
   std::vector<std::string> rates{"400", "1000", "native"};  // Hz, or "native": the scenario's own rate
   std::optional<double> duration_s;                   // replaces every scenario's duration
+  StateSource state_source{StateSource::kTruth};
+  SensorProfile sensors{SensorProfile::kOutdoor};  // estimate only
 
   bool operator==(const CampaignSpec&) const = default;
 };
+
+// "truth" / "estimate" and "outdoor" / "indoor"; throw std::invalid_argument naming the allowed values.
+[[nodiscard]] StateSource parse_state_source(const std::string& name);
+[[nodiscard]] SensorProfile parse_sensor_profile(const std::string& name);
+// The sensor profile of a run's row: "outdoor" or "indoor" on the estimate, "none" on the truth.
+[[nodiscard]] std::string sensors_label(StateSource source, SensorProfile sensors);
 
 // Job j belongs to shard index iff j mod count == index.
 struct Shard {
@@ -83,8 +100,12 @@ struct RunDraw {
 
 [[nodiscard]] RunDraw draw_run(std::uint64_t campaign_seed, std::uint64_t run);
 
+// Whether a scenario can be flown on the estimate: not one that puts noise or delay on the true
+// state (noise-delay), since on the estimate the noise and latency are the simulated sensors' own.
+[[nodiscard]] bool flies_on_estimate(const ComparisonScenario& scenario);
+
 // The scenarios of the spec, in comparison_scenarios() order. Throws std::invalid_argument on an
-// unknown name.
+// unknown name, or on a scenario that does not fly on the estimate in an estimate campaign.
 [[nodiscard]] std::vector<const ComparisonScenario*> campaign_scenarios(const CampaignSpec& spec);
 
 // The control rates one scenario is flown at: the spec's list with "native" resolved, duplicates
@@ -119,7 +140,10 @@ struct Resources {
 // Flies one job. Throws std::runtime_error if its configuration is rejected.
 [[nodiscard]] RunResult run_job(const Job& job, const Resources& resources, const CampaignSpec& spec);
 
-// campaign.json: the spec, the number of jobs and the shard; read back for merging.
+// campaign.json: the spec, the number of jobs and the shard; read back for merging. The state
+// source and sensor profile are written for an estimate campaign ("state_source": "estimate",
+// "sensors": "indoor"|"outdoor"); a campaign.json without them is a truth campaign (as every one
+// before the estimate existed, and as tests/baselines/compare.json records the default campaign).
 [[nodiscard]] nlohmann::json campaign_to_json(const CampaignSpec& spec, const Shard& shard, std::uint64_t jobs);
 struct CampaignFile {
   CampaignSpec spec;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdint>
+#include <initializer_list>
 #include <system_error>
 
 namespace windhover::sil {
@@ -10,6 +11,17 @@ namespace {
 
 constexpr std::uint64_t kMaxRuns = 100000;
 constexpr std::uint64_t kMaxThreads = 256;
+
+std::string one_of(const std::string& option, const std::string& text, std::initializer_list<const char*> allowed) {
+  std::string list;
+  for (const char* a : allowed) {
+    if (text == a) {
+      return text;
+    }
+    list += (list.empty() ? "" : ", ") + std::string(a);
+  }
+  throw UsageError(option + ": '" + text + "' is not one of: " + list);
+}
 
 std::vector<std::string> split_list(const std::string& option, const std::string& text) {
   std::vector<std::string> items;
@@ -72,6 +84,8 @@ CompareOptions parse_compare_options(const std::vector<std::string>& args) {
   for (const ComparisonScenario& s : comparison_scenarios()) {
     o.campaign.scenarios.push_back(s.name);
   }
+  bool scenarios_given = false;
+  std::string sensors;  // empty: not given
   std::size_t i = 0;
   if (!args.empty() && args[0] == "merge") {
     o.mode = CompareMode::kMerge;
@@ -128,6 +142,7 @@ CompareOptions parse_compare_options(const std::vector<std::string>& args) {
         }
       }
       reject_duplicates(a, names, names);
+      scenarios_given = true;
       o.campaign.scenarios.clear();  // kept in the canonical order of comparison_scenarios()
       for (const ComparisonScenario& s : comparison_scenarios()) {
         if (std::find(names.begin(), names.end(), s.name) != names.end()) {
@@ -170,6 +185,10 @@ CompareOptions parse_compare_options(const std::vector<std::string>& args) {
       } catch (const UsageError&) {
         throw UsageError(bad);
       }
+    } else if (a == "--state-source") {
+      o.campaign.state_source = parse_state_source(one_of(a, value(a), {"truth", "estimate"}));
+    } else if (a == "--sensors") {
+      sensors = one_of(a, value(a), {"outdoor", "indoor"});
     } else if (a == "--progress") {
       o.progress = ProgressMode::kForced;
     } else if (a == "--no-progress") {
@@ -180,6 +199,24 @@ CompareOptions parse_compare_options(const std::vector<std::string>& args) {
   }
   if (o.mode == CompareMode::kList) {
     return o;
+  }
+  if (!sensors.empty() && o.campaign.state_source != StateSource::kEstimate) {
+    throw UsageError("--sensors " + sensors +
+                     " applies to flights on the estimate; add --state-source estimate (or drop --sensors)");
+  }
+  if (o.campaign.state_source == StateSource::kEstimate) {
+    o.campaign.sensors = sensors.empty() ? SensorProfile::kOutdoor : parse_sensor_profile(sensors);
+    std::vector<std::string> kept;
+    for (const std::string& name : o.campaign.scenarios) {
+      if (flies_on_estimate(find_comparison_scenario(name))) {
+        kept.push_back(name);
+      } else if (scenarios_given) {
+        throw UsageError("--scenarios: '" + name +
+                         "' puts noise and delay on the true state; with --state-source estimate the noise and "
+                         "latency are the simulated sensors' own (drop it, or fly --state-source truth)");
+      }
+    }
+    o.campaign.scenarios = kept;
   }
   if (o.out_dir.empty()) {
     throw UsageError("--out DIR is required (the folder for results.csv, summary.csv, table.md and figures/)");
@@ -215,6 +252,14 @@ std::string compare_usage() {
          "  --rates LIST         control rates in Hz (10 to 1000000) or 'native', the scenario's own\n"
          "                       rate (default 400,1000,native: paper also at 5000 Hz)\n"
          "  --duration-s S       replaces every scenario's flight time, 0.5 to 3600\n"
+         "  --state-source S     what every controller flies on: truth (the plant's state; noise-delay adds\n"
+         "                       noise and delay to it) or estimate (the on-board estimator on simulated raw\n"
+         "                       sensors, its own instance and seeded sensors per flight, aligned during a 5 s\n"
+         "                       preflight; a flight whose estimate is not flyable ends as a failsafe).\n"
+         "                       Default truth. On the estimate the campaign flies every scenario but\n"
+         "                       noise-delay, and a flight costs about 2.5x (EKF at the IMU rate, preflight)\n"
+         "  --sensors P          estimate only: outdoor (IMU, barometer, magnetometer, GNSS; default) or\n"
+         "                       indoor (the same with motion capture instead of GNSS)\n"
          "  --shard I/N          fly only the flights whose index mod N is I (0 <= I < N), then merge\n"
          "  --jobs N             threads, 1 to 256 (default: the number of cores)\n"
          "  --progress           always draw the progress bar on stderr\n"

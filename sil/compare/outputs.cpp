@@ -49,6 +49,8 @@ std::string write_campaign(const std::filesystem::path& dir, const CampaignSpec&
   for (const ControllerKind k : spec.controllers) {
     context.controllers.emplace_back(controller_name(k));
   }
+  context.state_source = state_source_name(spec.state_source);
+  context.sensors = sensors_label(spec.state_source, spec.sensors);
   const std::string table = markdown_report(cells, context);
   write_atomically(dir / "summary.csv", summary_csv(cells));
   write_atomically(dir / "table.md", table);
@@ -72,8 +74,8 @@ MergedCampaign read_shards(const std::vector<std::filesystem::path>& dirs) {
       const std::string first_name = (dirs.front() / "campaign.json").string();
       if (!(f.spec == first.spec) || f.jobs != first.jobs) {
         throw MergeError(context + " and " + first_name +
-                         " describe different campaigns (seed, runs, controllers, scenarios, airframes, rates or "
-                         "duration differ); only shards of one campaign can be merged");
+                         " describe different campaigns (seed, runs, controllers, scenarios, airframes, rates, "
+                         "duration, state source or sensors differ); only shards of one campaign can be merged");
       }
       if (f.shard.count != first.shard.count) {
         throw MergeError(context + " is shard " + std::to_string(f.shard.index) + "/" + std::to_string(f.shard.count) +
@@ -127,10 +129,14 @@ MergedCampaign read_shards(const std::vector<std::filesystem::path>& dirs) {
     }
     const Job& j = jobs[i];
     if (r.scenario != j.scenario->name || r.airframe != j.airframe || r.rate_hz != j.rate_hz ||
-        r.controller != controller_name(j.controller) || r.run != j.run) {
+        r.controller != controller_name(j.controller) || r.run != j.run ||
+        r.state_source != state_source_name(first.spec.state_source) ||
+        r.sensors != sensors_label(first.spec.state_source, first.spec.sensors)) {
       throw MergeError("flight " + std::to_string(i) + " in the shards is " + r.scenario + "/" + r.airframe + "/" +
                        r.controller + " but this version's flight " + std::to_string(i) + " is " + j.scenario->name +
-                       "/" + j.airframe + "/" + controller_name(j.controller));
+                       "/" + j.airframe + "/" + controller_name(j.controller) + " (or flew on " + r.state_source + "/" +
+                       r.sensors + " in a campaign on " + state_source_name(first.spec.state_source) + "/" +
+                       sensors_label(first.spec.state_source, first.spec.sensors) + ")");
     }
   }
   if (merged.results.size() != jobs.size()) {

@@ -28,13 +28,15 @@ struct StatSum {
   }
 };
 
+constexpr std::size_t kStatCount = 18;
+
 struct CellSums {
   CellStats cell;
-  std::array<StatSum, 15> sums{};
+  std::array<StatSum, kStatCount> sums{};
 };
 
 // The per-run values behind each statistic, in for_each_stat() order.
-std::array<double, 15> run_values(const RunResult& r) {
+std::array<double, kStatCount> run_values(const RunResult& r) {
   const double pos_max = std::max({r.max_abs_error[3], r.max_abs_error[4], r.max_abs_error[5]});
   return {r.position_rms_m,
           pos_max,
@@ -50,7 +52,10 @@ std::array<double, 15> run_values(const RunResult& r) {
           r.dob_rms_error[4],
           r.eta_hat_final[0],
           r.eta_hat_final[3],
-          r.eta_hat_final[4]};
+          r.eta_hat_final[4],
+          r.seen_position_rms_m,
+          r.estimate_position_rms_m,
+          r.estimate_tilt_rms_rad};
 }
 
 void append_double(std::string& out, double v) {
@@ -81,6 +86,11 @@ std::string fmt_rate(double hz) {
 
 std::string diverged_text(const CellStats& c) {
   return std::to_string(c.diverged) + "/" + std::to_string(c.runs);
+}
+
+// ", k failsafe" when runs ended on an unflyable estimate ("" else).
+std::string failsafe_text(const CellStats& c) {
+  return c.failsafe > 0 ? ", " + std::to_string(c.failsafe) + " failsafe" : "";
 }
 
 // "mean [max]" of a statistic, or "diverged" when no run survived.
@@ -129,7 +139,9 @@ std::string headline(const std::vector<CellStats>& cells, const TableContext& co
       if (it != cells.end()) {
         text = with_max ? mean_max(*it, (*it).*stat) : mean_only(*it, (*it).*stat);
         if (it->diverged > 0 && it->diverged < it->runs) {
-          text += " (" + diverged_text(*it) + " div)";
+          text += " (" + diverged_text(*it) + " div" + failsafe_text(*it) + ")";
+        } else if (it->failsafe > 0) {
+          text += " (" + failsafe_text(*it).substr(2) + ")";
         }
       }
       out += " " + text + " |";
@@ -153,6 +165,8 @@ std::vector<CellStats> aggregate(const std::vector<RunResult>& results) {
       c.cell.airframe = r.airframe;
       c.cell.rate_hz = r.rate_hz;
       c.cell.controller = r.controller;
+      c.cell.state_source = r.state_source;
+      c.cell.sensors = r.sensors;
       it = index.emplace(key, cells.size()).first;
       cells.push_back(c);
     }
@@ -160,9 +174,10 @@ std::vector<CellStats> aggregate(const std::vector<RunResult>& results) {
     ++c.cell.runs;
     if (r.diverged) {
       ++c.cell.diverged;
+      c.cell.failsafe += r.failsafe ? 1U : 0U;
       continue;
     }
-    const std::array<double, 15> values = run_values(r);
+    const std::array<double, kStatCount> values = run_values(r);
     for (std::size_t i = 0; i < values.size(); ++i) {
       c.sums[i].add(values[i]);
     }
@@ -179,12 +194,13 @@ std::vector<CellStats> aggregate(const std::vector<RunResult>& results) {
 
 std::string summary_csv(const std::vector<CellStats>& cells) {
   std::string out = "scenario,airframe,rate_hz,controller,runs,diverged";
+  // Appended after the original columns, so that readers by position stay valid.
   CellStats header;
   for_each_stat(header, [&](const char* name, const Stat& /*s*/) {
     const std::string n(name);
     out += "," + n + "_mean," + n + "_min," + n + "_max";
   });
-  out += "\n";
+  out += ",state_source,sensors,failsafe\n";
   for (const CellStats& c : cells) {
     out += c.scenario + "," + c.airframe + ",";
     append_double(out, c.rate_hz);
@@ -195,16 +211,26 @@ std::string summary_csv(const std::vector<CellStats>& cells) {
         append_double(out, v);
       }
     });
-    out += "\n";
+    out += "," + c.state_source + "," + c.sensors + "," + std::to_string(c.failsafe) + "\n";
   }
   return out;
 }
 
 std::string markdown_report(const std::vector<CellStats>& cells, const TableContext& context) {
+  const bool estimate = context.state_source == "estimate";
   std::string out = "## windhover-compare: " + std::to_string(context.runs) + " Monte Carlo runs, campaign seed " +
-                    std::to_string(context.seed) + ", " + std::to_string(context.jobs) + " flights\n\n";
+                    std::to_string(context.seed) + ", " + std::to_string(context.jobs) + " flights" +
+                    (estimate ? ", on the estimate (" + context.sensors + " sensors)" : "") + "\n\n";
   out += "Statistics over the runs that did not diverge: mean [worst]; \"(k/N div)\" counts the runs that diverged, "
          "\"diverged\" means all did. Deterministic scenarios (paper, step) are flown once.\n\n";
+  if (estimate) {
+    out += "Every controller flies on the on-board estimator fed by the simulated raw sensors (" + context.sensors +
+           (context.sensors == "indoor" ? ": IMU, barometer, magnetometer, motion capture"
+                                        : ": IMU, barometer, "
+                                          "magnetometer, GNSS") +
+           "); the errors are the true state's. \"k failsafe\" counts the runs that ended because the estimate was "
+           "not flyable (the firmware's failsafe); they are among the diverged.\n\n";
+  }
   out += headline(cells, context, "Tracking: 3-D position error RMS (m)",
                   "After each scenario's settling time (paper, hover, figure8 and their variants: 5 s; step: from t = 0).",
                   &CellStats::position_rms_m, true);
@@ -214,6 +240,15 @@ std::string markdown_report(const std::vector<CellStats>& cells, const TableCont
                   &CellStats::torque_tv_Nm_per_s, false);
   out += headline(cells, context, "Energy: rotor shaft energy, integral of sum Co*Omega^3 (J)",
                   "Over the same window as the errors.", &CellStats::energy_aero_J, false);
+  if (estimate) {
+    out += headline(cells, context, "Tracking as the controller sees it: position error RMS against the estimate (m)",
+                    "The reference minus the estimated position; the true error above is this plus the estimate's "
+                    "own error.",
+                    &CellStats::seen_position_rms_m, true);
+    out += headline(cells, context, "The estimate's own error: 3-D position RMS against the truth (m)",
+                    "The same estimator on every controller's flight; it differs only through the flight flown.",
+                    &CellStats::estimate_position_rms_m, false);
+  }
 
   out += "### Every cell\n\n";
   out += "| scenario | airframe | rate (Hz) | controller | diverged | pos RMS (m) | max pos err (m) | roll/pitch RMS "

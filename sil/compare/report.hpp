@@ -27,8 +27,11 @@ struct CellStats {
   std::string airframe;
   double rate_hz{0.0};
   std::string controller;
+  std::string state_source{"truth"};
+  std::string sensors{"none"};
   std::uint64_t runs{0};
-  std::uint64_t diverged{0};
+  std::uint64_t diverged{0};   // runs that ended early, failsafes included
+  std::uint64_t failsafe{0};   // of those, the runs ended by an unflyable estimate
   Stat position_rms_m;         // 3-D position error RMS
   Stat position_max_abs_m;     // largest |error| of x, y, z
   Stat tilt_rms_rad;           // mean of the roll and pitch RMS errors (against each controller's reference)
@@ -44,6 +47,9 @@ struct CellStats {
   Stat eta_final_roll_Nm;      // final switching gains
   Stat eta_final_z_N;
   Stat eta_final_x_N;
+  Stat seen_position_rms_m;      // on the estimate: the error the controller sees (RunResult)
+  Stat estimate_position_rms_m;  // on the estimate: the estimate's own 3-D position error
+  Stat estimate_tilt_rms_rad;
 };
 
 // Calls f(name, Stat&) for every statistic of a cell, in summary.csv order.
@@ -64,6 +70,9 @@ void for_each_stat(Cell& c, F&& f) {
   f("eta_final_roll_Nm", c.eta_final_roll_Nm);
   f("eta_final_z_N", c.eta_final_z_N);
   f("eta_final_x_N", c.eta_final_x_N);
+  f("seen_position_rms_m", c.seen_position_rms_m);
+  f("estimate_position_rms_m", c.estimate_position_rms_m);
+  f("estimate_tilt_rms_rad", c.estimate_tilt_rms_rad);
 }
 
 // Cells in order of their first run in `results` (job order: scenario, airframe, rate, controller).
@@ -77,6 +86,8 @@ struct TableContext {
   std::uint64_t runs{0};
   std::uint64_t jobs{0};
   std::vector<std::string> controllers;  // column order of the headline tables
+  std::string state_source{"truth"};
+  std::string sensors{"none"};
 };
 
 // The Markdown report: headline tables (position RMS; chattering) with the controllers side by

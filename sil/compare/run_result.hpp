@@ -4,11 +4,13 @@
 //
 // Metrics are those of sil::Summary (over [settle_s, end], closed_loop.hpp) plus the ones the
 // comparison adds through RunConfig::on_step (energy_meter.hpp). Values that a controller does not
-// have are NaN, never 0: the observer error and switching gains of pid.
+// have are NaN, never 0: the observer error and switching gains of pid, and the estimate's metrics
+// of a flight on the truth. position_rms_m is always the true position's error.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 namespace windhover::sil {
@@ -17,6 +19,8 @@ inline constexpr std::array<const char*, 6> kChannelColumnNames{"roll", "pitch",
 inline constexpr std::array<const char*, 6> kErrorUnits{"rad", "rad", "rad", "m", "m", "m"};
 inline constexpr std::array<const char*, 6> kForceUnits{"Nm", "Nm", "Nm", "N", "N", "N"};
 
+inline constexpr double kNaNResult = std::numeric_limits<double>::quiet_NaN();
+
 struct RunResult {
   // Which run.
   std::uint64_t job{0};   // index in the campaign's job list (campaign.hpp)
@@ -24,6 +28,8 @@ struct RunResult {
   std::string airframe;
   double rate_hz{0.0};
   std::string controller;
+  std::string state_source{"truth"};  // what it flew on: "truth" or "estimate" (campaign.hpp)
+  std::string sensors{"none"};        // estimate: "outdoor" (GNSS) or "indoor" (motion capture)
   std::uint64_t run{0};   // Monte Carlo run index
   std::uint64_t seed{0};  // turbulence and sensor-noise seed of the run
   // The plant it flew: truth = factor x nominal.
@@ -35,8 +41,10 @@ struct RunResult {
   double thrust_coeff_factor{1.0};
   std::uint64_t delay_steps{0};
   // Outcome.
-  bool diverged{false};
+  bool diverged{false};  // ended early (also when by a failsafe); its metrics cover the time before
+  bool failsafe{false};  // ended because the estimate was not flyable (before take-off or in flight)
   double diverged_at_s{-1.0};
+  std::string end_reason;  // why it ended early ("" if it did not): the plant's or the estimator's reason
   std::uint64_t steps{0};
   std::array<double, 6> rms_error{};           // roll, pitch (against the controller's reference), yaw, z, x, y
   std::array<double, 6> max_abs_error{};
@@ -49,6 +57,12 @@ struct RunResult {
   double tilt_limited_fraction{0.0};
   double energy_aero_J{0.0};                   // integral of sum_i Co*Omega_i^3 (rotor shaft power)
   double energy_electric_J{0.0};               // integral of sum_i max(0, u_i*i_i); NaN on the nominal plant
+  // On the estimate (NaN on the truth), over the same window:
+  double seen_position_rms_m{kNaNResult};    // 3-D error of the estimated position from the reference
+  double estimate_tilt_rms_rad{kNaNResult};  // mean of the roll and pitch RMS errors of the estimate
+  double estimate_yaw_rms_rad{kNaNResult};
+  double estimate_velocity_rms_m_s{kNaNResult};
+  double estimate_position_rms_m{kNaNResult};  // 3-D error of the estimated position from the truth
 };
 
 // Calls f(column_name, field) for every field, in CSV order. Field types: std::uint64_t, double,
@@ -60,6 +74,8 @@ void for_each_result_column(Result& r, F&& f) {
   f("airframe", r.airframe);
   f("rate_hz", r.rate_hz);
   f("controller", r.controller);
+  f("state_source", r.state_source);
+  f("sensors", r.sensors);
   f("run", r.run);
   f("seed", r.seed);
   f("mass_factor", r.mass_factor);
@@ -70,7 +86,9 @@ void for_each_result_column(Result& r, F&& f) {
   f("thrust_coeff_factor", r.thrust_coeff_factor);
   f("delay_steps", r.delay_steps);
   f("diverged", r.diverged);
+  f("failsafe", r.failsafe);
   f("diverged_at_s", r.diverged_at_s);
+  f("end_reason", r.end_reason);
   f("steps", r.steps);
   std::string name;
   const auto per_channel = [&](const char* prefix, auto& values, const auto& units) {
@@ -94,6 +112,11 @@ void for_each_result_column(Result& r, F&& f) {
   f("tilt_limited_fraction", r.tilt_limited_fraction);
   f("energy_aero_J", r.energy_aero_J);
   f("energy_electric_J", r.energy_electric_J);
+  f("seen_position_rms_m", r.seen_position_rms_m);
+  f("estimate_tilt_rms_rad", r.estimate_tilt_rms_rad);
+  f("estimate_yaw_rms_rad", r.estimate_yaw_rms_rad);
+  f("estimate_velocity_rms_m_s", r.estimate_velocity_rms_m_s);
+  f("estimate_position_rms_m", r.estimate_position_rms_m);
 }
 
 }  // namespace windhover::sil

@@ -3,6 +3,8 @@
 #   compare_pid_no_alloc    PidCascade::step allocates nothing (own binary: replaces operator new)
 #   compare_campaign_test   jobs, draws, bit-exact reproduction, sharding and merging, CSV, options
 #   compare_flight_test     every controller flies hover on both airframes within its bound
+#   compare_estimate_test   the campaign on the estimate: bit-exact, shards merge, no failsafe in
+#                           hover, and the README's finding "On the estimate" within its bounds
 #   compare_cli             windhover-compare itself: exit status 2 and messages, shard + merge
 windhover_add_gtest(compare_pid_test
   SOURCES pid_cascade_test.cpp
@@ -18,6 +20,10 @@ windhover_add_gtest(compare_campaign_test
   LABELS compare)
 windhover_add_gtest(compare_flight_test
   SOURCES hover_flight_test.cpp
+  LIBS windhover_compare
+  LABELS compare closed_loop)
+windhover_add_gtest(compare_estimate_test
+  SOURCES estimate_campaign_test.cpp
   LIBS windhover_compare
   LABELS compare closed_loop)
 

@@ -2,6 +2,8 @@
 // message names the option and the allowed values; main() exits with 2 on it).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "sil/compare/options.hpp"
 
 namespace windhover::sil {
@@ -64,25 +66,56 @@ TEST_P(CompareOptionsError, NamesTheOptionAndWhatIsAllowed) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, CompareOptionsError,
-    ::testing::Values(BadCase{{"--runs", "1"}, "--out DIR is required"},
-                      BadCase{{"--out", "d", "--runs", "0"}, "--runs: '0' is not an integer in [1, 100000]"},
-                      BadCase{{"--out", "d", "--runs", "ten"}, "--runs: 'ten'"},
-                      BadCase{{"--out", "d", "--runs"}, "--runs needs a value"},
-                      BadCase{{"--out", "d", "--controllers", "lqr"},
-                              "--controllers: unknown controller 'lqr'; allowed: asmc-dob, asmc, smc, smc-bl, pid"},
-                      BadCase{{"--out", "d", "--controllers", "pid,pid"}, "'pid' is listed twice"},
-                      BadCase{{"--out", "d", "--controllers", "pid,"}, "--controllers: empty item"},
-                      BadCase{{"--out", "d", "--scenarios", "storm"}, "--scenarios: unknown scenario 'storm'; allowed: paper"},
-                      BadCase{{"--out", "d", "--rates", "5"}, "--rates: rate '5' is neither a number of Hz in [10, 1000000] nor 'native'"},
-                      BadCase{{"--out", "d", "--rates", "fast"}, "--rates: rate 'fast'"},
-                      BadCase{{"--out", "d", "--duration-s", "0.1"}, "--duration-s: '0.1' is not a number of seconds in [0.5, 3600]"},
-                      BadCase{{"--out", "d", "--shard", "3/2"}, "--shard: '3/2' is not I/N with 0 <= I < N"},
-                      BadCase{{"--out", "d", "--shard", "1"}, "--shard: '1' is not I/N"},
-                      BadCase{{"--out", "d", "--shard", "0/0"}, "--shard: '0/0'"},
-                      BadCase{{"--out", "d", "--jobs", "0"}, "--jobs: '0' is not an integer in [1, 256]"},
-                      BadCase{{"--out", "d", "--frobnicate"}, "unknown option '--frobnicate'"},
-                      BadCase{{"merge", "--out", "d"}, "merge: give the output folders of the shards"},
-                      BadCase{{"merge", "--out", "d", "--runs", "3", "s0"}, "merge: unknown option '--runs'"}));
+    ::testing::Values(
+        BadCase{{"--runs", "1"}, "--out DIR is required"},
+        BadCase{{"--out", "d", "--runs", "0"}, "--runs: '0' is not an integer in [1, 100000]"},
+        BadCase{{"--out", "d", "--runs", "ten"}, "--runs: 'ten'"},
+        BadCase{{"--out", "d", "--runs"}, "--runs needs a value"},
+        BadCase{{"--out", "d", "--controllers", "lqr"},
+                "--controllers: unknown controller 'lqr'; allowed: asmc-dob, asmc, smc, smc-bl, pid"},
+        BadCase{{"--out", "d", "--controllers", "pid,pid"}, "'pid' is listed twice"},
+        BadCase{{"--out", "d", "--controllers", "pid,"}, "--controllers: empty item"},
+        BadCase{{"--out", "d", "--scenarios", "storm"}, "--scenarios: unknown scenario 'storm'; allowed: paper"},
+        BadCase{{"--out", "d", "--rates", "5"},
+                "--rates: rate '5' is neither a number of Hz in [10, 1000000] nor 'native'"},
+        BadCase{{"--out", "d", "--rates", "fast"}, "--rates: rate 'fast'"},
+        BadCase{{"--out", "d", "--duration-s", "0.1"}, "--duration-s: '0.1' is not a number of seconds in [0.5, 3600]"},
+        BadCase{{"--out", "d", "--shard", "3/2"}, "--shard: '3/2' is not I/N with 0 <= I < N"},
+        BadCase{{"--out", "d", "--shard", "1"}, "--shard: '1' is not I/N"},
+        BadCase{{"--out", "d", "--shard", "0/0"}, "--shard: '0/0'"},
+        BadCase{{"--out", "d", "--jobs", "0"}, "--jobs: '0' is not an integer in [1, 256]"},
+        BadCase{{"--out", "d", "--frobnicate"}, "unknown option '--frobnicate'"},
+        BadCase{{"merge", "--out", "d"}, "merge: give the output folders of the shards"},
+        BadCase{{"merge", "--out", "d", "--runs", "3", "s0"}, "merge: unknown option '--runs'"},
+        BadCase{{"--out", "d", "--state-source", "ekf"}, "--state-source: 'ekf' is not one of: truth, estimate"},
+        BadCase{{"--out", "d", "--state-source", "estimate", "--sensors", "lab"},
+                "--sensors: 'lab' is not one of: outdoor, indoor"},
+        BadCase{{"--out", "d", "--sensors", "indoor"},
+                "--sensors indoor applies to flights on the estimate; add --state-source estimate"},
+        BadCase{{"--out", "d", "--sensors", "indoor", "--state-source", "truth"},
+                "--sensors indoor applies to flights on the estimate"},
+        BadCase{{"--out", "d", "--scenarios", "hover,noise-delay", "--state-source", "estimate"},
+                "--scenarios: 'noise-delay' puts noise and delay on the true state"},
+        BadCase{{"merge", "--out", "d", "--state-source", "estimate", "s0"},
+                "merge: unknown option '--state-source'"}));
+
+TEST(CompareOptions, StateSourceDefaultsToTheTruthAndTheEstimateDropsNoiseDelay) {
+  const CompareOptions truth = parse_compare_options({"--out", "d"});
+  EXPECT_EQ(truth.campaign.state_source, StateSource::kTruth);
+  const CompareOptions outdoor = parse_compare_options({"--out", "d", "--state-source", "estimate"});
+  EXPECT_EQ(outdoor.campaign.state_source, StateSource::kEstimate);
+  EXPECT_EQ(outdoor.campaign.sensors, SensorProfile::kOutdoor);
+  EXPECT_EQ(outdoor.campaign.runs, 10U);
+  EXPECT_EQ(outdoor.campaign.scenarios.size(), comparison_scenarios().size() - 1);
+  EXPECT_EQ(std::find(outdoor.campaign.scenarios.begin(), outdoor.campaign.scenarios.end(), "noise-delay"),
+            outdoor.campaign.scenarios.end());
+  const CompareOptions indoor = parse_compare_options(
+      {"--out", "d", "--sensors", "indoor", "--state-source", "estimate", "--scenarios", "hover"});
+  EXPECT_EQ(indoor.campaign.sensors, SensorProfile::kIndoor);
+  EXPECT_EQ(indoor.campaign.scenarios, (std::vector<std::string>{"hover"}));
+  EXPECT_NE(compare_usage().find("--state-source"), std::string::npos);
+  EXPECT_NE(compare_usage().find("--sensors"), std::string::npos);
+}
 
 TEST(CompareOptions, HelpAndListNeedNoOutFolder) {
   EXPECT_EQ(parse_compare_options({"--help"}).mode, CompareMode::kHelp);
