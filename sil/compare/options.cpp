@@ -257,7 +257,7 @@ std::string compare_usage() {
          "                       sensors, its own instance and seeded sensors per flight, aligned during a 5 s\n"
          "                       preflight; a flight whose estimate is not flyable ends as a failsafe).\n"
          "                       Default truth. On the estimate the campaign flies every scenario but\n"
-         "                       noise-delay, and a flight costs about 2.5x (EKF at the IMU rate, preflight)\n"
+         "                       noise-delay, and a flight costs 2 to 3x the truth's (EKF at the IMU rate, preflight)\n"
          "  --sensors P          estimate only: outdoor (IMU, barometer, magnetometer, GNSS; default) or\n"
          "                       indoor (the same with motion capture instead of GNSS)\n"
          "  --shard I/N          fly only the flights whose index mod N is I (0 <= I < N), then merge\n"

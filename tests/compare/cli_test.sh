@@ -36,4 +36,13 @@ for f in results.csv summary.csv table.md campaign.json; do
   cmp -s "$dir/whole/$f" "$dir/merged/$f" || fail "merged $f differs from the unsharded run"
 done
 expect_usage_error "merge: shards missing: 1/2" merge --out "$dir/m" "$dir/s0"
+
+# On the estimate: the same program, every flight on the on-board estimator; it says so.
+expect_usage_error "--sensors indoor applies to flights on the estimate" --out "$dir/x" --sensors indoor
+# shellcheck disable=SC2086
+"$bin" --out "$dir/est" $small --state-source estimate --sensors indoor >"$dir/est.txt" 2>&1 ||
+  fail "estimate run: $(cat "$dir/est.txt")"
+grep -qF "on the estimate (indoor sensors)" "$dir/est/table.md" || fail "table.md does not say it flew on the estimate"
+grep -qF '"state_source": "estimate"' "$dir/est/campaign.json" || fail "campaign.json lacks the state source"
+grep -qF ',estimate,indoor,' "$dir/est/results.csv" || fail "results.csv lacks the state source"
 echo "compare_cli: all checks passed"

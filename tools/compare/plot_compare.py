@@ -53,7 +53,7 @@ def read_summary(path):
         sys.exit(2)
     for r in rows:
         for key, value in list(r.items()):
-            if key in ("scenario", "airframe", "controller"):
+            if key in ("scenario", "airframe", "controller", "state_source", "sensors"):
                 continue
             r[key] = float(value)
         r["diverged_fraction_mean"] = r["diverged"] / r["runs"]
@@ -75,6 +75,8 @@ def finite(x):
 
 def draw(rows, metric, out_path):
     title, unit, log, scale = METRICS[metric]
+    if rows[0].get("state_source") == "estimate":
+        title += f", on the estimate ({rows[0].get('sensors')} sensors)"
     airframes = ordered(r["airframe"] for r in rows)
     rates = sorted(set(r["rate_hz"] for r in rows))
     controllers = ordered(r["controller"] for r in rows)
