@@ -51,12 +51,15 @@ struct NodeStateInput {
 // (Icm42688::check_alive: a reset or a lost power mode makes it unhealthy and its samples stop, so
 // the estimator's IMU timeout fails the estimate), then every queued sample into the estimator.
 // The rotor speeds come from the ESC telemetry, as on Linux (boards/linux/fc_board.hpp).
-struct EstimatorStateInput {
+// Templated on the parts so that the host tests run it on the register models
+// (tests/boards/stm32h743/estimator_board_test.cpp); the image uses EstimatorStateInput below.
+template <typename Node, typename ImuDriver, typename ReadyLine, typename Estimator>
+struct BasicEstimatorStateInput {
   static constexpr std::uint64_t kAliveCheckUs = 1'000'000U;
-  FlightNode* node;
-  Imu* imu;
-  DataReadyLine* data_ready;
-  BoardEstimator* estimator;
+  Node* node;
+  ImuDriver* imu;
+  ReadyLine* data_ready;
+  Estimator* estimator;
   std::uint64_t next_alive_check_us{0};
 
   void service(std::uint64_t now_us) {
@@ -77,6 +80,7 @@ struct EstimatorStateInput {
     return true;
   }
 };
+using EstimatorStateInput = BasicEstimatorStateInput<FlightNode, Imu, DataReadyLine, BoardEstimator>;
 
 struct NodeEscOutput {
   FlightNode* node;

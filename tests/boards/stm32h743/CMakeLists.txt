@@ -17,3 +17,10 @@ windhover_add_gtest(board_stm32h743_driver_test
     unique_id_test.cpp icm42688_test.cpp spi_port_test.cpp
   LIBS windhover_stm32h743_drivers_host windhover_dronecan
   LABELS board)
+
+# The board's state input on its own sensors, end to end on the models (flight_board.hpp).
+windhover_add_gtest(board_stm32h743_estimator_test
+  SOURCES estimator_board_test.cpp
+  LIBS windhover_stm32h743_drivers_host windhover_app windhover_estimation windhover_control windhover_compiled_settings
+    windhover_hal_memory windhover_dronecan
+  LABELS board)
