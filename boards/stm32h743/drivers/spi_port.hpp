@@ -12,8 +12,8 @@
 // the RxFIFO then never holds more than one frame, so it cannot overrun whatever the CPU is
 // doing, and there is no RXPLVL/RXWNE bookkeeping. The price: SCK pauses between bytes for the
 // CPU's RXDR read, SR poll and TXDR write (a few APB accesses, of the order of 0.1 us; not
-// measured) on top of the 0.64 us a byte takes at 12.5 MHz, so the IMU's 257-byte burst takes
-// somewhat more than its 164 us of clocking. Keeping several frames in the TxFIFO, or DMA, is the
+// measured) on top of the 0.4 us a byte takes at 20 MHz (the board's SCK), so the IMU's 257-byte
+// burst takes somewhat more than its 103 us of clocking. Keeping several frames in the TxFIFO, or DMA, is the
 // optimisation when that matters; neither is done.
 //
 // Register access goes through `Bus` (SpiBus below): SpiMmio on the chip (volatile accesses to
