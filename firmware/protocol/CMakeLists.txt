@@ -18,6 +18,13 @@ add_library(windhover_dronecan STATIC
   messages/magnetic_field_strength2.cpp
   messages/gnss_fix2.cpp
   messages/external_pose.cpp
+  messages/param_value.cpp
+  messages/param_get_set.cpp
+  messages/param_execute_opcode.cpp
+  messages/restart_node.cpp
+  messages/get_transport_stats.cpp
+  messages/rc_input.cpp
+  messages/dynamic_node_id_allocation.cpp
 )
 target_include_directories(windhover_dronecan PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(windhover_dronecan PUBLIC cxx_std_20)

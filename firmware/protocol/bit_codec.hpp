@@ -20,10 +20,11 @@ namespace windhover::dronecan {
 /// Why an encode or decode failed.
 enum class CodecError : std::uint8_t {
   kNone = 0,
-  kBufferTooSmall,   // encode: the output buffer cannot hold the serialised value
-  kTruncated,        // decode: the payload ends before the type's fields do
-  kArrayTooLong,     // decode: a length prefix or TAO element count exceeds the DSDL maximum
-  kInvalidBitLength  // a field width outside 1..64 (a programming error in a codec)
+  kBufferTooSmall,    // encode: the output buffer cannot hold the serialised value
+  kTruncated,         // decode: the payload ends before the type's fields do
+  kArrayTooLong,      // decode: a length prefix or TAO element count exceeds the DSDL maximum
+  kInvalidBitLength,  // a field width outside 1..64 (a programming error in a codec)
+  kInvalidUnionTag    // a union tag naming no field (decode: from the wire; encode: a bad enum value)
 };
 
 /// Short stable name of a codec error, for logs and the candump tool.
@@ -39,6 +40,8 @@ enum class CodecError : std::uint8_t {
       return "array_too_long";
     case CodecError::kInvalidBitLength:
       return "invalid_bit_length";
+    case CodecError::kInvalidUnionTag:
+      return "invalid_union_tag";
   }
   return "unknown";
 }
@@ -84,6 +87,13 @@ class BitWriter {
   [[nodiscard]] std::size_t byte_count() const noexcept { return (bit_offset_ + 7U) / 8U; }
   [[nodiscard]] bool ok() const noexcept { return error_ == CodecError::kNone; }
   [[nodiscard]] CodecError error() const noexcept { return error_; }
+  /// Records a codec-level failure found by the caller (e.g. a union tag naming no field); sticky
+  /// like the writer's own errors, the first one wins, and nothing more is written.
+  void fail(CodecError error) noexcept {
+    if (error_ == CodecError::kNone) {
+      error_ = error;
+    }
+  }
 
  private:
   // Writes the low `bit_length` (1..64) bits of `value` in little-endian pieces.

@@ -20,6 +20,14 @@ windhover_add_gtest(protocol_sensor_messages_test
   LIBS windhover_dronecan
   LABELS protocol)
 
+# The operator-facing types (param.GetSet with its unions, param.ExecuteOpcode, RestartNode,
+# GetTransportStats, rc.RCInput, dynamic_node_id.Allocation); bytes hand-computed, some cross-checked
+# with data/make_example_candump.py's packer.
+windhover_add_gtest(protocol_operator_messages_test
+  SOURCES operator_messages_test.cpp
+  LIBS windhover_dronecan
+  LABELS protocol)
+
 windhover_add_gtest(protocol_transfer_test
   SOURCES transfer_tx_test.cpp receiver_test.cpp receiver_property_test.cpp
   LIBS windhover_dronecan

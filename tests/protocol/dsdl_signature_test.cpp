@@ -56,6 +56,11 @@ const std::array kFacts{
     FactsRow{"uavcan.protocol.param.NumericValue", std::nullopt, 0x0DA6D6FEA22E3587ULL, 66, 2, 0, 0},
     FactsRow{"uavcan.protocol.param.Empty", std::nullopt, 0x6C4D0E8EF37361DFULL, 0, 0, 0, 0},
     FactsRow{"uavcan.protocol.debug.LogLevel", std::nullopt, 0x711BF141AF572346ULL, 3, 3, 0, 0},
+    FactsRow{"dronecan.sensors.rc.RCInput", 1140, 0x771555E596AAB4CFULL, 418, 28, 0, 0},
+    FactsRow{"uavcan.protocol.param.ExecuteOpcode", 10, 0x3B131AC5EB69D2CDULL, 49, 49, 56, 56},
+    FactsRow{"uavcan.protocol.RestartNode", 5, 0x569E05394A3017F0ULL, 1, 1, 40, 40},
+    FactsRow{"uavcan.protocol.GetTransportStats", 4, 0xBE6F76A7EC312B04ULL, 578, 144, 0, 0},
+    FactsRow{"uavcan.protocol.CANIfaceStats", std::nullopt, 0x13B106F0C44CA350ULL, 144, 144, 0, 0},
 };
 
 NamespaceSet standard_namespaces() { return NamespaceSet::from_dsdl_dir(WINDHOVER_DSDL_DIR); }
@@ -135,6 +140,51 @@ TEST(DsdlSignature, PinsTheConstantsOfTheCppMessageTypes) {
   EXPECT_EQ(pose.message_or_request.max_bits, 256U);
   EXPECT_EQ(SoftwareVersion::kSignature, namespaces.type("uavcan.protocol.SoftwareVersion").data_type_signature);
   EXPECT_EQ(HardwareVersion::kSignature, namespaces.type("uavcan.protocol.HardwareVersion").data_type_signature);
+}
+
+TEST(DsdlSignature, PinsTheConstantsOfTheOperatorTypes) {
+  using namespace windhover::dronecan;
+  NamespaceSet namespaces = standard_namespaces();
+  const TypeInfo& get_set = namespaces.type("uavcan.protocol.param.GetSet");
+  expect_constants_match<ParamGetSetRequest>(get_set, get_set.message_or_request);
+  expect_constants_match<ParamGetSetResponse>(get_set, get_set.response);
+  EXPECT_EQ(ParamValue::kSignature, namespaces.type("uavcan.protocol.param.Value").data_type_signature);
+  EXPECT_EQ(ParamNumericValue::kSignature, namespaces.type("uavcan.protocol.param.NumericValue").data_type_signature);
+  const TypeInfo& opcode = namespaces.type("uavcan.protocol.param.ExecuteOpcode");
+  expect_constants_match<ParamExecuteOpcodeRequest>(opcode, opcode.message_or_request);
+  expect_constants_match<ParamExecuteOpcodeResponse>(opcode, opcode.response);
+  const TypeInfo& restart = namespaces.type("uavcan.protocol.RestartNode");
+  expect_constants_match<RestartNodeRequest>(restart, restart.message_or_request);
+  expect_constants_match<RestartNodeResponse>(restart, restart.response);
+  const TypeInfo& stats = namespaces.type("uavcan.protocol.GetTransportStats");
+  expect_constants_match<GetTransportStatsRequest>(stats, stats.message_or_request);
+  expect_constants_match<GetTransportStatsResponse>(stats, stats.response);
+  EXPECT_EQ(CanIfaceStats::kSignature, namespaces.type("uavcan.protocol.CANIfaceStats").data_type_signature);
+  EXPECT_EQ(CanIfaceStats::kBits, namespaces.type("uavcan.protocol.CANIfaceStats").message_or_request.max_bits);
+  const TypeInfo& rc = namespaces.type("dronecan.sensors.rc.RCInput");
+  expect_constants_match<RcInput>(rc, rc.message_or_request);
+  const TypeInfo& allocation = namespaces.type("uavcan.protocol.dynamic_node_id.Allocation");
+  expect_constants_match<DynamicNodeIdAllocation>(allocation, allocation.message_or_request);
+  // The union tags: a 3-bit tag and 5 fields (Value), a 2-bit tag and 3 fields (NumericValue).
+  EXPECT_EQ(namespaces.type("uavcan.protocol.param.Value").message_or_request.min_bits, ParamValue::kTagBits);
+  EXPECT_EQ(namespaces.type("uavcan.protocol.param.NumericValue").message_or_request.min_bits,
+            ParamNumericValue::kTagBits);
+}
+
+TEST(DsdlSignature, ReadsTheDronecanRootNamespaceAndUnions) {
+  NamespaceSet namespaces = standard_namespaces();
+  EXPECT_EQ(namespaces.type("dronecan.sensors.rc.RCInput").normalized_definition,
+            "dronecan.sensors.rc.RCInput\n"
+            "saturated uint16 status\n"
+            "saturated uint8 quality\n"
+            "saturated uint4 id\n"
+            "saturated uint12[<=32] rcin");
+  EXPECT_EQ(namespaces.type("uavcan.protocol.param.NumericValue").normalized_definition,
+            "uavcan.protocol.param.NumericValue\n"
+            "@union\n"
+            "uavcan.protocol.param.Empty empty\n"
+            "saturated int64 integer_value\n"
+            "saturated float32 real_value");
 }
 
 TEST(DsdlSignature, NormalisesTheDefinitionText) {

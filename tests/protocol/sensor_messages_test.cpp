@@ -63,7 +63,7 @@ TEST(SensorMessageConstants, MatchTheDsdl) {
   EXPECT_NE(ExternalPose::kDataTypeId, VehicleState::kDataTypeId);
   EXPECT_EQ(ExternalPose::kMaxPayloadBytes, 32U);
   EXPECT_EQ(ExternalPose::kMinPayloadBytes, 32U);
-  EXPECT_EQ(kStandardAcceptedTypes.size(), 14U);
+  EXPECT_EQ(kStandardAcceptedTypes.size(), 24U);  // + the operator types of operator_messages_test.cpp
   // GetNodeInfo.Response is still the largest: receiver buffers need not grow.
   EXPECT_EQ(max_payload_bytes_of(kStandardAcceptedTypes), 377U);
 }
