@@ -199,6 +199,114 @@ TEST(CandumpDecoder, PrintsTheSingleFrameSensorTypesAndExternalPose) {
   EXPECT_EQ(decoder.decode_error_count(), 0U);
 }
 
+// The operator-facing transfers below were made with pack() and frames() of
+// data/make_example_candump.py (python3, independent of the C++ encoder), e.g.
+//   resp = pack([(0, 5), (2, 3), (f32(0.5), 32), (0, 5), (2, 3), (f32(0.25), 32), (0, 6), (2, 2),
+//                (f32(10.0), 32), (0, 6), (2, 2), (f32(0.0), 32)]) + b"rate_roll_p"
+//   frames(service_id(30, 11, False, 10, 101), resp, 0xA7B622F939D1A4D5, 2)
+// and the anonymous Allocation with the identifier 30 << 24 | 0x2AAA << 10 | (1 & 3) << 8.
+
+TEST(CandumpDecoder, ReassemblesAParamGetSetExchange) {
+  // Node 10 asks node 101 for "rate_roll_p" (13-byte request, 3 frames); the 31-byte response comes
+  // back in 5 frames: value 0.5, default 0.25, max 10, min 0 (floats in both unions). Then a set
+  // of a string value (10 bytes, 2 frames).
+  CandumpDecoder decoder;
+  const Lines out = run(decoder, {
+                                     "(1700000003.000100) vcan0 1E0BE58A#39A0000072617482",
+                                     "(1700000003.000200) vcan0 1E0BE58A#655F726F6C6C5F22",
+                                     "(1700000003.000300) vcan0 1E0BE58A#7042",
+                                     "(1700000003.000400) vcan0 1E0B0AE5#F2FC020000003F82",
+                                     "(1700000003.000500) vcan0 1E0B0AE5#020000803E020022",
+                                     "(1700000003.000600) vcan0 1E0B0AE5#0020410200000002",
+                                     "(1700000003.000700) vcan0 1E0B0AE5#00726174655F7222",
+                                     "(1700000003.000800) vcan0 1E0B0AE5#6F6C6C5F7042",
+                                     "(1700000003.000900) vcan0 1E0BE58A#9BC3000403616283",
+                                     "(1700000003.001000) vcan0 1E0BE58A#636D6F646563",
+                                 });
+  ASSERT_EQ(out.size(), 3U);
+  EXPECT_EQ(out[0],
+            "(1700000003.000100) vcan0 prio=30 src=10 dst=101 param.GetSet.Request tid=2 index=0 value={empty} "
+            "name=\"rate_roll_p\"");
+  EXPECT_EQ(out[1],
+            "(1700000003.000400) vcan0 prio=30 src=101 dst=10 param.GetSet.Response tid=2 value={real_value=0.5} "
+            "default_value={real_value=0.25} max_value={real_value=10} min_value={real_value=0} "
+            "name=\"rate_roll_p\"");
+  EXPECT_EQ(out[2],
+            "(1700000003.000900) vcan0 prio=30 src=10 dst=101 param.GetSet.Request tid=3 index=0 "
+            "value={string_value=\"abc\"} name=\"mode\"");
+  EXPECT_EQ(decoder.decoded_count("param.GetSet.Request"), 2U);
+  EXPECT_EQ(decoder.decoded_count("param.GetSet.Response"), 1U);
+  EXPECT_EQ(decoder.decode_error_count(), 0U);
+}
+
+TEST(CandumpDecoder, PrintsTheOtherOperatorServices) {
+  CandumpDecoder decoder;
+  const Lines out = run(decoder, {
+                                     "(1700000003.001100) vcan0 1E0AE58A#00000000000000C4",
+                                     "(1700000003.001200) vcan0 1E0A0AE5#00000000000080C4",
+                                     "(1700000003.001300) vcan0 1E05E58A#1E1B55CEACC5",
+                                     "(1700000003.001400) vcan0 1E050AE5#80C5",
+                                     "(1700000003.001500) vcan0 1E04E58A#C6",
+                                     "(1700000003.001600) vcan0 1E040AE5#3788E80300000086",
+                                     "(1700000003.001700) vcan0 1E040AE5#00E6030000000026",
+                                     "(1700000003.001800) vcan0 1E040AE5#020000000000DC06",
+                                     "(1700000003.001900) vcan0 1E040AE5#0500000000D20526",
+                                     "(1700000003.002000) vcan0 1E040AE5#0000000001000006",
+                                     "(1700000003.002100) vcan0 1E040AE5#00000066",
+                                 });
+  ASSERT_EQ(out.size(), 6U);
+  EXPECT_EQ(out[0],
+            "(1700000003.001100) vcan0 prio=30 src=10 dst=101 param.ExecuteOpcode.Request tid=4 opcode=0(SAVE) "
+            "argument=0");
+  EXPECT_EQ(out[1],
+            "(1700000003.001200) vcan0 prio=30 src=101 dst=10 param.ExecuteOpcode.Response tid=4 argument=0 ok=true");
+  EXPECT_EQ(out[2],
+            "(1700000003.001300) vcan0 prio=30 src=10 dst=101 RestartNode.Request tid=5 "
+            "magic_number=0xACCE551B1E(MAGIC_NUMBER)");
+  EXPECT_EQ(out[3], "(1700000003.001400) vcan0 prio=30 src=101 dst=10 RestartNode.Response tid=5 ok=true");
+  EXPECT_EQ(out[4], "(1700000003.001500) vcan0 prio=30 src=10 dst=101 GetTransportStats.Request tid=6 (no fields)");
+  EXPECT_EQ(out[5],
+            "(1700000003.001600) vcan0 prio=30 src=101 dst=10 GetTransportStats.Response tid=6 transfers_tx=1000 "
+            "transfers_rx=998 transfer_errors=2 can_iface_stats=[{frames_tx=1500 frames_rx=1490 errors=1}]");
+  EXPECT_EQ(decoder.decode_error_count(), 0U);
+}
+
+TEST(CandumpDecoder, PrintsRcInputAndAnonymousAllocation) {
+  // RCInput with 8 channels (16 bytes, 3 frames, FACTS.md) from node 50; a first-stage Allocation
+  // request sent anonymously (discriminator 0x2AAA, dtid & 3 = 1) and the allocator's reply.
+  CandumpDecoder decoder;
+  const Lines out = run(decoder, {
+                                     "(1700000003.002200) vcan0 10047432#8D1D020032F64087",
+                                     "(1700000003.002300) vcan0 10047432#C802C1901F415827",
+                                     "(1700000003.002400) vcan0 10047432#2BC2203047",
+                                     "(1700000003.002500) vcan0 1EAAA900#01A0A1A2A3A4A5C0",
+                                     "(1700000003.002600) vcan0 1E000101#FAA0A1A2A3A4A5C1",
+                                 });
+  ASSERT_EQ(out.size(), 3U);
+  EXPECT_EQ(out[0],
+            "(1700000003.002200) vcan0 prio=16 src=50 rc.RCInput tid=7 status=2(FAILSAFE|QUALITY_TYPE_RSSI) "
+            "quality=50 id=15 rcin=[100,200,300,400,500,600,700,800]");
+  EXPECT_EQ(out[1],
+            "(1700000003.002500) vcan0 prio=30 src=anon dynamic_node_id.Allocation tid=0 node_id=0 "
+            "first_part_of_unique_id=true unique_id=A0A1A2A3A4A5");
+  EXPECT_EQ(out[2],
+            "(1700000003.002600) vcan0 prio=30 src=1 dynamic_node_id.Allocation tid=1 node_id=125 "
+            "first_part_of_unique_id=false unique_id=A0A1A2A3A4A5");
+  EXPECT_EQ(decoder.decode_error_count(), 0U);
+}
+
+TEST(CandumpDecoder, ReportsAnInvalidUnionTagAsADecodeError) {
+  // A 2-byte GetSet request whose Value tag is 5 (no such field): the transfer arrives, the codec
+  // refuses it.
+  CandumpDecoder decoder;
+  const Lines out = run(decoder, {"(6.0) vcan0 1E0BE58A#0005C0"});
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0],
+            "(6.000000) vcan0 prio=30 src=10 dst=101 param.GetSet.Request tid=0 DECODE ERROR invalid_union_tag "
+            "raw=0005");
+  EXPECT_EQ(decoder.decode_error_count(), 1U);
+}
+
 TEST(CandumpDecoder, ReportsRejectedFramesWithTheirCounter) {
   CandumpDecoder decoder;
   const Lines out = run(decoder, {

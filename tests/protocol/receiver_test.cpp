@@ -305,9 +305,10 @@ TEST(ReceiverRejects, UnacceptedDataType) {
   TestReceiver receiver(standard_config());
   const Frames frames = frames_of(TransferKind::kMessage, 1234, 0, 10, 0, 0, Bytes{1, 2, 3});
   EXPECT_EQ(receiver.receive(frames[0], 0).error, RxError::kUnacceptedType);
-  // The kind is part of the type: a GetNodeInfo-numbered message is not GetNodeInfo.
-  const Frames message_one = frames_of(TransferKind::kMessage, 1, 0, 10, 0, 0, Bytes{});
-  EXPECT_EQ(receiver.receive(message_one[0], 100).error, RxError::kUnacceptedType);
+  // The kind is part of the type: a param.GetSet-numbered message is not param.GetSet. (Message 1
+  // is accepted: dynamic_node_id.Allocation shares its number with the GetNodeInfo service.)
+  const Frames message_eleven = frames_of(TransferKind::kMessage, 11, 0, 10, 0, 0, Bytes{0, 0});
+  EXPECT_EQ(receiver.receive(message_eleven[0], 100).error, RxError::kUnacceptedType);
   EXPECT_EQ(count(receiver, RxError::kUnacceptedType), 2U);
   EXPECT_TRUE(delivers_good_esc_status(receiver, 42, 2, 1000));
 }

@@ -24,8 +24,10 @@ constexpr const char* kUsage =
     "counts per type and per rejection kind at the end of input.\n"
     "Decoded types: NodeStatus, GetNodeInfo, esc.RawCommand, esc.Status, safety.ArmingStatus,\n"
     "ahrs.Solution, ahrs.RawIMU, ahrs.MagneticFieldStrength2, air_data.StaticPressure,\n"
-    "air_data.StaticTemperature, gnss.Fix2 and the vendor types windhover.sil.VehicleState and\n"
-    "windhover.sil.ExternalPose. Other data types are reported with their id and raw bytes.\n";
+    "air_data.StaticTemperature, gnss.Fix2, param.GetSet, param.ExecuteOpcode, RestartNode,\n"
+    "GetTransportStats, rc.RCInput, dynamic_node_id.Allocation and the vendor types\n"
+    "windhover.sil.VehicleState and windhover.sil.ExternalPose. Other data types are reported with\n"
+    "their id and raw bytes.\n";
 
 int run(std::istream& input) {
   windhover::tools::candump::CandumpDecoder decoder;

@@ -114,9 +114,10 @@ std::string format_fields(const AhrsSolution& m) {
 }
 
 std::string format_fields(const VehicleState& m) {
-  return "sequence=" + std::to_string(m.sequence) + " position_m=" + floats(m.position_m) + " velocity_m_s=" + floats(m.velocity_m_s) +
-         " attitude_rad=" + floats(m.attitude_rad) + " body_rate_rad_s=" + floats(m.body_rate_rad_s) +
-         " flags=" + std::to_string(m.flags) + ((m.flags & VehicleState::kFlagValid) != 0 ? "(VALID)" : "(INVALID)");
+  return "sequence=" + std::to_string(m.sequence) + " position_m=" + floats(m.position_m) +
+         " velocity_m_s=" + floats(m.velocity_m_s) + " attitude_rad=" + floats(m.attitude_rad) +
+         " body_rate_rad_s=" + floats(m.body_rate_rad_s) + " flags=" + std::to_string(m.flags) +
+         ((m.flags & VehicleState::kFlagValid) != 0 ? "(VALID)" : "(INVALID)");
 }
 
 std::string format_fields(const RawImu& m) {
@@ -185,6 +186,126 @@ std::string format_fields(const ExternalPose& m) {
          " yaw_std_rad=" + format_float(m.yaw_std_rad) + " yaw_valid=" + (m.yaw_valid ? "true" : "false");
 }
 
+// Text of a DSDL uint8[] string between quotes: printable ASCII as is, '"' and '\\' escaped,
+// anything else as \xNN (parameter names and values come from other nodes).
+std::string quoted(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (byte >= 0x20U && byte < 0x7FU) {
+      out += c;
+    } else {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\x%02X", byte);
+      out += escaped;
+    }
+  }
+  return out + "\"";
+}
+
+std::string format_fields(const ParamValue& v) {
+  switch (v.tag) {
+    case ParamValue::Tag::kEmpty:
+      return "{empty}";
+    case ParamValue::Tag::kIntegerValue:
+      return "{integer_value=" + std::to_string(v.integer_value) + "}";
+    case ParamValue::Tag::kRealValue:
+      return "{real_value=" + format_float(v.real_value) + "}";
+    case ParamValue::Tag::kBooleanValue:
+      return "{boolean_value=" + std::to_string(v.boolean_value) + "}";
+    case ParamValue::Tag::kStringValue:
+      return "{string_value=" + quoted(v.string_value.view()) + "}";
+  }
+  return "{?}";
+}
+
+std::string format_fields(const ParamNumericValue& v) {
+  switch (v.tag) {
+    case ParamNumericValue::Tag::kEmpty:
+      return "{empty}";
+    case ParamNumericValue::Tag::kIntegerValue:
+      return "{integer_value=" + std::to_string(v.integer_value) + "}";
+    case ParamNumericValue::Tag::kRealValue:
+      return "{real_value=" + format_float(v.real_value) + "}";
+  }
+  return "{?}";
+}
+
+std::string format_fields(const ParamGetSetRequest& m) {
+  return "index=" + std::to_string(m.index) + " value=" + format_fields(m.value) + " name=" + quoted(m.name.view());
+}
+
+std::string format_fields(const ParamGetSetResponse& m) {
+  return "value=" + format_fields(m.value) + " default_value=" + format_fields(m.default_value) +
+         " max_value=" + format_fields(m.max_value) + " min_value=" + format_fields(m.min_value) +
+         " name=" + quoted(m.name.view());
+}
+
+std::string format_fields(const ParamExecuteOpcodeRequest& m) {
+  const char* meaning = m.opcode == ParamExecuteOpcodeRequest::kOpcodeSave    ? "SAVE"
+                        : m.opcode == ParamExecuteOpcodeRequest::kOpcodeErase ? "ERASE"
+                                                                              : "UNKNOWN";
+  return "opcode=" + std::to_string(m.opcode) + "(" + meaning + ") argument=" + std::to_string(m.argument);
+}
+
+std::string format_fields(const ParamExecuteOpcodeResponse& m) {
+  return "argument=" + std::to_string(m.argument) + " ok=" + (m.ok ? "true" : "false");
+}
+
+std::string format_fields(const RestartNodeRequest& m) {
+  char text[24];
+  std::snprintf(text, sizeof text, "0x%010llX", static_cast<unsigned long long>(m.magic_number));
+  return std::string("magic_number=") + text + (m.magic_number_valid() ? "(MAGIC_NUMBER)" : "(WRONG)");
+}
+
+std::string format_fields(const RestartNodeResponse& m) { return std::string("ok=") + (m.ok ? "true" : "false"); }
+
+std::string format_fields(const GetTransportStatsRequest& /*m*/) { return "(no fields)"; }
+
+std::string format_fields(const GetTransportStatsResponse& m) {
+  return "transfers_tx=" + std::to_string(m.transfers_tx) + " transfers_rx=" + std::to_string(m.transfers_rx) +
+         " transfer_errors=" + std::to_string(m.transfer_errors) +
+         " can_iface_stats=" + join(m.can_iface_stats, [](const CanIfaceStats& s) {
+           return "{frames_tx=" + std::to_string(s.frames_tx) + " frames_rx=" + std::to_string(s.frames_rx) +
+                  " errors=" + std::to_string(s.errors) + "}";
+         });
+}
+
+const char* rc_quality_type_name(std::uint8_t quality_type) {
+  switch (quality_type) {
+    case RcInput::kQualityTypeRssi:
+      return "RSSI";
+    case RcInput::kQualityTypeLqActiveAntenna:
+      return "LQ_ACTIVE_ANTENNA";
+    case RcInput::kQualityTypeRssiDbm:
+      return "RSSI_DBM";
+    case RcInput::kQualityTypeSnr:
+      return "SNR";
+    case RcInput::kQualityTypeTxPower:
+      return "TX_POWER";
+    default:
+      return "?";
+  }
+}
+
+std::string format_fields(const RcInput& m) {
+  std::string flags;
+  if (m.quality_valid()) flags += "QUALITY_VALID|";
+  if (m.failsafe()) flags += "FAILSAFE|";
+  flags += std::string("QUALITY_TYPE_") + rc_quality_type_name(m.quality_type());
+  return "status=" + std::to_string(m.status) + "(" + flags + ") quality=" + std::to_string(m.quality) +
+         " id=" + std::to_string(m.id) + " rcin=" + join(m.rcin, [](std::uint16_t c) { return std::to_string(c); });
+}
+
+std::string format_fields(const DynamicNodeIdAllocation& m) {
+  return "node_id=" + std::to_string(m.node_id) +
+         " first_part_of_unique_id=" + (m.first_part_of_unique_id ? "true" : "false") + " unique_id=" +
+         (m.unique_id.empty() ? std::string("(empty)") : to_hex(m.unique_id.begin(), m.unique_id.size()));
+}
+
 template <typename Message>
 MessageCodec codec_for(std::string_view display_name) {
   return MessageCodec{accepted_type_of<Message>(), Message::kName, display_name,
@@ -221,6 +342,16 @@ std::span<const MessageCodec> standard_codecs() {
       codec_for<MagneticFieldStrength2>("ahrs.MagneticFieldStrength2"),
       codec_for<GnssFix2>("gnss.Fix2"),
       codec_for<ExternalPose>("windhover.ExternalPose"),
+      codec_for<ParamGetSetRequest>("param.GetSet.Request"),
+      codec_for<ParamGetSetResponse>("param.GetSet.Response"),
+      codec_for<ParamExecuteOpcodeRequest>("param.ExecuteOpcode.Request"),
+      codec_for<ParamExecuteOpcodeResponse>("param.ExecuteOpcode.Response"),
+      codec_for<RestartNodeRequest>("RestartNode.Request"),
+      codec_for<RestartNodeResponse>("RestartNode.Response"),
+      codec_for<GetTransportStatsRequest>("GetTransportStats.Request"),
+      codec_for<GetTransportStatsResponse>("GetTransportStats.Response"),
+      codec_for<RcInput>("rc.RCInput"),
+      codec_for<DynamicNodeIdAllocation>("dynamic_node_id.Allocation"),
   };
   return kCodecs;
 }
