@@ -61,7 +61,10 @@ windhover_add_fuzzer(fuzz_fc_node SOURCES fuzz_fc_node.cpp LIBS windhover_dronec
 
 # Every message decoder, with round trips.
 foreach(message NodeStatus GetNodeInfoRequest GetNodeInfoResponse EscRawCommand EscStatus ArmingStatus AhrsSolution
-        VehicleState RawImu StaticPressure StaticTemperature MagneticFieldStrength2 GnssFix2 ExternalPose)
+        VehicleState RawImu StaticPressure StaticTemperature MagneticFieldStrength2 GnssFix2 ExternalPose
+        ParamGetSetRequest ParamGetSetResponse ParamExecuteOpcodeRequest ParamExecuteOpcodeResponse
+        RestartNodeRequest RestartNodeResponse GetTransportStatsRequest GetTransportStatsResponse RcInput
+        DynamicNodeIdAllocation)
   string(TOLOWER ${message} lower)
   windhover_add_fuzzer(fuzz_msg_${lower} SOURCES fuzz_message.cpp LIBS windhover_dronecan
     DEFINITIONS WINDHOVER_FUZZ_MESSAGE=${message} MAX_LEN 600)

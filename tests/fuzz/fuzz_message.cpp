@@ -8,8 +8,10 @@
 //    make_message_frames() gives it), no longer than the payload it came from and no shorter than
 //    kMinPayloadBytes, and decodes back (round trip);
 //  * encode(decode(encode(decode(p)))) == encode(decode(p)): one round trip reaches a fixpoint;
-//  * for the byte-aligned types without float16 (NodeStatus, ArmingStatus, GetNodeInfo) the
-//    encoding is the payload's own first bytes: nothing is lost or changed on the way;
+//  * for the byte-aligned types without float16 or padding bits (NodeStatus, ArmingStatus,
+//    GetNodeInfo, param.GetSet's request, param.ExecuteOpcode's request, RestartNode's request,
+//    GetTransportStats, dynamic_node_id.Allocation) the encoding is the payload's own first bytes:
+//    nothing is lost or changed on the way (float32 fields are IEEE bits as is, NaNs included);
 //  * the receiver's bounds and the codec agree: every payload of kMinPayloadBytes..kMaxPayloadBytes
 //    of a fixed-size type decodes.
 #include <array>
@@ -35,9 +37,12 @@ constexpr std::size_t kBufferBytes = Message::kMaxPayloadBytes > 0 ? Message::kM
 
 // Types whose every field is a whole number of bytes and has no float16: decode then encode
 // must reproduce the payload's first bytes exactly.
-constexpr bool kExactBytes = std::is_same_v<Message, NodeStatus> || std::is_same_v<Message, ArmingStatus> ||
-                             std::is_same_v<Message, GetNodeInfoRequest> ||
-                             std::is_same_v<Message, GetNodeInfoResponse>;
+constexpr bool kExactBytes =
+    std::is_same_v<Message, NodeStatus> || std::is_same_v<Message, ArmingStatus> ||
+    std::is_same_v<Message, GetNodeInfoRequest> || std::is_same_v<Message, GetNodeInfoResponse> ||
+    std::is_same_v<Message, ParamGetSetRequest> || std::is_same_v<Message, ParamExecuteOpcodeRequest> ||
+    std::is_same_v<Message, RestartNodeRequest> || std::is_same_v<Message, GetTransportStatsRequest> ||
+    std::is_same_v<Message, GetTransportStatsResponse> || std::is_same_v<Message, DynamicNodeIdAllocation>;
 // Fixed layouts: any payload at least kMinPayloadBytes long decodes.
 constexpr bool kFixedSize = Message::kMinPayloadBytes == Message::kMaxPayloadBytes;
 

@@ -100,6 +100,22 @@ bool decodes(std::uint16_t data_type_id, TransferKind kind, std::span<const std:
     ArmingStatus m;
     return decode(payload, m) == CodecError::kNone;
   }
+  if (kind == TransferKind::kServiceRequest && data_type_id == ParamExecuteOpcodeRequest::kDataTypeId) {
+    ParamExecuteOpcodeRequest m;
+    return decode(payload, m) == CodecError::kNone;
+  }
+  if (kind == TransferKind::kServiceResponse && data_type_id == ParamExecuteOpcodeResponse::kDataTypeId) {
+    ParamExecuteOpcodeResponse m;
+    return decode(payload, m) == CodecError::kNone;
+  }
+  if (kind == TransferKind::kServiceRequest && data_type_id == RestartNodeRequest::kDataTypeId) {
+    RestartNodeRequest m;
+    return decode(payload, m) == CodecError::kNone;
+  }
+  if (kind == TransferKind::kServiceResponse && data_type_id == RestartNodeResponse::kDataTypeId) {
+    RestartNodeResponse m;
+    return decode(payload, m) == CodecError::kNone;
+  }
   // Variable-size types may legitimately fail (e.g. a certificate length beyond the payload);
   // they must only not crash.
   if (kind == TransferKind::kMessage && data_type_id == EscRawCommand::kDataTypeId) {
@@ -110,6 +126,23 @@ bool decodes(std::uint16_t data_type_id, TransferKind kind, std::span<const std:
     (void)decode(payload, m);
   } else if (kind == TransferKind::kServiceResponse && data_type_id == GetNodeInfoResponse::kDataTypeId) {
     GetNodeInfoResponse m;
+    (void)decode(payload, m);
+  } else if (data_type_id == ParamGetSetRequest::kDataTypeId && kind != TransferKind::kMessage) {
+    if (kind == TransferKind::kServiceRequest) {
+      ParamGetSetRequest m;
+      (void)decode(payload, m);
+    } else {
+      ParamGetSetResponse m;
+      (void)decode(payload, m);
+    }
+  } else if (kind == TransferKind::kServiceResponse && data_type_id == GetTransportStatsResponse::kDataTypeId) {
+    GetTransportStatsResponse m;
+    (void)decode(payload, m);
+  } else if (kind == TransferKind::kMessage && data_type_id == RcInput::kDataTypeId) {
+    RcInput m;
+    (void)decode(payload, m);
+  } else if (kind == TransferKind::kMessage && data_type_id == DynamicNodeIdAllocation::kDataTypeId) {
+    DynamicNodeIdAllocation m;
     (void)decode(payload, m);
   }
   return true;
@@ -209,8 +242,7 @@ class Harness {
         FUZZ_CHECK(!tail.toggle, "%s: single frame with toggle 1 delivered", name_);
         FUZZ_CHECK(std::equal(t.payload.begin(), t.payload.end(), data.begin(), data.end()),
                    "%s: single-frame payload differs from the frame", name_);
-        FUZZ_CHECK(t.timestamp_us == now_us && t.priority == id->priority, "%s: single-frame stamp or priority",
-                   name_);
+        FUZZ_CHECK(t.timestamp_us == now_us && t.priority == id->priority, "%s: single-frame stamp or priority", name_);
       } else {
         FUZZ_CHECK(!tail.start_of_transfer && tail.end_of_transfer, "%s: multi-frame delivered on a non-end frame",
                    name_);
@@ -378,7 +410,8 @@ hal::CanFrame raw_frame(FuzzedDataProvider& in) {
     id.data_type_id = type.data_type_id;
     id.priority = static_cast<std::uint8_t>(in.ConsumeIntegral<std::uint8_t>() & 31U);
     id.source_node_id = static_cast<std::uint8_t>(in.ConsumeIntegral<std::uint8_t>() & 0x7FU);
-    id.destination_node_id = type.kind == TransferKind::kMessage ? 0 : static_cast<std::uint8_t>(in.ConsumeIntegral<std::uint8_t>() & 0x7FU);
+    id.destination_node_id =
+        type.kind == TransferKind::kMessage ? 0 : static_cast<std::uint8_t>(in.ConsumeIntegral<std::uint8_t>() & 0x7FU);
     f.id = make_can_id(id).value_or(in.ConsumeIntegral<std::uint32_t>() & hal::CanFrame::kExtendedIdMask);
   }
   f.dlc = in.ConsumeIntegralInRange<std::uint8_t>(0, 15);  // 9..15: not a classic frame

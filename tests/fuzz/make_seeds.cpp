@@ -174,5 +174,95 @@ int main(int argc, char** argv) {
   pose.yaw_std_rad = 0.01F;
   pose.yaw_valid = true;
   write(root, "fuzz_msg_externalpose", "mocap", pose);
+
+  // The operator-facing services and messages: every union tag, long names, edge values.
+  write(root, "fuzz_msg_paramgetsetrequest", "get_by_index", ParamGetSetRequest::get_by_index(17));
+  write(root, "fuzz_msg_paramgetsetrequest", "get_by_name", *ParamGetSetRequest::get_by_name("rate_roll_p"));
+  write(root, "fuzz_msg_paramgetsetrequest", "set_integer",
+        *ParamGetSetRequest::set_by_name("mot_spin_min", ParamValue::of_integer(-42)));
+  write(root, "fuzz_msg_paramgetsetrequest", "set_real",
+        *ParamGetSetRequest::set_by_name("rate_roll_p", ParamValue::of_real(0.135F)));
+  write(root, "fuzz_msg_paramgetsetrequest", "set_boolean",
+        *ParamGetSetRequest::set_by_name("arming_check", ParamValue::of_boolean(true)));
+  write(root, "fuzz_msg_paramgetsetrequest", "set_string_longest",
+        *ParamGetSetRequest::set_by_name(std::string(ParamGetSetRequest::kMaxNameLength, 'n'),
+                                         *ParamValue::of_string(std::string(ParamValue::kMaxStringLength, 's'))));
+
+  ParamGetSetResponse param;
+  write(root, "fuzz_msg_paramgetsetresponse", "no_such_parameter", param);
+  param.value = ParamValue::of_real(0.135F);
+  param.default_value = ParamValue::of_real(0.15F);
+  param.max_value = ParamNumericValue::of_real(1.0F);
+  param.min_value = ParamNumericValue::of_real(0.0F);
+  (void)param.name.assign(std::string_view("rate_roll_p"));
+  write(root, "fuzz_msg_paramgetsetresponse", "real_with_bounds", param);
+  param.value = ParamValue::of_integer(1200);
+  param.default_value = ParamValue::of_integer(1100);
+  param.max_value = ParamNumericValue::of_integer(2000);
+  param.min_value = ParamNumericValue::of_integer(-5);
+  (void)param.name.assign(std::string_view("mot_pwm_min"));
+  write(root, "fuzz_msg_paramgetsetresponse", "integer_with_bounds", param);
+  param.value = *ParamValue::of_string("x8");
+  param.default_value = ParamValue::of_boolean(false);
+  param.max_value = ParamNumericValue::empty();
+  param.min_value = ParamNumericValue::empty();
+  (void)param.name.assign(std::string(ParamGetSetResponse::kMaxNameLength, 'n'));
+  write(root, "fuzz_msg_paramgetsetresponse", "string_longest_name", param);
+
+  ParamExecuteOpcodeRequest opcode;
+  write(root, "fuzz_msg_paramexecuteopcoderequest", "save", opcode);
+  opcode.opcode = ParamExecuteOpcodeRequest::kOpcodeErase;
+  opcode.argument = ParamExecuteOpcodeRequest::kMinArgument;
+  write(root, "fuzz_msg_paramexecuteopcoderequest", "erase_min_argument", opcode);
+  ParamExecuteOpcodeResponse opcode_done;
+  opcode_done.ok = true;
+  write(root, "fuzz_msg_paramexecuteopcoderesponse", "ok", opcode_done);
+  opcode_done.ok = false;
+  opcode_done.argument = -3;
+  write(root, "fuzz_msg_paramexecuteopcoderesponse", "failed", opcode_done);
+
+  write(root, "fuzz_msg_restartnoderequest", "magic", RestartNodeRequest::restart());
+  write(root, "fuzz_msg_restartnoderequest", "wrong_magic", RestartNodeRequest{});
+  RestartNodeResponse restarted;
+  restarted.ok = true;
+  write(root, "fuzz_msg_restartnoderesponse", "ok", restarted);
+
+  write(root, "fuzz_msg_gettransportstatsrequest", "empty", GetTransportStatsRequest{});
+  GetTransportStatsResponse transport;
+  transport.transfers_tx = 123456;
+  transport.transfers_rx = 654321;
+  transport.transfer_errors = 3;
+  write(root, "fuzz_msg_gettransportstatsresponse", "no_interface", transport);
+  (void)transport.can_iface_stats.push_back(CanIfaceStats{200000, 300000, 1});
+  (void)transport.can_iface_stats.push_back(CanIfaceStats{0xFFFFFFFFFFFFULL, 0, 0});
+  (void)transport.can_iface_stats.push_back(CanIfaceStats{1, 2, 3});
+  write(root, "fuzz_msg_gettransportstatsresponse", "three_interfaces", transport);
+
+  RcInput rc;
+  rc.status = RcInput::kStatusQualityValid | RcInput::kQualityTypeLqActiveAntenna;
+  rc.quality = 100;
+  rc.id = 1;
+  for (std::uint16_t c = 0; c < 8; ++c) {
+    (void)rc.rcin.push_back(static_cast<std::uint16_t>(1000U + 125U * c));
+  }
+  write(root, "fuzz_msg_rcinput", "eight_channels", rc);
+  rc.status = RcInput::kStatusFailsafe;
+  while (!rc.rcin.full()) {
+    (void)rc.rcin.push_back(RcInput::kMaxChannelValue);
+  }
+  write(root, "fuzz_msg_rcinput", "failsafe_32_channels", rc);
+
+  DynamicNodeIdAllocation allocation;
+  allocation.first_part_of_unique_id = true;
+  for (std::uint8_t b = 0; b < DynamicNodeIdAllocation::kMaxLengthOfUniqueIdInRequest; ++b) {
+    (void)allocation.unique_id.push_back(static_cast<std::uint8_t>(0xA0U + b));
+  }
+  write(root, "fuzz_msg_dynamicnodeidallocation", "first_stage", allocation);
+  allocation.node_id = 125;
+  allocation.first_part_of_unique_id = false;
+  while (!allocation.unique_id.full()) {
+    (void)allocation.unique_id.push_back(0x5A);
+  }
+  write(root, "fuzz_msg_dynamicnodeidallocation", "allocator_reply", allocation);
   return 0;
 }
