@@ -11,3 +11,9 @@ target_link_libraries(windhover_hal_linux PUBLIC windhover_hal_contracts Threads
 
 add_library(windhover_hal_memory INTERFACE)
 target_link_libraries(windhover_hal_memory INTERFACE windhover_hal_contracts)
+
+# Parameter storage: a file replaced atomically (hal/linux/file_param_storage.hpp).
+add_library(windhover_hal_linux_params STATIC linux/file_param_storage.cpp)
+windhover_strict_warnings(windhover_hal_linux_params)
+target_link_libraries(windhover_hal_linux_params PUBLIC windhover_hal_contracts)
+target_compile_features(windhover_hal_linux_params PUBLIC cxx_std_20)

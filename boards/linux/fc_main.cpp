@@ -3,7 +3,13 @@
 // windhover.sil.VehicleState, rotor speeds from esc.Status, commands out as esc.RawCommand.
 //
 //   windhover-fc [--iface vcan0] [--airframe iris] [--gains NAME] [--rate-hz 400] [--esc-rate-hz 400]
-//                [--mission hold|step|figure8|paper] [--lockstep] [--duration-s S] [--log FILE] ...
+//                [--mission hold|step|figure8|paper] [--lockstep] [--duration-s S] [--log FILE]
+//                [--param-file PATH] ...
+// Parameters (docs/parameters.md): the table of every setting is served over the bus; accepted
+// sets are put into force between two steps (service_params()), SAVE/ERASE go to --param-file,
+// and RestartNode re-executes this binary with the same arguments once the loop has stopped.
+#include <unistd.h>
+
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -17,6 +23,9 @@
 #include "boards/linux/fc_board.hpp"
 #include "boards/linux/fc_options.hpp"
 #include "firmware/app/flight_loop.hpp"
+#include "firmware/app/param_record.hpp"
+#include "firmware/app/params.hpp"
+#include "hal/linux/file_param_storage.hpp"
 #include "hal/linux/host_identity.hpp"
 #include "hal/linux/realtime.hpp"
 #include "windhover/build_revision.hpp"
@@ -101,21 +110,76 @@ class StepLog {
   std::uint64_t rows_{0};
 };
 
+// Between two steps (after one, before the next; docs/parameters.md, "Staging"): the parameters
+// the node accepted into force, then SAVE/ERASE on the storage, then a restart if one was asked
+// for. Doing it here rather than in the node's service() (which runs at the start of a step)
+// keeps every step on one consistent set, and keeps the file's fsyncs out of the step's timing.
+template <typename Loop>
+void service_params(Loop& loop, app::ParamTable& params, Node& node, estimation::Eskf* filter,
+                    hal::posix::FileParamStorage* storage) {
+  const bool disarmed = loop.safety().mode() == app::FlightMode::kDisarmed;
+  const std::uint8_t pending = params.pending();
+  if ((pending & app::kStagedRebuild) != 0 && disarmed) {
+    const app::ParamSet& s = params.staged();
+    control::ConfigIssue issue = loop.apply_staged(s.airframe, s.controller, s.loop, true);
+    bool estimator_changed = false;
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      estimator_changed = estimator_changed || (params.info(i).group == app::ParamGroup::kEstimator &&
+                                                params.value(i) != params.active_value(i));
+    }
+    if (issue.ok() && filter != nullptr && estimator_changed) {
+      issue = filter->configure(s.estimator);  // restarts the estimate (alignment): only while disarmed
+    }
+    if (issue.ok()) {
+      params.commit_all();
+    } else {
+      std::fprintf(stderr, "windhover-fc: staged parameters not applied: '%s' = %g [%g, %g]%s%s\n", issue.key,
+                   issue.value, issue.min, issue.max, issue.reason ? ": " : "", issue.reason ? issue.reason : "");
+      params.revert();
+    }
+  } else if ((pending & app::kStagedLive) != 0) {
+    const app::ParamSet& s = params.staged();
+    (void)loop.apply_staged(s.airframe, s.controller, s.loop, false);
+    params.commit_live();
+  }
+  params.set_disarmed(disarmed);
+  if (const std::optional<std::uint8_t> op = node.pending_opcode()) {
+    if (storage == nullptr) {
+      node.finish_opcode(false, Node::kOpcodeErrorNoStorage);
+    } else if (!disarmed) {
+      node.finish_opcode(false, Node::kOpcodeErrorNotDisarmed);
+    } else {
+      const bool save = *op == dronecan::ParamExecuteOpcodeRequest::kOpcodeSave;
+      const hal::StorageResult r = save ? app::save_params(params, *storage) : storage->erase();
+      if (r == hal::StorageResult::kOk) {
+        std::fprintf(stderr, "windhover-fc: parameters %s %s\n", save ? "saved to" : "erased from",
+                     storage->path().c_str());
+      } else {
+        std::fprintf(stderr, "windhover-fc: parameter %s of %s failed: %s (%s)\n", save ? "save" : "erase",
+                     storage->path().c_str(), hal::to_string(r), storage->describe_error().c_str());
+      }
+      node.finish_opcode(r == hal::StorageResult::kOk, Node::kOpcodeErrorStorage);
+    }
+  }
+  if (node.restart_requested()) {
+    g_stop = true;  // the loop ends after this step; main() re-executes the binary
+  }
+}
+
 template <typename Clock, typename State>
-int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State state,
-        const control::VehicleParams<float>& airframe, const control::ControllerConfig& gains, std::FILE* log_file) {
+int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State state, app::ParamTable& params,
+        estimation::Eskf* filter, hal::posix::FileParamStorage* storage, std::FILE* log_file) {
+  const control::VehicleParams<float>& airframe = params.active().airframe;
+  const control::ControllerConfig& gains = params.active().controller;
   hal::posix::StreamTelemetry<app::TelemetryRecord> telemetry(stderr, &print_record);
   using Board = FcBoard<Clock, State>;
   static_assert(hal::FlightBoard<Board, app::TelemetryRecord>);
   Board board{clock, state, NodeEsc{&node}, AutoArm(o.arm, static_cast<std::uint64_t>(o.arm_after_s * 1e6)),
               telemetry, &node};
   auto loop = std::make_unique<app::FlightLoop<Board>>(board);
-  app::LoopConfig config;
-  config.rate_hz = static_cast<float>(o.rate_hz);
+  app::LoopConfig config = params.active().loop;
   config.mission = o.mission;
   config.mission_frame = o.mission_frame;
-  config.telemetry_every_steps = o.telemetry_every_steps;
-  config.stale_limit_periods = static_cast<float>(o.stale_limit_periods);
   const control::ConfigIssue issue = loop->configure(airframe, gains, config);
   if (!issue.ok()) {
     std::fprintf(stderr, "windhover-fc: configuration rejected: key '%s' = %g outside [%g, %g]%s%s\n", issue.key,
@@ -127,17 +191,73 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
     return 2;
   }
   StepLog log(log_file);
-  const std::uint64_t max_steps = o.duration_s > 0.0 ? static_cast<std::uint64_t>(o.duration_s * o.rate_hz + 0.5) : 0;
+  const std::uint64_t max_steps =
+      o.duration_s > 0.0 ? static_cast<std::uint64_t>(o.duration_s * static_cast<double>(config.rate_hz) + 0.5) : 0;
   loop->run(g_stop, max_steps, [&] {
     board.armed_seen = board.armed_seen || loop->safety().mode() == app::FlightMode::kArmed;
     log.row(*loop, node.last_state_sequence(), loop->last_check() == app::SampleCheck::kFresh &&
                                                     loop->safety().mode() == app::FlightMode::kArmed);
+    service_params(*loop, params, node, filter, storage);
   });
   // Stop the motors on the way out, whatever the state: one last safe command.
   node.write(hal::EscCommand{});
   log.close();
   print_exit_report(*loop, node, can);
   return 0;
+}
+
+// At start: the stored parameters, if --param-file holds a whole set of this build. A missing file
+// is the first run; a corrupt one or one from another build is reported (the file and what is
+// wrong) and the defaults are flown, the file left as it is for a look (SAVE replaces it): the
+// defaults are the compiled-in set this binary flies without a file, and refusing to start would
+// ground a vehicle over a file the operator can fix over the bus (docs/parameters.md, "Start-up").
+// Only a folder that does not exist stops the start: every SAVE would fail.
+bool load_param_file(app::ParamTable& params, hal::posix::FileParamStorage& storage) {
+  if (::access(storage.folder().c_str(), W_OK) != 0) {
+    std::fprintf(stderr, "windhover-fc: --param-file %s: cannot write to its folder %s: %s\n", storage.path().c_str(),
+                 storage.folder().c_str(), std::strerror(errno));
+    return false;
+  }
+  app::ParamRecordCounters counters;
+  const app::ParamLoadResult r = app::load_params(params, storage, counters);
+  const char* path = storage.path().c_str();
+  if (r.storage == hal::StorageResult::kEmpty) {
+    std::fprintf(stderr, "windhover-fc: parameters: %s does not exist yet, flying the defaults (SAVE writes it)\n", path);
+  } else if (r.storage != hal::StorageResult::kOk) {
+    std::fprintf(stderr, "windhover-fc: parameters: cannot read %s (%s: %s); flying the defaults\n", path,
+                 hal::to_string(r.storage), storage.describe_error().c_str());
+  } else if (!r.record.ok()) {
+    std::fprintf(stderr, "windhover-fc: parameters: %s is %s%s%s%s; flying the defaults (SAVE replaces the file)\n",
+                 path, app::to_string(r.record.status), r.record.issue.ok() ? "" : ": '", r.record.issue.key,
+                 r.record.issue.ok() ? "" : "'");
+  } else {
+    int differ = 0;
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      if (params.value(i) != params.info(i).default_value) {
+        if (differ++ < 8) {
+          std::fprintf(stderr, "windhover-fc: parameters: %s = %.9g (default %.9g)\n", params.info(i).name.data(),
+                       params.value(i), params.info(i).default_value);
+        }
+      }
+    }
+    std::fprintf(stderr, "windhover-fc: parameters loaded from %s: %zu parameters, %d differ from the defaults\n", path,
+                 params.size(), differ);
+  }
+  return true;
+}
+
+// RestartNode (docs/parameters.md, "Restart"): the loop has stopped, the motors got their safe
+// command, the log is closed and the report printed; the same binary starts again with the same
+// arguments, and so with the saved parameters. The CAN socket is close-on-exec.
+int restart_if_asked(int status, const Node& node, char** argv) {
+  if (status != 0 || !node.restart_requested()) {
+    return status;
+  }
+  std::fprintf(stderr, "windhover-fc: restarting (uavcan.protocol.RestartNode)\n");
+  std::fflush(nullptr);
+  ::execv("/proc/self/exe", argv);
+  std::fprintf(stderr, "windhover-fc: restart failed: execv(/proc/self/exe): %s\n", std::strerror(errno));
+  return 1;
 }
 
 }  // namespace
@@ -158,6 +278,31 @@ int main(int argc, char** argv) {
   control::ControllerConfig gains;
   if (!load_compiled(o, airframe, gains)) {
     return 2;
+  }
+  // The parameter table's defaults: the compiled-in airframe and gains, the command line's loop
+  // settings, the estimator's defaults with the site's gravity and declination.
+  app::ParamSet defaults;
+  defaults.airframe = airframe;
+  defaults.controller = gains;
+  defaults.loop.rate_hz = static_cast<float>(o.rate_hz);
+  defaults.loop.telemetry_every_steps = o.telemetry_every_steps;
+  defaults.loop.stale_limit_periods = static_cast<float>(o.stale_limit_periods);
+  defaults.estimator.gravity_m_s2 = airframe.gravity_m_s2;
+  defaults.estimator.mag_declination_rad = static_cast<float>(o.mag_declination_deg * 3.14159265358979323846 / 180.0);
+  if (const control::ConfigIssue bad = app::validate(defaults); !bad.ok()) {
+    std::fprintf(stderr, "windhover-fc: configuration rejected: key '%s' = %g outside [%g, %g]%s%s\n", bad.key,
+                 bad.value, bad.min, bad.max, bad.reason ? ": " : "", bad.reason ? bad.reason : "");
+    return 2;
+  }
+  static app::ParamTable params(defaults);
+  std::optional<hal::posix::FileParamStorage> storage;
+  if (!o.param_file.empty()) {
+    storage.emplace(o.param_file);
+    if (!load_param_file(params, *storage)) {
+      return 2;
+    }
+  } else {
+    std::fprintf(stderr, "windhover-fc: no --param-file: parameters set over the bus last until exit (SAVE is refused)\n");
   }
   SocketCanPort can;
   const hal::posix::CanOpenResult opened = can.open(o.iface.c_str());
@@ -201,6 +346,8 @@ int main(int argc, char** argv) {
     node_config.gnss_origin_set = true;
   }
   static Node node(can, node_config);
+  node.attach_params(params);
+  hal::posix::FileParamStorage* store = storage ? &*storage : nullptr;
   std::fprintf(stderr, "windhover-fc: node %d on %s, airframe %s, gains %s, %s at %.0f Hz, RawCommand at %.0f Hz, mission %s\n",
                o.node_id, o.iface.c_str(), o.airframe.c_str(), o.gains.c_str(), o.lockstep ? "lockstep" : "real time",
                o.rate_hz, static_cast<double>(node_config.esc_rate_hz), mission_name(o.mission));
@@ -213,10 +360,7 @@ int main(int argc, char** argv) {
     // a user gives: the declination and local gravity (the airframe's); the rest are the
     // estimator's defaults (docs/estimator.md, section 8).
     static estimation::Eskf filter;
-    estimation::EskfConfig ec;
-    ec.gravity_m_s2 = airframe.gravity_m_s2;
-    ec.mag_declination_rad = static_cast<float>(o.mag_declination_deg * 3.14159265358979323846 / 180.0);
-    const control::ConfigIssue bad = filter.configure(ec);
+    const control::ConfigIssue bad = filter.configure(params.active().estimator);
     if (!bad.ok()) {
       std::fprintf(stderr, "windhover-fc: estimator configuration rejected: key '%s' = %g outside [%g, %g]\n", bad.key,
                    bad.value, bad.min, bad.max);
@@ -228,13 +372,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "windhover-fc: flying on the on-board estimate (sensors from node %d, GNSS origin %s)\n",
                  o.sensor_node_id, o.gnss_origin ? "given" : "the first 3-D fix");
     if (o.lockstep) {
-      return fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), state, airframe, gains, log_file);
+      return restart_if_asked(
+          fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), state, params, &filter, store, log_file),
+          node, argv);
     }
-    return fly(o, can, node, hal::posix::MonotonicClock{}, state, airframe, gains, log_file);
+    return restart_if_asked(fly(o, can, node, hal::posix::MonotonicClock{}, state, params, &filter, store, log_file),
+                            node, argv);
   }
   if (o.lockstep) {
-    return fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), NodeState{&node}, airframe, gains,
-               log_file);
+    return restart_if_asked(fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), NodeState{&node}, params,
+                                nullptr, store, log_file),
+                            node, argv);
   }
-  return fly(o, can, node, hal::posix::MonotonicClock{}, NodeState{&node}, airframe, gains, log_file);
+  return restart_if_asked(
+      fly(o, can, node, hal::posix::MonotonicClock{}, NodeState{&node}, params, nullptr, store, log_file), node, argv);
 }

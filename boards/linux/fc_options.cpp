@@ -73,7 +73,8 @@ std::string fc_usage() {
          "\n"
          "The Windhover flight firmware for a Linux board: flies the vehicle on a SocketCAN bus\n"
          "(state: windhover.sil.VehicleState, rotor speeds: esc.Status; commands: esc.RawCommand,\n"
-         "ArmingStatus, NodeStatus; answers GetNodeInfo). Airframes and gains are compiled in.\n"
+         "ArmingStatus, NodeStatus; answers GetNodeInfo and the parameter services GetSet, ExecuteOpcode,\n"
+         "RestartNode, GetTransportStats: tools/param/windhover-param). Airframes and gains are compiled in.\n"
          "\n"
          "options:\n"
          "  --iface NAME          CAN interface (default vcan0; can0 on a flight computer)\n"
@@ -105,6 +106,10 @@ std::string fc_usage() {
          "                        (default 110)\n"
          "  --ext-delay-ms MS     estimate: the same for ExternalPose, 0 to 300 (default 10)\n"
          "  --mag-declination-deg D  estimate: magnetic north east of true north, -180 to 180 (default 0)\n"
+         "  --param-file PATH     parameters: loaded at start (a stored set overrides the compiled-in\n"
+         "                        airframe and gains and --rate-hz, --stale-limit-periods), written by\n"
+         "                        SAVE, removed by ERASE (default: none, nothing is persisted and SAVE\n"
+         "                        is refused); its folder must exist\n"
          "  --help                this text\n";
 }
 
@@ -180,6 +185,11 @@ FcOptions parse_fc_options(const std::vector<std::string>& args) {
         throw FcUsageError(id.error);
       }
       o.unique_id = id.id;
+    } else if (a == "--param-file") {
+      o.param_file = value();
+      if (o.param_file.empty()) {
+        throw FcUsageError("--param-file needs a path, got ''");
+      }
     } else if (a == "--no-arm") {
       o.arm = false;
     } else if (a == "--arm-after-s") {

@@ -49,6 +49,9 @@ struct FcOptions {
   double gnss_delay_ms{110.0};
   double ext_delay_ms{10.0};
   double mag_declination_deg{0.0};
+  // --param-file: where SAVE writes the parameters and where they are loaded from at start;
+  // empty (the default): nothing is persisted, SAVE and ERASE are refused (docs/parameters.md).
+  std::string param_file;
 };
 
 [[nodiscard]] FcOptions parse_fc_options(const std::vector<std::string>& args);

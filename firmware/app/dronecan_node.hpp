@@ -50,6 +50,20 @@ struct NodeIdentity {
 };
 static_assert(kUniqueIdBytes == dronecan::HardwareVersion::kUniqueIdBytes);
 
+// Who asked, for a service response (the request's sender, transfer id and priority).
+struct ServiceRequestHeader {
+  std::uint8_t priority{0};
+  std::uint8_t source_node_id{0};
+  std::uint8_t transfer_id{0};
+  [[nodiscard]] static ServiceRequestHeader of(const dronecan::RxTransfer& t) {
+    return {t.priority, t.source_node_id, t.transfer_id};
+  }
+};
+
+// The largest service response other than GetNodeInfo's that NodeCore::respond() sends:
+// uavcan.protocol.param.GetSet's (firmware/protocol/messages/param_get_set.hpp, 371 bytes).
+inline constexpr std::size_t kMaxOtherResponseBytes = 371;
+
 struct NodeTxCounters {
   std::uint64_t transfers{0};
   std::uint64_t frames{0};
@@ -135,6 +149,31 @@ class NodeCore {
     return true;
   }
 
+  // Answers a service request (`request` as the receiver delivered it, or kept for a later
+  // answer): the response goes to its sender with its transfer id and priority, as
+  // handle_get_node_info() answers. False if it did not encode or a frame was dropped.
+  template <typename Response>
+  bool respond(const ServiceRequestHeader& request, const Response& response) {
+    static_assert(dronecan::frame_count_for_payload(Response::kMaxPayloadBytes) <= kMaxResponseFrames,
+                  "response frame buffer too small");
+    std::array<std::uint8_t, Response::kMaxPayloadBytes == 0 ? 1 : Response::kMaxPayloadBytes> payload{};
+    const dronecan::EncodeResult encoded = encode(response, std::span<std::uint8_t>(payload));
+    if (!encoded.ok()) {
+      ++tx_.encode_failures;
+      return false;
+    }
+    dronecan::TxTransfer transfer;
+    transfer.kind = dronecan::TransferKind::kServiceResponse;
+    transfer.data_type_id = Response::kDataTypeId;
+    transfer.data_type_signature = Response::kSignature;
+    transfer.priority = request.priority;
+    transfer.source_node_id = identity_.node_id;
+    transfer.destination_node_id = request.source_node_id;
+    transfer.transfer_id = request.transfer_id;
+    transfer.payload = std::span<const std::uint8_t>(payload.data(), encoded.payload_bytes);
+    return send_frames(dronecan::make_frames(transfer, response_frames_), response_frames_);
+  }
+
   [[nodiscard]] const NodeTxCounters& tx_counters() const { return tx_; }
   [[nodiscard]] const NodeIdentity& identity() const { return identity_; }
 
@@ -160,8 +199,11 @@ class NodeCore {
   bool send_frames(const dronecan::TxResult& result) { return send_frames(result, frames_); }
 
   static constexpr std::size_t kMaxMessageFrames = kMaxFrames;
+  // GetNodeInfo's answer, or the largest other response a node sends (GetSet with two strings).
   static constexpr std::size_t kMaxResponseFrames =
-      dronecan::frame_count_for_payload(dronecan::GetNodeInfoResponse::kMaxPayloadBytes);
+      dronecan::frame_count_for_payload(dronecan::GetNodeInfoResponse::kMaxPayloadBytes > kMaxOtherResponseBytes
+                                            ? dronecan::GetNodeInfoResponse::kMaxPayloadBytes
+                                            : kMaxOtherResponseBytes);
 
   Can& can_;
   NodeIdentity identity_;

@@ -7,6 +7,8 @@
 //             StaticTemperature, MagneticFieldStrength2, Fix2, ExternalPose) -> the sensor
 //             queues (sensors()), which the on-board estimator drains
 //             uavcan.protocol.GetNodeInfo -> answered
+//             uavcan.protocol.param.GetSet, param.ExecuteOpcode, RestartNode, GetTransportStats ->
+//             answered (the parameter services, docs/parameters.md; handle_param_service())
 //   sends     uavcan.equipment.esc.RawCommand at esc_rate_hz (<= the loop rate)
 //             uavcan.equipment.safety.ArmingStatus at 5 Hz and on every change
 //             uavcan.protocol.NodeStatus at 1 Hz
@@ -14,14 +16,22 @@
 // transfers of those types from any other node are counted (untrusted) and dropped.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
+#include <string_view>
 #include <cstdint>
 
 #include "firmware/app/dronecan_node.hpp"
 #include "firmware/app/gnss_local.hpp"
+#include "firmware/app/params.hpp"
 #include "firmware/app/sample_queue.hpp"
 #include "firmware/app/sensor_messages.hpp"
+#include "firmware/protocol/messages/get_transport_stats.hpp"
+#include "firmware/protocol/messages/param_execute_opcode.hpp"
+#include "firmware/protocol/messages/param_get_set.hpp"
+#include "firmware/protocol/messages/restart_node.hpp"
 #include "firmware/protocol/messages/standard_types.hpp"
 #include "firmware/protocol/receiver.hpp"
 #include "hal/can.hpp"
@@ -58,6 +68,8 @@ struct FcNodeCounters {
   std::uint64_t gnss_fixes{0};
   std::uint64_t ext_poses{0};
   std::uint64_t unusable_sensor_data{0};  // decoded, but not a usable sample (no interval, no 3-D fix)
+  std::uint64_t param_requests{0};        // parameter service requests answered or taken
+  std::uint64_t param_refusals{0};        // sets, opcodes and restarts refused
 };
 
 // The sensor queues the node fills and the estimator drains (hal/sensor_input.hpp's next()).
@@ -83,9 +95,22 @@ class FcNode {
                                              dronecan::accepted_type_of<dronecan::StaticTemperature>(),
                                              dronecan::accepted_type_of<dronecan::MagneticFieldStrength2>(),
                                              dronecan::accepted_type_of<dronecan::GnssFix2>(),
-                                             dronecan::accepted_type_of<dronecan::ExternalPose>()};
-  // The largest accepted payload (Fix2 with both covariances and its ECEF solution).
-  static constexpr std::size_t kMaxPayloadBytes = dronecan::GnssFix2::kMaxPayloadBytes;
+                                             dronecan::accepted_type_of<dronecan::ExternalPose>(),
+                                             dronecan::accepted_type_of<dronecan::ParamGetSetRequest>(),
+                                             dronecan::accepted_type_of<dronecan::ParamExecuteOpcodeRequest>(),
+                                             dronecan::accepted_type_of<dronecan::RestartNodeRequest>(),
+                                             dronecan::accepted_type_of<dronecan::GetTransportStatsRequest>()};
+  // The largest accepted payload (a GetSet request with a 128-byte string and a 92-byte name; Fix2
+  // with both covariances and its ECEF solution is 2 bytes less).
+  static constexpr std::size_t kMaxPayloadBytes =
+      std::max(dronecan::GnssFix2::kMaxPayloadBytes, dronecan::ParamGetSetRequest::kMaxPayloadBytes);
+
+  // ExecuteOpcode's error codes (its int48 argument when ok is false).
+  static constexpr std::int64_t kOpcodeErrorNotDisarmed = 1;
+  static constexpr std::int64_t kOpcodeErrorUnknownOpcode = 2;
+  static constexpr std::int64_t kOpcodeErrorBusy = 3;
+  static constexpr std::int64_t kOpcodeErrorStorage = 4;     // the storage refused (the board logs why)
+  static constexpr std::int64_t kOpcodeErrorNoStorage = 5;   // nothing is persisted (no --param-file)
 
   FcNode(Can& can, const FcNodeConfig& config)
       : can_(can), config_(config), core_(can, config.identity), receiver_(receiver_config(config)) {
@@ -177,6 +202,23 @@ class FcNode {
   [[nodiscard]] std::uint32_t last_state_sequence() const { return sample_.sequence; }
   [[nodiscard]] bool has_state() const { return has_state_; }
 
+  // ---- The parameter services' board side (docs/parameters.md). GetSet is answered from the
+  // table in service(); SAVE/ERASE and the restart are taken here and carried out by the board
+  // between steps (storage is slow), which then calls finish_opcode() for the answer.
+  void attach_params(ParamTable& table) { params_ = &table; }
+  [[nodiscard]] std::optional<std::uint8_t> pending_opcode() const {
+    return opcode_pending_ ? std::optional<std::uint8_t>(opcode_) : std::nullopt;
+  }
+  void finish_opcode(bool ok, std::int64_t error_code) {
+    if (!opcode_pending_) {
+      return;
+    }
+    opcode_pending_ = false;
+    answer_opcode(opcode_from_, ok, error_code);
+  }
+  // A RestartNode request was accepted and answered: the board restarts between steps.
+  [[nodiscard]] bool restart_requested() const { return restart_requested_; }
+
  private:
   static dronecan::ReceiverConfig receiver_config(const FcNodeConfig& c) {
     dronecan::ReceiverConfig r;
@@ -186,7 +228,7 @@ class FcNode {
   }
 
   void dispatch(const dronecan::RxTransfer& t, std::uint64_t time_us) {
-    if (core_.handle_get_node_info(t)) {
+    if (core_.handle_get_node_info(t) || handle_param_service(t)) {
       return;
     }
     if (t.data_type_id == dronecan::VehicleState::kDataTypeId && t.kind == dronecan::TransferKind::kMessage) {
@@ -326,6 +368,143 @@ class FcNode {
     }
   }
 
+  // ---- Parameter services (docs/parameters.md, "Services"). True if `t` was one of them.
+  [[nodiscard]] bool services_disarmed() const { return !armed_ && (params_ == nullptr || params_->disarmed()); }
+
+  bool handle_param_service(const dronecan::RxTransfer& t) {
+    if (t.kind != dronecan::TransferKind::kServiceRequest || t.destination_node_id != core_.identity().node_id) {
+      return false;
+    }
+    const ServiceRequestHeader from = ServiceRequestHeader::of(t);
+    switch (t.data_type_id) {
+      case dronecan::ParamGetSetRequest::kDataTypeId: {
+        dronecan::ParamGetSetRequest m;
+        if (decode_or_count(t, m)) {
+          ++counters_.param_requests;
+          (void)core_.respond(from, get_set(m));
+        }
+        return true;
+      }
+      case dronecan::ParamExecuteOpcodeRequest::kDataTypeId: {
+        dronecan::ParamExecuteOpcodeRequest m;
+        if (!decode_or_count(t, m)) {
+          return true;
+        }
+        ++counters_.param_requests;
+        const bool known = m.opcode == dronecan::ParamExecuteOpcodeRequest::kOpcodeSave ||
+                           m.opcode == dronecan::ParamExecuteOpcodeRequest::kOpcodeErase;
+        if (!known || !services_disarmed() || opcode_pending_ || params_ == nullptr) {
+          answer_opcode(from, false,
+                        !known ? kOpcodeErrorUnknownOpcode
+                               : (params_ == nullptr ? kOpcodeErrorNoStorage
+                                                     : (opcode_pending_ ? kOpcodeErrorBusy : kOpcodeErrorNotDisarmed)));
+          return true;
+        }
+        opcode_pending_ = true;
+        opcode_ = m.opcode;
+        opcode_from_ = from;
+        return true;
+      }
+      case dronecan::RestartNodeRequest::kDataTypeId: {
+        dronecan::RestartNodeRequest m;
+        if (!decode_or_count(t, m)) {
+          return true;
+        }
+        ++counters_.param_requests;
+        dronecan::RestartNodeResponse r;
+        r.ok = m.magic_number_valid() && services_disarmed();
+        counters_.param_refusals += r.ok ? 0U : 1U;
+        (void)core_.respond(from, r);
+        restart_requested_ = restart_requested_ || r.ok;
+        return true;
+      }
+      case dronecan::GetTransportStatsRequest::kDataTypeId: {
+        ++counters_.param_requests;
+        dronecan::GetTransportStatsResponse r;
+        const NodeTxCounters& tx = core_.tx_counters();
+        r.transfers_tx = tx.transfers;
+        r.transfers_rx = receiver_.counters().delivered();
+        r.transfer_errors = receiver_.counters().total_rejections() + tx.encode_failures;
+        const hal::CanErrorCounters c = can_.error_counters();
+        (void)r.can_iface_stats.push_back(
+            dronecan::CanIfaceStats{c.tx_ok, c.rx_ok, c.tx_dropped + c.tx_errors + c.rx_overflow + c.rx_errors});
+        (void)core_.respond(from, r);
+        return true;
+      }
+      default:
+        return false;
+    }
+  }
+
+  void answer_opcode(const ServiceRequestHeader& to, bool ok, std::int64_t error_code) {
+    dronecan::ParamExecuteOpcodeResponse r;
+    r.ok = ok;
+    r.argument = ok ? 0 : error_code;
+    counters_.param_refusals += ok ? 0U : 1U;
+    (void)core_.respond(to, r);
+  }
+
+  // GetSet: by name when one is given, else by index; a set when the value is not empty. An index
+  // past the end or an unknown name answers the empty response (DroneCAN: no such parameter).
+  dronecan::ParamGetSetResponse get_set(const dronecan::ParamGetSetRequest& m) {
+    dronecan::ParamGetSetResponse r;
+    if (params_ == nullptr) {
+      return r;
+    }
+    std::optional<std::size_t> index;
+    if (!m.name.empty()) {
+      index = params_->find(m.name.view());
+    } else if (m.index < params_->size()) {
+      index = m.index;
+    }
+    if (!index) {
+      return r;
+    }
+    if (!m.value.is_empty()) {
+      ParamNumber n{ParamKind::kReal, 0.0};
+      bool typed = true;
+      switch (m.value.tag) {
+        case dronecan::ParamValue::Tag::kIntegerValue:
+          n = {ParamKind::kInteger, static_cast<double>(m.value.integer_value)};
+          break;
+        case dronecan::ParamValue::Tag::kRealValue:
+          n = {ParamKind::kReal, static_cast<double>(m.value.real_value)};
+          break;
+        case dronecan::ParamValue::Tag::kBooleanValue:
+          n = {ParamKind::kBoolean, m.value.boolean_value != 0 ? 1.0 : 0.0};
+          break;
+        default:
+          typed = false;
+      }
+      // A refused value leaves the old one, which the answer carries.
+      if (!typed || !params_->set(*index, n).ok()) {
+        ++counters_.param_refusals;
+      }
+    }
+    const ParamInfo& p = params_->info(*index);
+    r.value = to_param_value(p.kind, params_->value(*index));
+    r.default_value = to_param_value(p.kind, p.default_value);
+    if (p.kind == ParamKind::kReal) {
+      r.min_value = dronecan::ParamNumericValue::of_real(static_cast<float>(p.min));
+      r.max_value = dronecan::ParamNumericValue::of_real(static_cast<float>(p.max));
+    } else if (p.kind != ParamKind::kBoolean) {
+      r.min_value = dronecan::ParamNumericValue::of_integer(static_cast<std::int64_t>(p.min));
+      r.max_value = dronecan::ParamNumericValue::of_integer(static_cast<std::int64_t>(p.max));
+    }
+    (void)r.name.assign(p.name_view());
+    return r;
+  }
+
+  static dronecan::ParamValue to_param_value(ParamKind kind, double v) {
+    switch (kind) {
+      case ParamKind::kReal: return dronecan::ParamValue::of_real(static_cast<float>(v));
+      case ParamKind::kBoolean: return dronecan::ParamValue::of_boolean(v != 0.0);
+      case ParamKind::kInteger:
+      case ParamKind::kChoice: return dronecan::ParamValue::of_integer(static_cast<std::int64_t>(v));
+    }
+    return dronecan::ParamValue::empty();
+  }
+
   void publish_arming_status() {
     dronecan::ArmingStatus status;
     status.status = armed_ ? dronecan::ArmingStatus::kStatusFullyArmed : dronecan::ArmingStatus::kStatusDisarmed;
@@ -352,6 +531,11 @@ class FcNode {
   std::uint64_t next_raw_us_{0};
   std::uint64_t next_arming_us_{0};
   FcNodeCounters counters_{};
+  ParamTable* params_{nullptr};
+  bool opcode_pending_{false};
+  std::uint8_t opcode_{0};
+  ServiceRequestHeader opcode_from_{};
+  bool restart_requested_{false};
 };
 
 }  // namespace windhover::app

@@ -78,6 +78,29 @@ class FlightLoop {
     return issue;
   }
 
+  // Puts parameters the board staged (firmware/app/params.hpp) into force. The board calls it
+  // between two steps, never from inside step(), so a step always runs on one consistent set
+  // (docs/parameters.md, "Staging"): without `rebuild` only the settings step() reads afresh
+  // each time (the state limits, the telemetry interval), armed or not; with it the whole set
+  // through configure(), which rebuilds the cascade and the safety monitor and so is refused
+  // unless disarmed (the mission and its frame are kept: they are not parameters).
+  [[nodiscard]] control::ConfigIssue apply_staged(const control::VehicleParams<float>& nominal,
+                                                  const control::ControllerConfig& gains, const LoopConfig& loop,
+                                                  bool rebuild) {
+    if (!rebuild) {
+      config_.limits = loop.limits;
+      config_.telemetry_every_steps = loop.telemetry_every_steps;
+      return control::ConfigIssue{};
+    }
+    if (safety_.mode() != FlightMode::kDisarmed) {
+      return control::ConfigIssue::make("loop", 0.0, 0.0, 0.0, "not disarmed: configure() would reset the safety monitor");
+    }
+    LoopConfig c = loop;
+    c.mission = config_.mission;
+    c.mission_frame = config_.mission_frame;
+    return configure(nominal, gains, c);
+  }
+
   // One step, started at deadline_ns (the time it was scheduled for; the supervisor measures how
   // late it actually began). Returns the clock at its end.
   std::uint64_t step(std::uint64_t deadline_ns) {

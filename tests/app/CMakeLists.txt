@@ -46,3 +46,11 @@ target_compile_options(app_no_alloc_test PRIVATE -UNDEBUG)
 target_link_libraries(app_no_alloc_test PRIVATE windhover_hal_memory windhover_sil_config windhover_sim_gains
   Eigen3::Eigen GTest::gtest GTest::gtest_main)
 gtest_discover_tests(app_no_alloc_test PROPERTIES LABELS app)
+
+# The parameter table, its stored form, staging into the loop and the parameter services through
+# FcNode (docs/parameters.md).
+windhover_add_gtest(app_params_test
+  SOURCES params_test.cpp
+  LIBS windhover_app windhover_hal_memory windhover_sim windhover_dronecan
+  LABELS app)
+target_compile_definitions(app_params_test PRIVATE WINDHOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -52,3 +52,9 @@ foreach(provider uml qemu)
   set_tests_properties(hal.vcan-forced.vcan_run.${provider} PROPERTIES
     LABELS "hal;vcan-forced" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
+
+# The parameter file: load/save/erase and the atomic replacement under SIGKILL at random points.
+windhover_add_gtest(windhover_hal_file_param_storage_test
+  SOURCES file_param_storage_test.cpp
+  LIBS windhover_hal_linux_params windhover_app windhover_sim
+  LABELS hal)
