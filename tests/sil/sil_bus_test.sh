@@ -4,7 +4,7 @@
 # WINDHOVER_VCAN_MODE forces one). A machine that can provide no bus skips (exit 77), except
 # under CI=true, where that is a failure.
 #
-#   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | estimate | estimate-outdoor | raw-rate | esc-stop | realtime
+#   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | estimate | estimate-outdoor | raw-rate | esc-stop | realtime | params
 set -u -o pipefail
 build=$1 case=$2
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -161,6 +161,63 @@ PY
     pos=$(json "$out/summary.json" '["position_rms_error_m"]')
     echo "real-time flight: position RMS $pos m"
     awk -v p="$pos" 'BEGIN {exit !(p < 0.15)}' || fail "position RMS $pos m"
+    ;;
+  params)
+    # Parameters over the bus (docs/parameters.md): windhover-param sets a gain on windhover-fc
+    # (disarmed: no plant, --no-arm), saves it to --param-file; windhover-fc is killed (-9) and
+    # started again on the same file: the gain is in force. A value out of range is refused and
+    # nothing changes; RestartNode re-executes windhover-fc, which comes back with the saved
+    # value; every service transfer in the candump log decodes.
+    b=$build
+    param() { "$b/tools/param/windhover-param" --timeout-ms 1000 "$@"; }
+    pf="$out/params.bin"
+    (cd "$out" && exec candump -l -r 33554432 vcan0 2>"$out/candump.txt") &
+    dump=$!
+    sleep 0.5
+    start_fc() { "$b/boards/linux/windhover-fc" --no-arm --telemetry-every 0 --param-file "$pf" 2>>"$out/fc.txt" & fc=$!; }
+    wait_fc() {  # until it answers (GetNodeInfo is not needed: a get is enough)
+      for _ in $(seq 1 50); do param get ctrl.roll.c1 >/dev/null 2>&1 && return 0; sleep 0.2; done
+      cat "$out/fc.txt"; fail "windhover-fc does not answer"
+    }
+    start_fc; wait_fc
+    default=$(param get ctrl.roll.c1) || fail "get"
+    echo "before: $default"
+    param set ctrl.roll.c1 12.5 >"$out/set.txt" 2>&1 || { cat "$out/set.txt"; fail "set"; }
+    grep -q "^ctrl.roll.c1 = 12.5 " "$out/set.txt" || fail "set answered: $(cat "$out/set.txt")"
+    param save || fail "save"
+    [ -s "$pf" ] || fail "no parameter file after save"
+    kill -KILL $fc; wait $fc 2>/dev/null
+    start_fc; wait_fc
+    param get ctrl.roll.c1 | grep -q "^ctrl.roll.c1 = 12.5 " || fail "after kill -9 and a new start: $(param get ctrl.roll.c1)"
+    grep -q "parameters loaded from $pf: 178 parameters, 1 differ" "$out/fc.txt" || { cat "$out/fc.txt"; fail "load message"; }
+    # Out of range: refused (exit 1), the answer shows the old value, nothing changes.
+    param set ctrl.roll.c1 20000 >"$out/refused.txt" 2>&1 && fail "an out-of-range value was accepted"
+    grep -q "refused ctrl.roll.c1 = 20000: it keeps 12.5 (allowed range \[0, 10000\]" "$out/refused.txt" ||
+      fail "refusal message: $(cat "$out/refused.txt")"
+    param get ctrl.roll.c1 | grep -q "^ctrl.roll.c1 = 12.5 " || fail "the refused set changed the value"
+    param set ctrl.roll.c1 13 >/dev/null || fail "second set"
+    param stats >"$out/stats.txt" || fail "stats"
+    grep -qE "^can0 frames tx [1-9]" "$out/stats.txt" || fail "stats: $(cat "$out/stats.txt")"
+    # RestartNode: the same process re-executes (same pid), the unsaved 13 is gone, the saved 12.5 back.
+    param restart || fail "restart"
+    sleep 1; wait_fc
+    kill -0 $fc || fail "windhover-fc did not come back as the same process"
+    grep -q "restarting (uavcan.protocol.RestartNode)" "$out/fc.txt" || fail "no restart in the log"
+    param get ctrl.roll.c1 | grep -q "^ctrl.roll.c1 = 12.5 " || fail "after restart: $(param get ctrl.roll.c1)"
+    param erase || fail "erase"
+    [ ! -e "$pf" ] || fail "the file is still there after erase"
+    n=$(param list 2>"$out/list.txt" | wc -l)
+    [ "$n" -eq 178 ] || fail "list: $n parameters"
+    kill -TERM $fc; wait $fc
+    kill -INT $dump; wait $dump 2>/dev/null
+    mv "$out"/candump-*.log "$out/candump.log"
+    "$b/tools/candump/windhover-candump" "$out/candump.log" >"$out/decoded.txt" || fail "windhover-candump"
+    for t in param.GetSet.Request param.GetSet.Response param.ExecuteOpcode.Request param.ExecuteOpcode.Response \
+             RestartNode.Request RestartNode.Response GetTransportStats.Request GetTransportStats.Response; do
+      k=$(grep -c " $t " "$out/decoded.txt")
+      echo "$t: $k transfers decoded"
+      [ "$k" -ge 1 ] || fail "no $t decoded"
+    done
     ;;
   *) echo "unknown case '$case'"; exit 2 ;;
 esac
