@@ -40,16 +40,23 @@ struct SettingApplier {
 
   template <typename Number>
   void operator()(const char* key, Number& field, double min, double max) const {
+    if (takes_number(key, min, max)) {
+      field = static_cast<Number>(setting->number);
+    }
+  }
+  // Out of line, as control::RangeCheckVisitor::check is (the same flash reason): whether this
+  // setting is the field `key` and a number in [min, max]; records the issue when it is not.
+  [[gnu::noinline]] bool takes_number(const char* key, double min, double max) const {
     if (*found || std::strcmp(key, setting->key) != 0) {
-      return;
+      return false;
     }
     *found = true;
     const control::ConfigIssue range = control::check_range(key, setting->number, min, max);
     if (!range.ok() || setting->text != nullptr) {
       *issue = range.ok() ? control::ConfigIssue::make(key, 0.0, min, max, "must be a number") : range;
-      return;
+      return false;
     }
-    field = static_cast<Number>(setting->number);
+    return true;
   }
   void operator()(const char* key, bool& field) const {
     if (*found || std::strcmp(key, setting->key) != 0) {

@@ -50,8 +50,13 @@ struct RangeCheckVisitor {
 
   template <typename Number>
   void operator()(const char* key, const Number& value, double min, double max) const {
+    check(key, static_cast<double>(value), min, max);
+  }
+  // Out of line: inlined into every field of every list, the comparison and the issue's
+  // construction were 19 KiB of the stm32h743 image's flash for four lists.
+  [[gnu::noinline]] void check(const char* key, double value, double min, double max) const {
     if (first->ok()) {
-      *first = check_range(key, static_cast<double>(value), min, max);
+      *first = check_range(key, value, min, max);
     }
   }
   template <typename Choice, typename Names>
