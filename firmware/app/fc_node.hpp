@@ -6,6 +6,8 @@
 //             the sensor messages of firmware/app/sensor_messages.hpp (RawIMU, StaticPressure,
 //             StaticTemperature, MagneticFieldStrength2, Fix2, ExternalPose) -> the sensor
 //             queues (sensors()), which the on-board estimator drains
+//             dronecan.sensors.rc.RCInput -> the pilot input (latest_pilot()), from the configured
+//             RC receiver node only, through the channel mapping (rc_mapping.hpp, docs/pilot.md)
 //             uavcan.protocol.GetNodeInfo -> answered
 //   sends     uavcan.equipment.esc.RawCommand at esc_rate_hz (<= the loop rate)
 //             uavcan.equipment.safety.ArmingStatus at 5 Hz and on every change
@@ -20,12 +22,14 @@
 
 #include "firmware/app/dronecan_node.hpp"
 #include "firmware/app/gnss_local.hpp"
+#include "firmware/app/rc_mapping.hpp"
 #include "firmware/app/sample_queue.hpp"
 #include "firmware/app/sensor_messages.hpp"
 #include "firmware/protocol/messages/standard_types.hpp"
 #include "firmware/protocol/receiver.hpp"
 #include "hal/can.hpp"
 #include "hal/esc_output.hpp"
+#include "hal/pilot_input.hpp"
 #include "hal/state_input.hpp"
 
 namespace windhover::app {
@@ -43,6 +47,8 @@ struct FcNodeConfig {
   std::uint64_t ext_delay_us{10'000};     // pose time = arrival - this (EKF2_EV_DELAY's role)
   GeodeticOrigin gnss_origin{};           // the local frame's origin ...
   bool gnss_origin_set{false};            // ... or, when not set, the first 3-D fix
+  std::uint8_t rc_node_id{0};             // the RC receiver whose RCInput is flown on (0: none)
+  RcMapping rc_mapping{};                 // which channel is which, and their ranges
 };
 
 struct FcNodeCounters {
@@ -58,6 +64,8 @@ struct FcNodeCounters {
   std::uint64_t gnss_fixes{0};
   std::uint64_t ext_poses{0};
   std::uint64_t unusable_sensor_data{0};  // decoded, but not a usable sample (no interval, no 3-D fix)
+  std::uint64_t rc_inputs{0};             // RCInput taken from the RC node
+  std::uint64_t rc_other_id{0};           // RCInput of another RC input device (id) of that node
 };
 
 // The sensor queues the node fills and the estimator drains (hal/sensor_input.hpp's next()).
@@ -83,7 +91,8 @@ class FcNode {
                                              dronecan::accepted_type_of<dronecan::StaticTemperature>(),
                                              dronecan::accepted_type_of<dronecan::MagneticFieldStrength2>(),
                                              dronecan::accepted_type_of<dronecan::GnssFix2>(),
-                                             dronecan::accepted_type_of<dronecan::ExternalPose>()};
+                                             dronecan::accepted_type_of<dronecan::ExternalPose>(),
+                                             dronecan::accepted_type_of<dronecan::RcInput>()};
   // The largest accepted payload (Fix2 with both covariances and its ECEF solution).
   static constexpr std::size_t kMaxPayloadBytes = dronecan::GnssFix2::kMaxPayloadBytes;
 
@@ -174,6 +183,14 @@ class FcNode {
     return counters_.imu_samples + counters_.baro_samples + counters_.mag_samples + counters_.gnss_fixes +
            counters_.ext_poses;
   }
+  // hal::PilotInput: the newest RCInput of the RC node, mapped (false before the first one).
+  [[nodiscard]] bool latest_pilot(hal::PilotSample& out) const {
+    if (!has_pilot_) {
+      return false;
+    }
+    out = pilot_;
+    return true;
+  }
   [[nodiscard]] std::uint32_t last_state_sequence() const { return sample_.sequence; }
   [[nodiscard]] bool has_state() const { return has_state_; }
 
@@ -227,6 +244,8 @@ class FcNode {
       esc_time_us_[m.esc_index] = time_us;
       esc_seen_[m.esc_index] = true;
       ++counters_.esc_status;
+    } else if (t.data_type_id == dronecan::RcInput::kDataTypeId && t.kind == dronecan::TransferKind::kMessage) {
+      take_rc_input(t, time_us);
     } else if (t.kind == dronecan::TransferKind::kMessage && is_sensor_type(t.data_type_id)) {
       if (t.source_node_id != config_.sensor_node_id) {
         ++counters_.untrusted;
@@ -326,6 +345,29 @@ class FcNode {
     }
   }
 
+  // RCInput of the configured receiver into the pilot input; from any other node (or with no RC
+  // node configured) counted untrusted and dropped. A receiver with several input devices: the
+  // first id seen is flown on, the others counted (docs/pilot.md, "Intake").
+  void take_rc_input(const dronecan::RxTransfer& t, std::uint64_t time_us) {
+    if (config_.rc_node_id == 0 || t.source_node_id != config_.rc_node_id) {
+      ++counters_.untrusted;
+      return;
+    }
+    dronecan::RcInput m;
+    if (!decode_or_count(t, m)) {
+      return;
+    }
+    if (!has_pilot_) {
+      rc_device_id_ = m.id;
+    } else if (m.id != rc_device_id_) {
+      ++counters_.rc_other_id;
+      return;
+    }
+    pilot_ = pilot_sample_from(m, config_.rc_mapping, time_us, static_cast<std::uint32_t>(counters_.rc_inputs + 1U));
+    has_pilot_ = true;
+    ++counters_.rc_inputs;
+  }
+
   void publish_arming_status() {
     dronecan::ArmingStatus status;
     status.status = armed_ ? dronecan::ArmingStatus::kStatusFullyArmed : dronecan::ArmingStatus::kStatusDisarmed;
@@ -342,6 +384,9 @@ class FcNode {
   float baro_temperature_K_{0.0F};
   hal::StateSample sample_{};
   bool has_state_{false};
+  hal::PilotSample pilot_{};
+  bool has_pilot_{false};
+  std::uint8_t rc_device_id_{0};
   std::array<float, hal::kEscCount> rotor_speed_rad_s_{};
   std::array<std::uint64_t, hal::kEscCount> esc_time_us_{};
   std::array<bool, hal::kEscCount> esc_seen_{};

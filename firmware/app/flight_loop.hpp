@@ -6,6 +6,11 @@
 // one period (a stall, dropped samples) the observers skip one difference instead of reading the
 // gap as a disturbance (Cascade::skip_observer_sample). No allocation after configure(), no
 // exceptions, no virtual calls: Board is a template parameter, one per binary.
+//
+// What it flies comes from a setpoint source (setpoint_source.hpp): without a pilot the
+// configured mission from arming, as always; with LoopConfig::pilot.enabled on a board with a
+// pilot input (hal/pilot_input.hpp) what the pilot selects, armed and disarmed by the pilot's
+// switch and by the land detector (pilot.hpp, docs/pilot.md).
 #pragma once
 
 #include <array>
@@ -14,11 +19,14 @@
 #include "firmware/app/loop_config.hpp"
 #include "firmware/app/loop_supervisor.hpp"
 #include "firmware/app/mission.hpp"
+#include "firmware/app/pilot.hpp"
 #include "firmware/app/safety.hpp"
+#include "firmware/app/setpoint_source.hpp"
 #include "firmware/app/state_check.hpp"
 #include "firmware/app/telemetry_record.hpp"
 #include "firmware/control/cascade.hpp"
 #include "hal/board.hpp"
+#include "hal/pilot_input.hpp"
 
 namespace windhover::app {
 
@@ -98,26 +106,43 @@ class FlightLoop {
     in.sample = last_check_;
     in.now_us = now_us;
     in.sample_time_us = sample.timestamp_us;
+    const bool pilot = pilot_enabled();
+    if (pilot) {
+      pilot_before_safety(in, now_us);
+    }
     std::array<float, 3> arming_offset_m{};
     if (in.request == hal::ArmRequest::kArm && last_check_ == SampleCheck::kFresh &&
         safety_.mode() == FlightMode::kDisarmed) {
-      arming_offset_m = mission_offset_at(sample);
-      in.thrust_demand_ratio = thrust_demand_ratio_at_arming(sample, arming_offset_m);
+      arming_offset_m = pilot ? std::array<float, 3>{} : mission_offset_at(sample);
+      in.thrust_demand_ratio = thrust_demand_ratio_at_arming(sample, arming_offset_m, pilot);
     }
     const SafetyDecision decision = safety_.update(in);
+    if (last_check_ == SampleCheck::kFresh) {
+      last_fresh_ = sample;
+    }
 
     if (decision.just_armed) {
       mission_offset_m_ = arming_offset_m;
       cascade_.reset();
       steps_since_arming_ = 0;
       has_flown_ = false;
+      if (pilot) {
+        land_.reset();
+        pilot_mode_ = PilotMode::kNone;
+      }
     }
     if (decision.mode == FlightMode::kArmed) {
+      if (pilot) {
+        select_pilot_mode(now_us);
+      }
       if (decision.fly) {
-        fly(sample);
+        fly(sample, now_us);
       }
       // else: a rejected or repeated sample holds the last command, within the safety's time limit
       ++steps_since_arming_;
+      ++steps_since_mode_;
+    } else {
+      pilot_mode_ = PilotMode::kNone;
     }
     command_ = esc_command(decision, command_);  // the safe command whenever not armed
     board_.esc.write(command_);
@@ -166,9 +191,113 @@ class FlightLoop {
   // Where the mission's origin is in the state's frame: zero for MissionFrame::kAbsolute, else
   // fixed at the last arming (the estimate's position then, minus the mission's start point).
   [[nodiscard]] const std::array<float, 3>& mission_offset_m() const { return mission_offset_m_; }
+  // With a pilot (docs/pilot.md): what is flown, whether the RC link is usable, how often the land
+  // detector disarmed, and the stick-driven hold point.
+  [[nodiscard]] PilotMode pilot_mode() const { return pilot_mode_; }
+  [[nodiscard]] bool rc_usable() const { return link_.usable(); }
+  [[nodiscard]] std::uint64_t land_disarms() const { return land_disarms_; }
+  [[nodiscard]] const StickHold& hold() const { return hold_; }
 
  private:
-  void fly(const hal::StateSample& sample) {
+  [[nodiscard]] bool pilot_enabled() const {
+    if constexpr (hal::HasPilotInput<Board>) {
+      return config_.pilot.enabled;
+    } else {
+      return false;
+    }
+  }
+
+  // The pilot's part before the safety decision: the link (usable, switch edges), arming by switch
+  // with the throttle low, and the land detector's disarm (docs/pilot.md).
+  void pilot_before_safety(SafetyInput& in, std::uint64_t now_us) {
+    if constexpr (hal::HasPilotInput<Board>) {
+      hal::PilotSample p;
+      const bool have = board_.pilot.latest(p);
+      link_.observe(have, p, now_us, config_.pilot);
+      const hal::ArmRequest r = link_.request();
+      if (r == hal::ArmRequest::kDisarm) {
+        in.request = hal::ArmRequest::kDisarm;
+      } else if (r == hal::ArmRequest::kArm && in.request != hal::ArmRequest::kDisarm) {
+        in.request = hal::ArmRequest::kArm;
+      }
+      in.throttle_low = link_.throttle_low(config_.pilot);
+      if (safety_.mode() == FlightMode::kArmed && pilot_mode_ != PilotMode::kNone) {
+        const bool descent = pilot_mode_ == PilotMode::kRcLossLand ||
+                             (pilot_mode_ == PilotMode::kPositionHold && link_.throttle_low(config_.pilot));
+        const float thrust_ratio = cascade_.output().demand.thrust_N / weight_N_;
+        if (land_.update(now_us, descent, !descent, thrust_ratio, last_fresh_.velocity_m_s[2], config_.pilot)) {
+          in.request = hal::ArmRequest::kDisarm;
+          ++land_disarms_;
+        }
+      }
+    } else {
+      (void)in;
+      (void)now_us;
+    }
+  }
+
+  // The mode the pilot's switch selects, or the RC-loss action while the link is not usable. An
+  // RC-loss mode stays after the link comes back until the mode switch is moved.
+  void select_pilot_mode(std::uint64_t now_us) {
+    PilotMode wanted = pilot_mode_;
+    const auto from_switch = [](std::uint8_t position) {
+      return position == 2U ? PilotMode::kMission : PilotMode::kPositionHold;
+    };
+    const bool in_rc_loss = pilot_mode_ == PilotMode::kRcLossLand || pilot_mode_ == PilotMode::kRcLossHold;
+    if (!link_.usable()) {
+      if (!in_rc_loss) {
+        wanted = config_.pilot.rc_loss_action == RcLossAction::kLand ? PilotMode::kRcLossLand : PilotMode::kRcLossHold;
+        rc_loss_switch_ = link_.sample().mode_switch;
+      }
+    } else if (!in_rc_loss || link_.sample().mode_switch != rc_loss_switch_) {
+      wanted = from_switch(link_.sample().mode_switch);
+    }
+    if (wanted != pilot_mode_) {
+      enter_pilot_mode(wanted, now_us);
+    }
+  }
+
+  // Bumpless: the hold point and the mission start where the vehicle is (its last fresh state).
+  void enter_pilot_mode(PilotMode mode, std::uint64_t now_us) {
+    const std::array<float, 3>& at = last_fresh_.position_m;
+    if (mode == PilotMode::kMission) {
+      const control::Setpoint start = mission_setpoint(config_.mission, 0.0F);
+      mission_.start(config_.mission, {at[0] - start.x.pos, at[1] - start.y.pos, at[2] - start.z.pos});
+      mission_offset_m_ = mission_.offset_m();
+    } else {
+      hold_.start(at, last_fresh_.attitude_rad[2]);
+    }
+    pilot_mode_ = mode;
+    steps_since_mode_ = 0;
+    last_setpoint_us_ = now_us;
+  }
+
+  [[nodiscard]] control::Setpoint pilot_setpoint(const hal::StateSample& sample, std::uint64_t now_us) {
+    SetpointTick tick;
+    tick.t_s = static_cast<float>(steps_since_mode_) * cascade_.dt_s();
+    // The hold integrates over the time since its last setpoint (a skipped step moves it as far).
+    tick.dt_s = static_cast<float>(now_us - last_setpoint_us_) * 1.0e-6F;
+    last_setpoint_us_ = now_us;
+    switch (pilot_mode_) {
+      case PilotMode::kMission:
+        return mission_.next(tick);
+      case PilotMode::kPositionHold: {
+        const StickCommand cmd = stick_command(link_.sample(), sample.attitude_rad[2], config_.pilot);
+        tick.velocity_m_s = cmd.velocity_m_s;
+        tick.yaw_rate_rad_s = cmd.yaw_rate_rad_s;
+        return hold_.next(tick);
+      }
+      case PilotMode::kRcLossLand:
+        tick.velocity_m_s = {0.0F, 0.0F, -config_.pilot.land_speed_m_s};
+        return hold_.next(tick);
+      case PilotMode::kRcLossHold:
+      case PilotMode::kNone:
+        break;
+    }
+    return hold_.next(tick);
+  }
+
+  void fly(const hal::StateSample& sample, std::uint64_t now_us) {
     // dt guard: the sample must follow the last flown one by one period (within half a period).
     if (has_flown_) {
       const std::uint64_t gap_us = sample.timestamp_us - last_flown_us_;
@@ -178,8 +307,12 @@ class FlightLoop {
         ++dt_guard_trips_;
       }
     }
-    const float t_s = static_cast<float>(steps_since_arming_) * cascade_.dt_s();
-    setpoint_ = shifted(mission_setpoint(config_.mission, t_s), mission_offset_m_);
+    if (pilot_mode_ != PilotMode::kNone) {
+      setpoint_ = pilot_setpoint(sample, now_us);
+    } else {
+      const float t_s = static_cast<float>(steps_since_arming_) * cascade_.dt_s();
+      setpoint_ = shifted(mission_setpoint(config_.mission, t_s), mission_offset_m_);
+    }
     const control::CascadeOutput& out = cascade_.step(to_vehicle_state(sample), setpoint_);
     command_.raw = out.esc_raw;
     command_.armed = true;
@@ -200,11 +333,18 @@ class FlightLoop {
 
   // The thrust the controller would command on the first armed step, over the weight: a dry run
   // of one step from the reset state (the estimates are reset again when arming goes through).
-  float thrust_demand_ratio_at_arming(const hal::StateSample& sample, const std::array<float, 3>& offset_m) {
+  // With a pilot the first setpoint is where the vehicle is (the hold, or the mission moved there).
+  float thrust_demand_ratio_at_arming(const hal::StateSample& sample, const std::array<float, 3>& offset_m, bool pilot) {
     cascade_.reset();
-    const float thrust_N =
-        cascade_.step(to_vehicle_state(sample), shifted(mission_setpoint(config_.mission, 0.0F), offset_m))
-            .demand.thrust_N;
+    control::Setpoint first = shifted(mission_setpoint(config_.mission, 0.0F), offset_m);
+    if (pilot) {
+      first = control::Setpoint{};
+      first.x.pos = sample.position_m[0];
+      first.y.pos = sample.position_m[1];
+      first.z.pos = sample.position_m[2];
+      first.yaw.pos = sample.attitude_rad[2];
+    }
+    const float thrust_N = cascade_.step(to_vehicle_state(sample), first).demand.thrust_N;
     cascade_.reset();
     return thrust_N / weight_N_;
   }
@@ -250,6 +390,17 @@ class FlightLoop {
   std::uint64_t steps_{0};
   std::uint64_t steps_since_arming_{0};
   std::uint64_t dt_guard_trips_{0};
+  // With a pilot (pilot.hpp).
+  hal::StateSample last_fresh_{};
+  PilotLink link_{};
+  LandDetector land_{};
+  MissionPlayer mission_{};
+  StickHold hold_{};
+  PilotMode pilot_mode_{PilotMode::kNone};
+  std::uint8_t rc_loss_switch_{0};
+  std::uint64_t steps_since_mode_{0};
+  std::uint64_t last_setpoint_us_{0};
+  std::uint64_t land_disarms_{0};
 };
 
 }  // namespace windhover::app

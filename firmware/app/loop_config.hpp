@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "firmware/app/mission.hpp"
+#include "firmware/app/pilot.hpp"
 #include "firmware/app/safety.hpp"
 #include "firmware/app/state_check.hpp"
 #include "firmware/control/config_check.hpp"
@@ -18,6 +19,7 @@ struct LoopConfig {
   Mission mission{Mission::kHold};
   MissionFrame mission_frame{MissionFrame::kAbsolute};
   std::uint32_t telemetry_every_steps{10};  // one telemetry record every N steps (0: none)
+  PilotConfig pilot{};  // enabled: fly what the pilot selects (docs/pilot.md); off: the mission
 
   [[nodiscard]] std::uint64_t period_ns() const { return static_cast<std::uint64_t>(1.0e9F / rate_hz + 0.5F); }
   [[nodiscard]] std::uint64_t stale_limit_us() const {
@@ -37,6 +39,7 @@ void for_each_loop_field(Config& c, F&& f) {
   f("limits.max_speed_m_s", c.limits.max_speed_m_s, 0.1, 1000.0);
   f("limits.max_rotor_speed_rad_s", c.limits.max_rotor_speed_rad_s, 10.0, 1e5);
   f("telemetry_every_steps", c.telemetry_every_steps, 0.0, 1e6);
+  for_each_pilot_field(c.pilot, f);
 }
 
 [[nodiscard]] inline control::ConfigIssue validate(const LoopConfig& config) {

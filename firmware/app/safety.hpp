@@ -4,7 +4,7 @@
 // States: disarmed, armed, failsafe. Motors get rotor commands only while armed; in every other
 // state the flight loop writes the safe command (esc_command below: all zero, armed = false).
 //
-//   disarmed --arm request, state fresh and valid, thrust demand low--> armed
+//   disarmed --arm request, state fresh and valid, thrust demand low, throttle low--> armed
 //   armed    --disarm request-->                                        disarmed
 //   armed    --no fresh valid state for the stale limit (time), the latest state stale, or
 //              invalid_limit rejected samples with no valid one between them--> failsafe (reason kept)
@@ -39,6 +39,7 @@ enum class ArmRefusal : std::uint8_t {
   kStateRejected = 2,    // not valid, not finite or out of range
   kThrustTooHigh = 3,    // the controller would start with more than the allowed thrust
   kInFailsafe = 4,       // disarm first
+  kThrottleNotLow = 5,   // a pilot's throttle stick is not at its bottom (docs/pilot.md, "Arming")
 };
 
 [[nodiscard]] inline const char* to_string(FlightMode m) {
@@ -66,6 +67,7 @@ enum class ArmRefusal : std::uint8_t {
     case ArmRefusal::kStateRejected: return "state rejected";
     case ArmRefusal::kThrustTooHigh: return "thrust demand too high";
     case ArmRefusal::kInFailsafe: return "in failsafe";
+    case ArmRefusal::kThrottleNotLow: return "throttle not low";
   }
   return "?";
 }
@@ -97,6 +99,7 @@ struct SafetyInput {
   std::uint64_t now_us{0};          // the loop's clock at this step
   std::uint64_t sample_time_us{0};  // the sample's timestamp (read only when it is fresh)
   float thrust_demand_ratio{0.0F};  // thrust the controller would command now / weight (for arming)
+  bool throttle_low{true};          // a pilot's throttle at its bottom (true where there is no pilot)
 };
 
 // What it decides.
@@ -193,6 +196,9 @@ class SafetyMonitor {
     }
     if (in.sample != SampleCheck::kFresh) {
       return ArmRefusal::kStateRejected;
+    }
+    if (!in.throttle_low) {
+      return ArmRefusal::kThrottleNotLow;
     }
     if (!(in.thrust_demand_ratio <= config_.arm_max_thrust_ratio)) {  // NaN refuses too
       return ArmRefusal::kThrustTooHigh;

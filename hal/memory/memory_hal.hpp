@@ -1,6 +1,6 @@
 // In-memory implementations of the HAL contracts: a clock that only moves when told (or when
 // slept on), a state input the caller sets, an ESC output that keeps what it was given, an arming
-// input fed from a queue, a telemetry sink that counts. For tests and benchmarks of the flight
+// input fed from a queue, a telemetry sink that counts, a pilot input the caller sets. For tests and benchmarks of the flight
 // loop on the host, with nothing but memory behind them. No allocation.
 #pragma once
 
@@ -10,6 +10,7 @@
 #include "hal/arming_input.hpp"
 #include "hal/can.hpp"
 #include "hal/esc_output.hpp"
+#include "hal/pilot_input.hpp"
 #include "hal/state_input.hpp"
 #include "hal/telemetry.hpp"
 
@@ -80,6 +81,29 @@ class MemoryArming {
   ArmRequest pending_{ArmRequest::kNone};
 };
 
+// The pilot's sticks and switches as the caller sets them (hal/pilot_input.hpp).
+class MemoryPilotInput {
+ public:
+  [[nodiscard]] bool latest(PilotSample& out) const {
+    if (!has_) {
+      return false;
+    }
+    out = sample_;
+    return true;
+  }
+  void publish(PilotSample sample) {
+    sample.sequence = ++sequence_;
+    sample_ = sample;
+    has_ = true;
+  }
+  void clear() { has_ = false; }
+
+ private:
+  PilotSample sample_{};
+  std::uint32_t sequence_{0};
+  bool has_{false};
+};
+
 template <typename Record>
 class MemoryTelemetry {
  public:
@@ -109,6 +133,7 @@ struct MemoryBoard {
   MemoryEsc esc;
   MemoryArming arming;
   MemoryTelemetry<Record> telemetry;
+  MemoryPilotInput pilot;  // read only when LoopConfig::pilot.enabled
   void service(std::uint64_t /*now_us*/) {}
 };
 

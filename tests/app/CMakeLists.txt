@@ -1,6 +1,6 @@
 # Tests of the flight loop (firmware/app) on memory boards.
 windhover_add_gtest(app_loop_test
-  SOURCES safety_test.cpp safety_rates_test.cpp safety_transitions_test.cpp equivalence_test.cpp fc_node_test.cpp settings_test.cpp supervisor_test.cpp
+  SOURCES pilot_test.cpp safety_test.cpp safety_rates_test.cpp safety_transitions_test.cpp equivalence_test.cpp fc_node_test.cpp settings_test.cpp supervisor_test.cpp
   LIBS windhover_app windhover_hal_memory windhover_compiled_settings windhover_sim windhover_dronecan
   LABELS app)
 
