@@ -1,6 +1,7 @@
 // The Linux board of windhover-fc: a SocketCAN port, the flight controller's DroneCAN node as state
-// input and ESC output, a one-shot automatic arming input, and either the real clock (real time)
-// or a lockstep clock that advances one period per state the plant sends.
+// input, ESC output and pilot input (RCInput, read only with --pilot rc), a one-shot automatic
+// arming input (off with --pilot rc: the pilot's switch arms), and either the real clock (real
+// time) or a lockstep clock that advances one period per state the plant sends.
 #pragma once
 
 #include <cstdint>
@@ -45,6 +46,11 @@ struct EstimatorState {
 struct NodeEsc {
   Node* node;
   void write(const hal::EscCommand& c) const { node->write(c); }
+};
+// The pilot input: the RC node's RCInput as the node mapped it (docs/pilot.md).
+struct NodePilot {
+  Node* node;
+  [[nodiscard]] bool latest(hal::PilotSample& out) const { return node->latest_pilot(out); }
 };
 
 // Requests arming every 100 ms until the loop has armed once; never again after that, so a
@@ -127,6 +133,7 @@ struct FcBoard {
   AutoArm arming;
   hal::posix::StreamTelemetry<app::TelemetryRecord>& telemetry;
   Node* node;
+  NodePilot pilot;
 
   void service(std::uint64_t now_us) {
     node->service(now_us);

@@ -3,7 +3,8 @@
 // windhover.sil.VehicleState, rotor speeds from esc.Status, commands out as esc.RawCommand.
 //
 //   windhover-fc [--iface vcan0] [--airframe iris] [--gains NAME] [--rate-hz 400] [--esc-rate-hz 400]
-//                [--mission hold|step|figure8|paper] [--lockstep] [--duration-s S] [--log FILE] ...
+//                [--mission hold|step|figure8|paper] [--lockstep] [--duration-s S] [--log FILE]
+//                [--pilot none|rc] [--rc-node-id 30] [--rc-loss land|hold] ...
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -38,6 +39,52 @@ void print_record(const app::TelemetryRecord& r, std::FILE* out) {
                static_cast<unsigned long long>(r.safety.rejected_samples),
                static_cast<unsigned long long>(r.safety.failsafes), static_cast<unsigned long long>(r.overruns));
 }
+
+// With a pilot: one line per transition (armed/disarmed/failsafe, the pilot mode, the RC link),
+// stamped with the loop's time, for the log and the bus tests (docs/pilot.md).
+class PilotEvents {
+ public:
+  template <typename Loop>
+  void after_step(const Loop& loop, std::uint64_t now_us) {
+    const app::FlightMode mode = loop.safety().mode();
+    const app::PilotMode pilot = loop.pilot_mode();
+    const bool rc = loop.rc_usable();
+    const std::uint64_t refusals = loop.safety().counters().arm_refusals;
+    const std::uint64_t landed = loop.land_disarms();
+    const double t = static_cast<double>(now_us) * 1e-6;
+    if (first_ || rc != rc_) {
+      std::fprintf(stderr, "windhover-fc: pilot t=%.3f s rc %s\n", t, rc ? "usable" : "lost");
+    }
+    if (refusals != refusals_) {
+      std::fprintf(stderr, "windhover-fc: pilot t=%.3f s arm refused: %s\n", t, app::to_string(loop.safety().last_refusal()));
+    }
+    if (landed != landed_) {
+      std::fprintf(stderr, "windhover-fc: pilot t=%.3f s landed: disarming\n", t);
+    }
+    if (first_ || mode != mode_) {
+      std::fprintf(stderr, "windhover-fc: pilot t=%.3f s %s%s%s\n", t, app::to_string(mode),
+                   mode == app::FlightMode::kFailsafe ? ": " : "",
+                   mode == app::FlightMode::kFailsafe ? app::to_string(loop.safety().failsafe_reason()) : "");
+    }
+    if (first_ || pilot != pilot_) {
+      std::fprintf(stderr, "windhover-fc: pilot t=%.3f s mode %s\n", t, app::to_string(pilot));
+    }
+    first_ = false;
+    mode_ = mode;
+    pilot_ = pilot;
+    rc_ = rc;
+    refusals_ = refusals;
+    landed_ = landed;
+  }
+
+ private:
+  bool first_{true};
+  app::FlightMode mode_{app::FlightMode::kDisarmed};
+  app::PilotMode pilot_{app::PilotMode::kNone};
+  bool rc_{false};
+  std::uint64_t refusals_{0};
+  std::uint64_t landed_{0};
+};
 
 // One row per step of the controller's side of the flight, joined with the plant's log on the
 // state sequence by windhover-sil-report.
@@ -107,8 +154,9 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
   hal::posix::StreamTelemetry<app::TelemetryRecord> telemetry(stderr, &print_record);
   using Board = FcBoard<Clock, State>;
   static_assert(hal::FlightBoard<Board, app::TelemetryRecord>);
-  Board board{clock, state, NodeEsc{&node}, AutoArm(o.arm, static_cast<std::uint64_t>(o.arm_after_s * 1e6)),
-              telemetry, &node};
+  // With --pilot rc the automatic arming is off: the pilot's switch arms (docs/pilot.md).
+  Board board{clock,     state, NodeEsc{&node}, AutoArm(o.arm && !o.pilot_rc, static_cast<std::uint64_t>(o.arm_after_s * 1e6)),
+              telemetry, &node, NodePilot{&node}};
   auto loop = std::make_unique<app::FlightLoop<Board>>(board);
   app::LoopConfig config;
   config.rate_hz = static_cast<float>(o.rate_hz);
@@ -116,6 +164,9 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
   config.mission_frame = o.mission_frame;
   config.telemetry_every_steps = o.telemetry_every_steps;
   config.stale_limit_periods = static_cast<float>(o.stale_limit_periods);
+  config.pilot.enabled = o.pilot_rc;
+  config.pilot.rc_loss_action = o.rc_loss;
+  config.pilot.rc_loss_timeout_s = static_cast<float>(o.rc_loss_timeout_s);
   const control::ConfigIssue issue = loop->configure(airframe, gains, config);
   if (!issue.ok()) {
     std::fprintf(stderr, "windhover-fc: configuration rejected: key '%s' = %g outside [%g, %g]%s%s\n", issue.key,
@@ -127,9 +178,13 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
     return 2;
   }
   StepLog log(log_file);
+  PilotEvents events;
   const std::uint64_t max_steps = o.duration_s > 0.0 ? static_cast<std::uint64_t>(o.duration_s * o.rate_hz + 0.5) : 0;
   loop->run(g_stop, max_steps, [&] {
     board.armed_seen = board.armed_seen || loop->safety().mode() == app::FlightMode::kArmed;
+    if (o.pilot_rc) {
+      events.after_step(*loop, board.clock.now_ns() / 1000U);
+    }
     log.row(*loop, node.last_state_sequence(), loop->last_check() == app::SampleCheck::kFresh &&
                                                     loop->safety().mode() == app::FlightMode::kArmed);
   });
@@ -196,6 +251,9 @@ int main(int argc, char** argv) {
   node_config.sensor_node_id = static_cast<std::uint8_t>(o.sensor_node_id);
   node_config.gnss_delay_us = static_cast<std::uint64_t>(o.gnss_delay_ms * 1000.0);
   node_config.ext_delay_us = static_cast<std::uint64_t>(o.ext_delay_ms * 1000.0);
+  if (o.pilot_rc) {
+    node_config.rc_node_id = static_cast<std::uint8_t>(o.rc_node_id);
+  }
   if (o.gnss_origin) {
     node_config.gnss_origin = *o.gnss_origin;
     node_config.gnss_origin_set = true;
@@ -204,6 +262,11 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "windhover-fc: node %d on %s, airframe %s, gains %s, %s at %.0f Hz, RawCommand at %.0f Hz, mission %s\n",
                o.node_id, o.iface.c_str(), o.airframe.c_str(), o.gains.c_str(), o.lockstep ? "lockstep" : "real time",
                o.rate_hz, static_cast<double>(node_config.esc_rate_hz), mission_name(o.mission));
+  if (o.pilot_rc) {
+    std::fprintf(stderr, "windhover-fc: pilot on RCInput from node %d (RC loss: %s after %.2f s), mission %s on the mode switch's high position\n",
+                 o.rc_node_id, o.rc_loss == app::RcLossAction::kLand ? "land" : "hold", o.rc_loss_timeout_s,
+                 mission_name(o.mission));
+  }
   std::fprintf(stderr, "windhover-fc: GetNodeInfo: %.*s %d.%d, vcs_commit %s, unique_id %s (%s)\n",
                static_cast<int>(node_config.identity.name.size()), node_config.identity.name.data(),
                node_config.identity.software_major, node_config.identity.software_minor, build::kVcsRevisionText,

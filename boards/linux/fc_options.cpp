@@ -93,6 +93,12 @@ std::string fc_usage() {
          hal::posix::unique_id_option_help() +
          "  --no-arm              never request arming (the motors stay stopped)\n"
          "  --arm-after-s S       request arming only after S seconds (default 0)\n"
+         "  --pilot P             none (default: arm by itself, fly --mission) or rc (a pilot on\n"
+         "                        dronecan.sensors.rc.RCInput: arm switch, sticks, mode switch;\n"
+         "                        docs/pilot.md)\n"
+         "  --rc-node-id N        rc: the RC receiver node whose RCInput is flown on (default 30)\n"
+         "  --rc-loss A           rc: land (default) or hold when RC is lost\n"
+         "  --rc-loss-timeout-s S rc: no usable RCInput this long is RC loss, 0.05 to 10 (default 0.5)\n"
          "  --telemetry-every N   one telemetry line every N steps on stderr, 0 for none (default 400)\n"
          "  --plant-timeout-ms MS lockstep: how long to wait for the plant's next state (default 1000)\n"
          "  --stale-limit-periods N  a state older than N periods is stale (default 3)\n"
@@ -182,8 +188,25 @@ FcOptions parse_fc_options(const std::vector<std::string>& args) {
       o.unique_id = id.id;
     } else if (a == "--no-arm") {
       o.arm = false;
+      o.arm_given = true;
     } else if (a == "--arm-after-s") {
       o.arm_after_s = number(a, value(), 0.0, 3600.0);
+      o.arm_given = true;
+    } else if (a == "--pilot") {
+      const std::string v = value();
+      if (v != "none" && v != "rc") {
+        throw FcUsageError("--pilot = '" + v + "' is not one of: none, rc");
+      }
+      o.pilot_rc = v == "rc";
+    } else if (a == "--rc-node-id") {
+      o.rc_node_id = whole(a, value(), 1, 127);
+    } else if (a == "--rc-loss") {
+      const std::string v = value();
+      if (v == "land") o.rc_loss = app::RcLossAction::kLand;
+      else if (v == "hold") o.rc_loss = app::RcLossAction::kHold;
+      else throw FcUsageError("--rc-loss = '" + v + "' is not one of: land, hold");
+    } else if (a == "--rc-loss-timeout-s") {
+      o.rc_loss_timeout_s = number(a, value(), 0.05, 10.0);
     } else if (a == "--telemetry-every") {
       o.telemetry_every_steps = static_cast<std::uint32_t>(whole(a, value(), 0, 1000000));
     } else if (a == "--stale-limit-periods") {
@@ -208,6 +231,14 @@ FcOptions parse_fc_options(const std::vector<std::string>& args) {
   }
   if (o.node_id == o.sensor_node_id) {
     throw FcUsageError("--node-id and --sensor-node-id must differ (both " + std::to_string(o.node_id) + ")");
+  }
+  if (o.pilot_rc && o.arm_given) {
+    throw FcUsageError("--no-arm and --arm-after-s belong to the automatic arming; with --pilot rc the pilot's "
+                       "switch arms");
+  }
+  if (o.pilot_rc && (o.rc_node_id == o.node_id || o.rc_node_id == o.plant_node_id)) {
+    throw FcUsageError("--rc-node-id " + std::to_string(o.rc_node_id) +
+                       " must differ from --node-id and --plant-node-id");
   }
   return o;
 }

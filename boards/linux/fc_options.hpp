@@ -10,6 +10,7 @@
 #include "boards/linux/fc_board.hpp"
 #include "firmware/app/gnss_local.hpp"
 #include "firmware/app/mission.hpp"
+#include "firmware/app/pilot.hpp"
 #include "firmware/app/node_unique_id.hpp"
 #include "firmware/control/controller_config.hpp"
 #include "firmware/control/vehicle_params.hpp"
@@ -49,6 +50,14 @@ struct FcOptions {
   double gnss_delay_ms{110.0};
   double ext_delay_ms{10.0};
   double mag_declination_deg{0.0};
+  // Flying with a pilot (docs/pilot.md): --pilot rc takes RCInput from --rc-node-id, arms by its
+  // switch and flies what its mode switch selects; the default (none) arms by itself (AutoArm)
+  // and flies --mission, as every SIL run without a pilot does.
+  bool pilot_rc{false};
+  int rc_node_id{30};
+  app::RcLossAction rc_loss{app::RcLossAction::kLand};
+  double rc_loss_timeout_s{0.5};
+  bool arm_given{false};  // --no-arm or --arm-after-s given (they belong to the automatic arming)
 };
 
 [[nodiscard]] FcOptions parse_fc_options(const std::vector<std::string>& args);

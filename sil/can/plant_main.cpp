@@ -50,6 +50,7 @@ struct PlantOptions {
   std::string log_file;
   double fc_timeout_s{2.0};    // lockstep: give up when the controller is silent this long
   double arm_timeout_s{60.0};  // real time: give up when the controller has not armed after this long
+  bool ground{false};          // --ground-at-start: a flat ground at the start height
   // --state-source estimate: the raw sensors' messages too; the world origin's geodetic position.
   app::GeodeticOrigin gnss_origin{47.397742, 8.545594, 488.0};
 };
@@ -73,6 +74,8 @@ std::string plant_usage() {
          "                        until it arms the vehicle is held at its start point. Lockstep: how long\n"
          "                        to wait for its first command (the first state is sent again every 0.1 s)\n"
          "  --log FILE            one CSV row per plant step (for windhover-sil-report)\n"
+         "  --ground-at-start     a flat ground at the start height: the vehicle stands on it, can take off\n"
+         "                        from it and land on it (flights with a pilot: docs/pilot.md)\n"
          "  --gnss-origin LAT,LON,ALT  with --state-source estimate: where the world origin is\n"
          "                        (default 47.397742,8.545594,488)\n"
          "\n"
@@ -121,6 +124,8 @@ PlantOptions parse_plant_options(const std::vector<std::string>& args) {
       o.unique_id = id.id;
     } else if (a == "--lockstep") {
       o.lockstep = true;
+    } else if (a == "--ground-at-start") {
+      o.ground = true;
     } else if (a == "--esc-status-hz") {
       o.esc_status_hz = whole(1, 1000);
     } else if (a == "--esc-timeout-ms") {
@@ -433,6 +438,7 @@ int main(int argc, char** argv) {
   can.hold();
   node->publish_esc_status(vehicle.state().rotor_speed_rad_s, dt_s);
   const control::VehicleState first_state = vehicle.measure();
+  const double ground_z_m = vehicle.state().position_m(2);
   node->publish_state(first_state, 0);
   can.flush();
   bool fc_lost = false;
@@ -510,6 +516,9 @@ int main(int argc, char** argv) {
     throttle = node->escs().throttle(bus_time_us(k));
     const PlantState before = vehicle.state();
     vehicle.step_throttle(throttle, dt_s);
+    if (o.ground) {
+      (void)vehicle.rest_on_ground(ground_z_m);
+    }
     ++k;
     ++seq;
     if (log != nullptr) {

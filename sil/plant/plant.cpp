@@ -229,6 +229,27 @@ Plant::FullVec Plant::full_derivative(const FullVec& x) const {
   return dx;
 }
 
+bool Plant::rest_on_ground(double ground_z_m) {
+  const Eigen::Index z = 8;  // position z in both state vectors
+  auto contact = [&](auto& x) {
+    if (x(z) > ground_z_m) {
+      return false;
+    }
+    const bool climbing = x(11) > 0.0;
+    x(z) = ground_z_m;
+    if (!climbing) {
+      x.template segment<3>(9).setZero();  // velocity
+      x(0) = 0.0;                          // roll, pitch level on the ground
+      x(1) = 0.0;
+      x.template segment<3>(3).setZero();  // Euler rates (nominal) or body rates (full)
+    }
+    return true;
+  };
+  const bool on = fidelity_ == Fidelity::kNominal ? contact(xn_) : contact(xf_);
+  sync_state();
+  return on;
+}
+
 void Plant::sync_state() {
   if (fidelity_ == Fidelity::kNominal) {
     state_.attitude_rad = xn_.segment<3>(0);

@@ -70,6 +70,11 @@ class Plant {
 
   [[nodiscard]] const PlantState& state() const { return state_; }
 
+  // A flat ground at height ground_z_m (windhover-plant --ground-at-start, docs/pilot.md): a
+  // vehicle at or below it is put on it, standing level and still, unless it is climbing away.
+  // Rotor speeds and yaw are kept; the disturbance model is not touched. True while in contact.
+  bool rest_on_ground(double ground_z_m);
+
   // d(dphi, dtheta, dpsi)/dt and dv/dt (world) at the current state with the last input and the
   // last disturbance sample: what the true generalized disturbance is computed from
   // (nominal_model_residual()).

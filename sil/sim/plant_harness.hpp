@@ -30,6 +30,8 @@ class PlantHarness {
   // the wrench U (ideal actuators, paper eq. 5).
   void step_throttle(const std::array<double, 4>& throttle, double dt_s);
   void step_wrench(const std::array<double, 4>& wrench, double dt_s);
+  // Plant::rest_on_ground after a step (windhover-plant --ground-at-start).
+  bool rest_on_ground(double ground_z_m) { return plant_->rest_on_ground(ground_z_m); }
 
   [[nodiscard]] const PlantState& state() const { return plant_->state(); }
   [[nodiscard]] const Plant& plant() const { return *plant_; }

@@ -4,7 +4,7 @@
 #   bad_input.sh BUILD_DIR TABLE.tsv
 #
 # Each row of TABLE (tab-separated; '#' starts a comment line) is one run:
-#   program   a name below (sim, fc, plant, report, compare, candump, jitter, canping, dsdl,
+#   program   a name below (sim, fc, plant, report, compare, candump, jitter, canping, dsdl, pilot,
 #             faultbridge, sil-flight, vcan-run, plot) or 'sh' (ARGS is a shell command line)
 #   args      shell words ('-' for none); leading NAME=VALUE words set the environment
 #   exit      the expected exit status
@@ -36,6 +36,7 @@ declare -A bin=(
   [jitter]=$build/tools/jitter/windhover-jitter
   [canping]=$build/tools/canping/windhover-canping
   [faultbridge]=$build/tools/faultbridge/windhover-faultbridge
+  [pilot]=$build/tools/pilot/windhover-pilot
   [sil-flight]=$root/tools/sil-flight
   [vcan-run]=$root/tools/vcan-run
   [plot]=$root/tools/plot_figures.py

@@ -4,7 +4,7 @@
 # WINDHOVER_VCAN_MODE forces one). A machine that can provide no bus skips (exit 77), except
 # under CI=true, where that is a failure.
 #
-#   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | estimate | estimate-outdoor | raw-rate | esc-stop | realtime
+#   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | estimate | estimate-outdoor | raw-rate | esc-stop | realtime | pilot
 set -u -o pipefail
 build=$1 case=$2
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -161,6 +161,83 @@ PY
     pos=$(json "$out/summary.json" '["position_rms_error_m"]')
     echo "real-time flight: position RMS $pos m"
     awk -v p="$pos" 'BEGIN {exit !(p < 0.15)}' || fail "position RMS $pos m"
+    ;;
+  pilot)
+    # A flight with a pilot (docs/pilot.md), lockstep at 400 Hz: windhover-pilot plays
+    # tests/sil/pilot_flight.txt as RCInput from node 30, windhover-fc --pilot rc flies it, the
+    # plant stands the vehicle on a ground at its start height (--ground-at-start). Arm by switch,
+    # climb, hold, fly forward under the stick, RC lost (the receiver goes silent), land, disarm on
+    # touchdown. Each transition must appear in the fc log at its time: the fc's lockstep clock is
+    # the pilot's (the plant's state count) plus 1 s; the bounds below say what else each allows.
+    b=$build
+    (cd "$out" && exec candump -l -r 33554432 vcan0 2>"$out/candump.txt") &
+    candump_pid=$!
+    sleep 0.3
+    "$b/sil/can/windhover-plant" --lockstep --scenario hover --rate-hz 400 --duration-s 60 --ground-at-start \
+      --log "$out/plant_log.csv" 2>"$out/plant.txt" &
+    plant=$!
+    "$b/tools/pilot/windhover-pilot" --lockstep --state-rate-hz 400 --script "$root/tests/sil/pilot_flight.txt" \
+      2>"$out/pilot.txt" &
+    pilot=$!
+    "$b/boards/linux/windhover-fc" --lockstep --pilot rc --rate-hz 400 --duration-s 17 --telemetry-every 0 \
+      --log "$out/fc_log.csv" 2>"$out/fc.txt"
+    fc_status=$?
+    kill -INT $plant 2>/dev/null; wait $plant; plant_status=$?
+    wait $pilot; pilot_status=$?
+    sleep 0.5; kill -INT $candump_pid 2>/dev/null; wait $candump_pid 2>/dev/null
+    mv "$out"/candump-*.log "$out/candump.log" 2>/dev/null
+    grep "pilot t=" "$out/fc.txt"
+    [ $fc_status -eq 0 ] || { cat "$out/fc.txt"; fail "windhover-fc exited $fc_status"; }
+    [ $plant_status -eq 0 ] || { cat "$out/plant.txt"; fail "windhover-plant exited $plant_status"; }
+    [ $pilot_status -eq 0 ] || { cat "$out/pilot.txt"; fail "windhover-pilot exited $pilot_status"; }
+    $py - "$out/fc.txt" "$out/plant_log.csv" <<'PY' || fail "a transition out of its bounds"
+import csv, re, sys
+events = [(float(m.group(1)), m.group(2)) for m in
+          (re.search(r"pilot t=([0-9.]+) s (.*)$", l) for l in open(sys.argv[1])) if m]
+def at(text):
+    ts = [t for t, e in events if e == text]
+    assert ts, f"no '{text}' in the fc log: {events}"
+    return ts[0]
+OFF = 1.0025  # fc lockstep clock = pilot time + 1 s + its first period
+# The plant drives time and does not wait for the pilot: the pilot reads each state and answers,
+# but its RCInput reaches the fc as late as the pilot process runs behind the lockstep flight
+# (which runs faster than real time): measured up to 0.07 s of simulated time inside user-mode
+# Linux, so each RC-driven transition is allowed 0.15 s on top of its own rule (docs/pilot.md).
+LAG = 0.15
+# Armed at the switch (script 1.0 s): within one RCInput period (20 ms) and the lag.
+armed = at("armed") - OFF
+assert 1.0 <= armed <= 1.02 + LAG, f"armed at {armed:.3f} s, the switch went to ARM at 1.0 s"
+assert at("mode position hold") - OFF == armed
+# RC lost: the last RCInput went out just before 7.0 s; lost 0.5 s (COM_RC_LOSS_T) after it.
+lost = at("rc lost") - OFF
+assert 7.48 <= lost <= 7.5 + LAG, f"rc lost at {lost:.3f} s, expected 7.5 s (+ up to {LAG} s of lag)"
+assert abs(at("mode rc-loss land") - OFF - lost) < 1e-6
+disarmed = [t - OFF for t, e in events if e == "disarmed"][-1]
+assert [e for t, e in events if e == "landed: disarming"], "not disarmed by the land detector"
+assert not [e for t, e in events if e.startswith("failsafe")], "failed safe"
+# The plant's log: its time starts at arming (the scenario's clock), z up, the ground at z0.
+rows = list(csv.DictReader(open(sys.argv[2])))
+fly = [(float(r["t_s"]) + armed, float(r["x_m"]), float(r["z_m"]), float(r["vz_m_s"])) for r in rows if float(r["t_s"]) > 0]
+z0 = float(rows[0]["z_m"])
+def state(t):
+    return min(fly, key=lambda s: abs(s[0] - t))
+top = state(3.9)
+assert top[2] - z0 > 1.2, f"climbed only {top[2] - z0:.2f} m by 3.9 s"
+x_fwd = state(6.5)[1] - state(4.0)[1]
+assert 1.8 <= x_fwd <= 2.9, f"pitch forward moved {x_fwd:.2f} m (2 s at 1.16 m/s: 2.3 m)"
+# Landing: descends at 0.7 m/s (MPC_LAND_SPEED), touchdown, then disarm land_time (2 s) after the
+# land detector's condition holds: from the height at RC loss, the descent takes h / 0.7 s.
+h = state(lost)[2] - z0
+touch = next(s[0] for s in fly if s[0] > lost and s[2] - z0 < 0.02)
+assert lost + h / 0.7 - 1.0 <= touch <= lost + h / 0.7 + 2.0, f"touchdown at {touch:.2f} s from {h:.2f} m at {lost:.2f} s"
+assert touch + 2.0 <= disarmed <= touch + 4.0, f"disarmed at {disarmed:.3f} s, touchdown at {touch:.3f} s"
+print(f"armed {armed:.3f} s, rc lost {lost:.3f} s at {h:.2f} m, touchdown {touch:.2f} s, disarmed {disarmed:.3f} s, "
+      f"forward {x_fwd:.2f} m")
+PY
+    "$build/tools/candump/windhover-candump" "$out/candump.log" >"$out/decoded.txt" || fail "windhover-candump"
+    n=$(grep -c "src=30 rc.RCInput" "$out/decoded.txt")
+    echo "rc.RCInput from node 30: $n transfers decoded"
+    [ "$n" -ge 300 ] || fail "only $n RCInput transfers decoded (50 Hz for 7 s)"
     ;;
   *) echo "unknown case '$case'"; exit 2 ;;
 esac
