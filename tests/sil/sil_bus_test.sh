@@ -201,16 +201,20 @@ def at(text):
 OFF = 1.0025  # fc lockstep clock = pilot time + 1 s + its first period
 # The plant drives time and does not wait for the pilot: the pilot reads each state and answers,
 # but its RCInput reaches the fc as late as the pilot process runs behind the lockstep flight
-# (which runs faster than real time): measured up to 0.07 s of simulated time inside user-mode
-# Linux, so each RC-driven transition is allowed 0.15 s on top of its own rule (docs/pilot.md).
-LAG = 0.15
+# (which runs faster than real time): measured up to 0.10 s of simulated time inside user-mode
+# Linux (four runs), so each RC-driven transition is allowed 0.25 s on top of its own rule
+# (docs/pilot.md); the RC-loss rule itself (0.5 s) stays distinguishable from any other.
+LAG = 0.25
 # Armed at the switch (script 1.0 s): within one RCInput period (20 ms) and the lag.
 armed = at("armed") - OFF
 assert 1.0 <= armed <= 1.02 + LAG, f"armed at {armed:.3f} s, the switch went to ARM at 1.0 s"
 assert at("mode position hold") - OFF == armed
 # RC lost: the last RCInput went out just before 7.0 s; lost 0.5 s (COM_RC_LOSS_T) after it.
-lost = at("rc lost") - OFF
-assert 7.48 <= lost <= 7.5 + LAG, f"rc lost at {lost:.3f} s, expected 7.5 s (+ up to {LAG} s of lag)"
+# (the first "rc lost" line may come before the first RCInput: no link yet)
+lost = next(t for t, e in events if e == "rc lost" and t - OFF > armed) - OFF
+# Lower bound: the last RCInput goes out within one period (20 ms) before 7.0 s, stamped by the
+# fc within a step of it.
+assert 7.47 <= lost <= 7.5 + LAG, f"rc lost at {lost:.3f} s, expected 7.5 s (+ up to {LAG} s of lag)"
 assert abs(at("mode rc-loss land") - OFF - lost) < 1e-6
 disarmed = [t - OFF for t, e in events if e == "disarmed"][-1]
 assert [e for t, e in events if e == "landed: disarming"], "not disarmed by the land detector"
