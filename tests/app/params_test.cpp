@@ -68,7 +68,7 @@ TEST(ParamTable, EveryListFieldOnceWithTheListsRangesAndDefaults) {
   ASSERT_EQ(t.overflow(), 0U);
   ASSERT_EQ(t.size(), lists.size());
   ASSERT_EQ(t.size(), count_params());
-  EXPECT_EQ(t.size(), 178U);
+  EXPECT_EQ(t.size(), 191U);
   std::set<std::string> names;
   for (std::size_t i = 0; i < t.size(); ++i) {
     const ParamInfo& p = t.info(i);
@@ -236,7 +236,7 @@ TEST(ParamRecord, RoundTrip) {
   ASSERT_TRUE(t.set(index_of(t, "airframe.frame"), {ParamKind::kInteger, 1.0}).ok());
   std::array<std::uint8_t, kParamRecordMaxBytes> buf{};
   const std::size_t n = encode_param_record(t, t.staged(), buf);
-  ASSERT_EQ(n, param_record_bytes(178));
+  ASSERT_EQ(n, param_record_bytes(191));
   ParamTable fresh(os4_defaults());
   ParamSet out;
   const ParamRecordResult r = decode_param_record(fresh, std::span<const std::uint8_t>(buf.data(), n), out);

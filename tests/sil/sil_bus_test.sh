@@ -4,7 +4,7 @@
 # WINDHOVER_VCAN_MODE forces one). A machine that can provide no bus skips (exit 77), except
 # under CI=true, where that is a failure.
 #
-#   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | estimate | estimate-outdoor | raw-rate | esc-stop | realtime | params
+#   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | estimate | estimate-outdoor | raw-rate | esc-stop | realtime | params | pilot
 set -u -o pipefail
 build=$1 case=$2
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -189,7 +189,7 @@ PY
     kill -KILL $fc; wait $fc 2>/dev/null
     start_fc; wait_fc
     param get ctrl.roll.c1 | grep -q "^ctrl.roll.c1 = 12.5 " || fail "after kill -9 and a new start: $(param get ctrl.roll.c1)"
-    grep -q "parameters loaded from $pf: 178 parameters, 1 differ" "$out/fc.txt" || { cat "$out/fc.txt"; fail "load message"; }
+    grep -q "parameters loaded from $pf: 191 parameters, 1 differ" "$out/fc.txt" || { cat "$out/fc.txt"; fail "load message"; }
     # Out of range: refused (exit 1), the answer shows the old value, nothing changes.
     param set ctrl.roll.c1 20000 >"$out/refused.txt" 2>&1 && fail "an out-of-range value was accepted"
     grep -q "refused ctrl.roll.c1 = 20000: it keeps 12.5 (allowed range \[0, 10000\]" "$out/refused.txt" ||
@@ -207,7 +207,7 @@ PY
     param erase || fail "erase"
     [ ! -e "$pf" ] || fail "the file is still there after erase"
     n=$(param list 2>"$out/list.txt" | wc -l)
-    [ "$n" -eq 178 ] || fail "list: $n parameters"
+    [ "$n" -eq 191 ] || fail "list: $n parameters"
     kill -TERM $fc; wait $fc
     kill -INT $dump; wait $dump 2>/dev/null
     mv "$out"/candump-*.log "$out/candump.log"
@@ -218,6 +218,86 @@ PY
       echo "$t: $k transfers decoded"
       [ "$k" -ge 1 ] || fail "no $t decoded"
     done
+  pilot)
+    # A flight with a pilot (docs/pilot.md), lockstep at 400 Hz: windhover-pilot plays
+    # tests/sil/pilot_flight.txt as RCInput from node 30, windhover-fc --pilot rc flies it, the
+    # plant stands the vehicle on a ground at its start height (--ground-at-start). Arm by switch,
+    # climb, hold, fly forward under the stick, RC lost (the receiver goes silent), land, disarm on
+    # touchdown. Each transition must appear in the fc log at its time: the fc's lockstep clock is
+    # the pilot's (the plant's state count) plus 1 s; the bounds below say what else each allows.
+    b=$build
+    (cd "$out" && exec candump -l -r 33554432 vcan0 2>"$out/candump.txt") &
+    candump_pid=$!
+    sleep 0.3
+    "$b/sil/can/windhover-plant" --lockstep --scenario hover --rate-hz 400 --duration-s 60 --ground-at-start \
+      --log "$out/plant_log.csv" 2>"$out/plant.txt" &
+    plant=$!
+    "$b/tools/pilot/windhover-pilot" --lockstep --state-rate-hz 400 --script "$root/tests/sil/pilot_flight.txt" \
+      2>"$out/pilot.txt" &
+    pilot=$!
+    "$b/boards/linux/windhover-fc" --lockstep --pilot rc --rate-hz 400 --duration-s 17 --telemetry-every 0 \
+      --log "$out/fc_log.csv" 2>"$out/fc.txt"
+    fc_status=$?
+    kill -INT $plant 2>/dev/null; wait $plant; plant_status=$?
+    wait $pilot; pilot_status=$?
+    sleep 0.5; kill -INT $candump_pid 2>/dev/null; wait $candump_pid 2>/dev/null
+    mv "$out"/candump-*.log "$out/candump.log" 2>/dev/null
+    grep "pilot t=" "$out/fc.txt"
+    [ $fc_status -eq 0 ] || { cat "$out/fc.txt"; fail "windhover-fc exited $fc_status"; }
+    [ $plant_status -eq 0 ] || { cat "$out/plant.txt"; fail "windhover-plant exited $plant_status"; }
+    [ $pilot_status -eq 0 ] || { cat "$out/pilot.txt"; fail "windhover-pilot exited $pilot_status"; }
+    $py - "$out/fc.txt" "$out/plant_log.csv" <<'PY' || fail "a transition out of its bounds"
+import csv, re, sys
+events = [(float(m.group(1)), m.group(2)) for m in
+          (re.search(r"pilot t=([0-9.]+) s (.*)$", l) for l in open(sys.argv[1])) if m]
+def at(text):
+    ts = [t for t, e in events if e == text]
+    assert ts, f"no '{text}' in the fc log: {events}"
+    return ts[0]
+OFF = 1.0025  # fc lockstep clock = pilot time + 1 s + its first period
+# The plant drives time and does not wait for the pilot: the pilot reads each state and answers,
+# but its RCInput reaches the fc as late as the pilot process runs behind the lockstep flight
+# (which runs faster than real time): measured up to 0.10 s of simulated time inside user-mode
+# Linux (four runs), so each RC-driven transition is allowed 0.25 s on top of its own rule
+# (docs/pilot.md); the RC-loss rule itself (0.5 s) stays distinguishable from any other.
+LAG = 0.25
+# Armed at the switch (script 1.0 s): within one RCInput period (20 ms) and the lag.
+armed = at("armed") - OFF
+assert 1.0 <= armed <= 1.02 + LAG, f"armed at {armed:.3f} s, the switch went to ARM at 1.0 s"
+assert at("mode position hold") - OFF == armed
+# RC lost: the last RCInput went out just before 7.0 s; lost 0.5 s (COM_RC_LOSS_T) after it.
+# (the first "rc lost" line may come before the first RCInput: no link yet)
+lost = next(t for t, e in events if e == "rc lost" and t - OFF > armed) - OFF
+# Lower bound: the last RCInput goes out within one period (20 ms) before 7.0 s, stamped by the
+# fc within a step of it.
+assert 7.47 <= lost <= 7.5 + LAG, f"rc lost at {lost:.3f} s, expected 7.5 s (+ up to {LAG} s of lag)"
+assert abs(at("mode rc-loss land") - OFF - lost) < 1e-6
+disarmed = [t - OFF for t, e in events if e == "disarmed"][-1]
+assert [e for t, e in events if e == "landed: disarming"], "not disarmed by the land detector"
+assert not [e for t, e in events if e.startswith("failsafe")], "failed safe"
+# The plant's log: its time starts at arming (the scenario's clock), z up, the ground at z0.
+rows = list(csv.DictReader(open(sys.argv[2])))
+fly = [(float(r["t_s"]) + armed, float(r["x_m"]), float(r["z_m"]), float(r["vz_m_s"])) for r in rows if float(r["t_s"]) > 0]
+z0 = float(rows[0]["z_m"])
+def state(t):
+    return min(fly, key=lambda s: abs(s[0] - t))
+top = state(3.9)
+assert top[2] - z0 > 1.2, f"climbed only {top[2] - z0:.2f} m by 3.9 s"
+x_fwd = state(6.5)[1] - state(4.0)[1]
+assert 1.8 <= x_fwd <= 2.9, f"pitch forward moved {x_fwd:.2f} m (2 s at 1.16 m/s: 2.3 m)"
+# Landing: descends at 0.7 m/s (MPC_LAND_SPEED), touchdown, then disarm land_time (2 s) after the
+# land detector's condition holds: from the height at RC loss, the descent takes h / 0.7 s.
+h = state(lost)[2] - z0
+touch = next(s[0] for s in fly if s[0] > lost and s[2] - z0 < 0.02)
+assert lost + h / 0.7 - 1.0 <= touch <= lost + h / 0.7 + 2.0, f"touchdown at {touch:.2f} s from {h:.2f} m at {lost:.2f} s"
+assert touch + 2.0 <= disarmed <= touch + 4.0, f"disarmed at {disarmed:.3f} s, touchdown at {touch:.3f} s"
+print(f"armed {armed:.3f} s, rc lost {lost:.3f} s at {h:.2f} m, touchdown {touch:.2f} s, disarmed {disarmed:.3f} s, "
+      f"forward {x_fwd:.2f} m")
+PY
+    "$build/tools/candump/windhover-candump" "$out/candump.log" >"$out/decoded.txt" || fail "windhover-candump"
+    n=$(grep -c "src=30 rc.RCInput" "$out/decoded.txt")
+    echo "rc.RCInput from node 30: $n transfers decoded"
+    [ "$n" -ge 300 ] || fail "only $n RCInput transfers decoded (50 Hz for 7 s)"
     ;;
   *) echo "unknown case '$case'"; exit 2 ;;
 esac
