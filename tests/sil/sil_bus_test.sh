@@ -218,6 +218,7 @@ PY
       echo "$t: $k transfers decoded"
       [ "$k" -ge 1 ] || fail "no $t decoded"
     done
+    ;;
   pilot)
     # A flight with a pilot (docs/pilot.md), lockstep at 400 Hz: windhover-pilot plays
     # tests/sil/pilot_flight.txt as RCInput from node 30, windhover-fc --pilot rc flies it, the
