@@ -52,17 +52,32 @@ void print_record(const app::TelemetryRecord& r, std::FILE* out) {
 // stamped with the loop's time, for the log and the bus tests (docs/pilot.md).
 class PilotEvents {
  public:
+  // `rc` is the node's last RCInput: the RC-driven lines say when it arrived (on the loop's clock),
+  // so a reaction is judged against what the controller received, not against when a pilot
+  // process (which may lag a lockstep flight) meant to send it.
   template <typename Loop>
-  void after_step(const Loop& loop, std::uint64_t now_us) {
+  void after_step(const Loop& loop, std::uint64_t now_us, const Node& node) {
     const app::FlightMode mode = loop.safety().mode();
     const app::PilotMode pilot = loop.pilot_mode();
     const bool rc = loop.rc_usable();
     const std::uint64_t refusals = loop.safety().counters().arm_refusals;
     const std::uint64_t landed = loop.land_disarms();
     const double t = static_cast<double>(now_us) * 1e-6;
+    hal::PilotSample sample;
+    const bool have_sample = node.latest_pilot(sample);
+    const double received_s = static_cast<double>(sample.timestamp_us) * 1e-6;
     if (first_ || rc != rc_) {
-      std::fprintf(stderr, "windhover-fc: pilot t=%.3f s rc %s\n", t, rc ? "usable" : "lost");
+      if (!rc && have_sample) {
+        std::fprintf(stderr, "windhover-fc: pilot t=%.3f s rc lost (last RCInput received t=%.3f s)\n", t, received_s);
+      } else {
+        std::fprintf(stderr, "windhover-fc: pilot t=%.3f s rc %s\n", t, rc ? "usable" : "lost");
+      }
     }
+    const bool arm_switch = have_sample && sample.valid && sample.arm_switch;
+    if (arm_switch && !arm_switch_) {
+      std::fprintf(stderr, "windhover-fc: pilot t=%.3f s arm switch on (RCInput received t=%.3f s)\n", t, received_s);
+    }
+    arm_switch_ = arm_switch;
     if (refusals != refusals_) {
       std::fprintf(stderr, "windhover-fc: pilot t=%.3f s arm refused: %s\n", t, app::to_string(loop.safety().last_refusal()));
     }
@@ -87,6 +102,7 @@ class PilotEvents {
 
  private:
   bool first_{true};
+  bool arm_switch_{false};
   app::FlightMode mode_{app::FlightMode::kDisarmed};
   app::PilotMode pilot_{app::PilotMode::kNone};
   bool rc_{false};
@@ -247,7 +263,7 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
   loop->run(g_stop, max_steps, [&] {
     board.armed_seen = board.armed_seen || loop->safety().mode() == app::FlightMode::kArmed;
     if (o.pilot_rc) {
-      events.after_step(*loop, board.clock.now_ns() / 1000U);
+      events.after_step(*loop, board.clock.now_ns() / 1000U, node);
     }
     log.row(*loop, node.last_state_sequence(), loop->last_check() == app::SampleCheck::kFresh &&
                                                     loop->safety().mode() == app::FlightMode::kArmed);

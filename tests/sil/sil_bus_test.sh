@@ -258,21 +258,31 @@ def at(text):
 OFF = 1.0025  # fc lockstep clock = pilot time + 1 s + its first period
 # The plant drives time and does not wait for the pilot: the pilot reads each state and answers,
 # but its RCInput reaches the fc as late as the pilot process runs behind the lockstep flight
-# (which runs faster than real time): measured up to 0.10 s of simulated time inside user-mode
-# Linux (four runs), so each RC-driven transition is allowed 0.25 s on top of its own rule
-# (docs/pilot.md); the RC-loss rule itself (0.5 s) stays distinguishable from any other.
-LAG = 0.25
-# Armed at the switch (script 1.0 s): within one RCInput period (20 ms) and the lag.
-armed = at("armed") - OFF
-assert 1.0 <= armed <= 1.02 + LAG, f"armed at {armed:.3f} s, the switch went to ARM at 1.0 s"
-assert at("mode position hold") - OFF == armed
-# RC lost: the last RCInput went out just before 7.0 s; lost 0.5 s (COM_RC_LOSS_T) after it.
+# (measured 0.10 s of simulated time in four runs inside user-mode Linux, 0.66 s in another).
+# So the rules are judged on the fc's clock against what it received (the RCInput's arrival it
+# logs), exactly; against the script only that nothing happens before the pilot asked for it.
+PERIOD = 1.0 / 400
+def received(prefix):
+    for t, e in events:
+        m = re.match(re.escape(prefix) + r".*received t=([0-9.]+) s\)$", e)
+        if m:
+            return t, float(m.group(1))
+    raise AssertionError(f"no '{prefix}' in the fc log: {events}")
+# Armed on the step that took the switch's RCInput (throttle down, checks passing).
+switch_t, switch_rx = received("arm switch on")
+armed_fc = at("armed")
+assert switch_rx <= armed_fc <= switch_rx + 2 * PERIOD, f"armed at {armed_fc:.3f} s, the switch arrived at {switch_rx:.3f} s"
+armed = armed_fc - OFF
+assert armed >= 1.0, f"armed at {armed:.3f} s, before the script's switch (1.0 s)"
+assert at("mode position hold") == armed_fc
+# RC lost 0.5 s (COM_RC_LOSS_T) after the last RCInput arrived, within a step.
 # (the first "rc lost" line may come before the first RCInput: no link yet)
-lost = next(t for t, e in events if e == "rc lost" and t - OFF > armed) - OFF
-# Lower bound: the last RCInput goes out within one period (20 ms) before 7.0 s, stamped by the
-# fc within a step of it.
-assert 7.47 <= lost <= 7.5 + LAG, f"rc lost at {lost:.3f} s, expected 7.5 s (+ up to {LAG} s of lag)"
-assert abs(at("mode rc-loss land") - OFF - lost) < 1e-6
+lost_fc, last_rx = next((t, float(re.search(r"received t=([0-9.]+)", e).group(1))) for t, e in events
+                        if e.startswith("rc lost (") and t > armed_fc)
+assert last_rx + 0.5 <= lost_fc <= last_rx + 0.5 + 2 * PERIOD, f"rc lost at {lost_fc:.3f} s, last RCInput {last_rx:.3f} s"
+lost = lost_fc - OFF
+assert lost >= 7.5 - 0.02, f"rc lost at {lost:.3f} s, before the script's silence (7.0 s) + 0.5 s"
+assert abs(at("mode rc-loss land") - lost_fc) < 1e-6
 disarmed = [t - OFF for t, e in events if e == "disarmed"][-1]
 assert [e for t, e in events if e == "landed: disarming"], "not disarmed by the land detector"
 assert not [e for t, e in events if e.startswith("failsafe")], "failed safe"
@@ -282,9 +292,10 @@ fly = [(float(r["t_s"]) + armed, float(r["x_m"]), float(r["z_m"]), float(r["vz_m
 z0 = float(rows[0]["z_m"])
 def state(t):
     return min(fly, key=lambda s: abs(s[0] - t))
-top = state(3.9)
-assert top[2] - z0 > 1.2, f"climbed only {top[2] - z0:.2f} m by 3.9 s"
-x_fwd = state(6.5)[1] - state(4.0)[1]
+# (Over whole phases, not at script times: the pilot's lag shifts them.)
+top = max(s[2] for s in fly if s[0] < lost) - z0
+assert top > 1.2, f"climbed only {top:.2f} m before the RC loss"
+x_fwd = state(lost)[1] - state(3.9)[1]
 assert 1.8 <= x_fwd <= 2.9, f"pitch forward moved {x_fwd:.2f} m (2 s at 1.16 m/s: 2.3 m)"
 # Landing: descends at 0.7 m/s (MPC_LAND_SPEED), touchdown, then disarm land_time (2 s) after the
 # land detector's condition holds: from the height at RC loss, the descent takes h / 0.7 s.
