@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "firmware/app/settings.hpp"
+#include "hal/linux/option_values.hpp"
 #include "hal/linux/geodetic_option.hpp"
 #include "hal/linux/host_identity.hpp"
 #include "windhover/compiled_settings.hpp"
@@ -15,26 +16,11 @@ namespace windhover::boards::linux_board {
 namespace {
 
 double number(const std::string& option, const std::string& text, double min, double max) {
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
-    throw FcUsageError(option + " expects a number, got '" + text + "'");
-  }
-  if (v < min || v > max) {
-    char range[80];
-    std::snprintf(range, sizeof range, "[%g, %g]", min, max);
-    throw FcUsageError(option + " = " + text + " is out of range " + range);
-  }
-  return v;
+  return hal::posix::option_number<FcUsageError>(option, text, min, max);
 }
 
 int whole(const std::string& option, const std::string& text, int min, int max) {
-  const double v = number(option, text, min, max);
-  if (v != std::floor(v)) {
-    throw FcUsageError(option + " expects a whole number, got '" + text + "'");
-  }
-  return static_cast<int>(v);
+  return hal::posix::option_whole<FcUsageError>(option, text, min, max);
 }
 
 template <typename Sets>

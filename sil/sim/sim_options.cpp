@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "hal/linux/option_values.hpp"
 #include "sil/config/airframe.hpp"
 #include "sil/sim/closed_loop.hpp"
 #include "sil/sim/gain_file.hpp"
@@ -15,18 +16,7 @@ namespace windhover::sil {
 namespace {
 
 double parse_number(const std::string& option, const std::string& text, double min, double max) {
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end == nullptr || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
-    throw UsageError(option + " expects a number, got '" + text + "'");
-  }
-  if (v < min || v > max) {
-    char range[96];
-    std::snprintf(range, sizeof range, "[%g, %g]", min, max);
-    throw UsageError(option + " = " + text + " is out of range " + range);
-  }
-  return v;
+  return hal::posix::option_number<UsageError>(option, text, min, max);
 }
 
 std::uint64_t parse_unsigned(const std::string& option, const std::string& text) {
@@ -37,11 +27,7 @@ std::uint64_t parse_unsigned(const std::string& option, const std::string& text)
 }
 
 int parse_int(const std::string& option, const std::string& text, int min, int max) {
-  const double v = parse_number(option, text, min, max);
-  if (v != std::floor(v)) {
-    throw UsageError(option + " expects a whole number, got '" + text + "'");
-  }
-  return static_cast<int>(v);
+  return hal::posix::option_whole<UsageError>(option, text, min, max);
 }
 
 std::string one_of(const std::string& option, const std::string& text, const std::vector<std::string>& choices) {

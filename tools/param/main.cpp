@@ -25,6 +25,7 @@
 #include "firmware/protocol/receiver.hpp"
 #include "firmware/protocol/transfer.hpp"
 #include "hal/linux/socketcan_port.hpp"
+#include "hal/linux/option_values.hpp"
 
 namespace {
 
@@ -69,17 +70,7 @@ std::string usage() {
 }
 
 int whole(const std::string& option, const std::string& text, int min, int max) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno == ERANGE) {
-    throw UsageError(option + " expects a whole number, got '" + text + "'");
-  }
-  if (v < min || v > max) {
-    throw UsageError(option + " = " + text + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) +
-                     "]");
-  }
-  return static_cast<int>(v);
+  return hal::posix::option_whole<UsageError>(option, text, min, max);
 }
 
 Options parse(const std::vector<std::string>& args, bool& help) {

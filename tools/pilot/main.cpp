@@ -24,6 +24,7 @@
 #include "hal/linux/host_identity.hpp"
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
+#include "hal/linux/option_values.hpp"
 #include "tools/pilot/pilot_script.hpp"
 #include "windhover/build_revision.hpp"
 
@@ -75,25 +76,11 @@ std::string usage() {
 }
 
 double number(const std::string& option, const std::string& text, double min, double max) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v)) {
-    throw UsageError(option + " expects a number, got '" + text + "'");
-  }
-  if (v < min || v > max) {
-    char range[80];
-    std::snprintf(range, sizeof range, "[%g, %g]", min, max);
-    throw UsageError(option + " = " + text + " is out of range " + range);
-  }
-  return v;
+  return hal::posix::option_number<UsageError>(option, text, min, max);
 }
 
 int whole(const std::string& option, const std::string& text, int min, int max) {
-  const double v = number(option, text, min, max);
-  if (v != std::floor(v)) {
-    throw UsageError(option + " expects a whole number, got '" + text + "'");
-  }
-  return static_cast<int>(v);
+  return hal::posix::option_whole<UsageError>(option, text, min, max);
 }
 
 Options parse(const std::vector<std::string>& args, bool& help) {
