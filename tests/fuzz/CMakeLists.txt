@@ -56,8 +56,8 @@ function(windhover_add_fuzzer name)
 endfunction()
 
 # The DroneCAN receiver against a shadow model, and the flight controller's node on top of it.
-windhover_add_fuzzer(fuzz_receiver SOURCES fuzz_receiver.cpp LIBS windhover_dronecan windhover_hal_contracts)
-windhover_add_fuzzer(fuzz_fc_node SOURCES fuzz_fc_node.cpp LIBS windhover_dronecan windhover_hal_contracts)
+windhover_add_fuzzer(fuzz_receiver SOURCES fuzz_receiver.cpp LIBS windhover_dronecan windhover_hal_contracts windhover_app)
+windhover_add_fuzzer(fuzz_fc_node SOURCES fuzz_fc_node.cpp LIBS windhover_dronecan windhover_hal_contracts windhover_app)
 
 # Every message decoder, with round trips.
 foreach(message NodeStatus GetNodeInfoRequest GetNodeInfoResponse EscRawCommand EscStatus ArmingStatus AhrsSolution
