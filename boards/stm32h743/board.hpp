@@ -66,6 +66,11 @@ struct Board {
   static constexpr float kMagDeclinationDeg = 0.0F;
   static constexpr std::uint32_t kGnssDelayUs = 110'000U;
 
+  // Pilot: RCInput from an AP_Periph-class DroneCAN RC receiver node with the default channel
+  // mapping (firmware/app/rc_mapping.hpp, docs/pilot.md): its arm switch arms (throttle down, the
+  // arming checks passing), its mode switch selects position hold or the mission; RC loss lands.
+  static constexpr std::uint8_t kRcNodeId = 30U;
+
   // IMU: ICM-42688-P on SPI1, FMUv6X pin-out (spi_pins.hpp kImuSpi1Pins: SCK PA5, MISO PG9,
   // MOSI PB5, CS PI9, data-ready PF2 on EXTI line 2), 1 kHz ODR = the loop rate. SPI123's kernel
   // clock is pll1_q_ck (RCC_D2CCIP1R.SPI123SEL reset value), the FDCAN's too: 80 MHz / 4 = 20 MHz

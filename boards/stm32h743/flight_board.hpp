@@ -8,8 +8,10 @@
 //     the barometer, magnetometer and GNSS fixes that node Board::kSensorNodeId sends. Until the
 //     estimate is flyable (aligned, with position, velocity and height) the loop refuses to arm.
 //     kVehicleState: windhover.sil.VehicleState from node kStateSourceNodeId (hardware in the loop).
-//   * arming: no arming source is wired (no RC receiver, no arming command yet): poll() never
-//     asks to arm, so the loop always writes the safe command. Adding one = an ArmingInput here.
+//   * arming and modes: by the pilot, through RCInput from node Board::kRcNodeId (a DroneCAN RC
+//     receiver): its arm switch with the throttle down arms, its mode switch selects position
+//     hold or the mission, RC loss lands (firmware/app/pilot.hpp, docs/pilot.md). Nothing arms
+//     without it: ArmingInput never asks by itself.
 //   * telemetry: no link on this board: records are counted and dropped.
 #pragma once
 
@@ -29,6 +31,7 @@
 #include "firmware/app/telemetry_record.hpp"
 #include "hal/arming_input.hpp"
 #include "hal/board.hpp"
+#include "hal/pilot_input.hpp"
 #include "hal/telemetry.hpp"
 
 namespace windhover::boards::stm32h743 {
@@ -92,9 +95,15 @@ struct PwmEscOutput {
   void write(const hal::EscCommand& command) { pwm->write(command); }
 };
 
-// No arming source on this board yet (see above).
+// No automatic arming on a real board: the pilot's switch arms (the loop takes it from `pilot`).
 struct NoArmingInput {
   [[nodiscard]] hal::ArmRequest poll() const { return hal::ArmRequest::kNone; }
+};
+
+// The RC receiver's last RCInput as the node mapped it (hal/pilot_input.hpp).
+struct NodePilotInput {
+  FlightNode* node;
+  [[nodiscard]] bool latest(hal::PilotSample& out) const { return node->latest_pilot(out); }
 };
 
 struct DroppingTelemetry {
@@ -122,6 +131,7 @@ struct FlightBoard {
   DroppingTelemetry telemetry;
   FdcanPort* can;
   FlightNode* node;
+  NodePilotInput pilot;
 
   // Before each step: FDCAN error logging and bus-off recovery, then the node drains the Rx FIFO
   // (state or sensor messages, ESC telemetry, GetNodeInfo) and sends NodeStatus / ArmingStatus
@@ -134,5 +144,6 @@ struct FlightBoard {
 };
 
 static_assert(hal::FlightBoard<FlightBoard, app::TelemetryRecord>);
+static_assert(hal::HasPilotInput<FlightBoard>);
 
 }  // namespace windhover::boards::stm32h743

@@ -41,8 +41,8 @@ constexpr std::uint32_t kTrapEstimator = 16U;
 
 constexpr bool kEstimate = Board::kStateSource == h7::StateSource::kEstimate;
 
-// DroneCAN acceptance: ESC telemetry, NodeStatus, services to this node, and what the state
-// needs: the plant's VehicleState (hardware in the loop), or the GNSS/compass/baro module's
+// DroneCAN acceptance: ESC telemetry, NodeStatus, services to this node, the RC receiver's RCInput,
+// and what the state needs: the plant's VehicleState (hardware in the loop), or the GNSS/compass/baro module's
 // messages (on the estimate; the IMU is on SPI, so RawIMU is not taken from the bus).
 constexpr std::array<h7::ExtendedFilter, 3> kCommonFilters{
     h7::dronecan_message_filter(windhover::dronecan::EscStatus::kDataTypeId),
@@ -50,18 +50,19 @@ constexpr std::array<h7::ExtendedFilter, 3> kCommonFilters{
     h7::dronecan_service_filter(Board::kNodeId)};
 constexpr auto kCanFilters = [] {
   if constexpr (kEstimate) {
-    return std::array<h7::ExtendedFilter, 7>{
+    return std::array<h7::ExtendedFilter, 8>{
         kCommonFilters[0],
         kCommonFilters[1],
         kCommonFilters[2],
+        h7::dronecan_message_filter(windhover::dronecan::RcInput::kDataTypeId),
         h7::dronecan_message_filter(windhover::dronecan::StaticPressure::kDataTypeId),
         h7::dronecan_message_filter(windhover::dronecan::StaticTemperature::kDataTypeId),
         h7::dronecan_message_filter(windhover::dronecan::MagneticFieldStrength2::kDataTypeId),
         h7::dronecan_message_filter(windhover::dronecan::GnssFix2::kDataTypeId)};
   } else {
-    return std::array<h7::ExtendedFilter, 4>{
+    return std::array<h7::ExtendedFilter, 5>{
         h7::dronecan_message_filter(windhover::dronecan::VehicleState::kDataTypeId), kCommonFilters[0],
-        kCommonFilters[1], kCommonFilters[2]};
+        kCommonFilters[1], kCommonFilters[2], h7::dronecan_message_filter(windhover::dronecan::RcInput::kDataTypeId)};
   }
 }();
 static_assert(kCanFilters.size() <= Board::kCanRam.extended_filters);
@@ -99,6 +100,7 @@ app::FcNodeConfig node_config() {
   c.esc_rate_hz = Board::kLoopRateHz;
   c.sensor_node_id = Board::kSensorNodeId;
   c.gnss_delay_us = Board::kGnssDelayUs;
+  c.rc_node_id = Board::kRcNodeId;
   return c;
 }
 h7::FlightNode g_node(g_can, node_config());
@@ -133,8 +135,14 @@ auto make_esc_output() {
     return h7::NodeEscOutput{&g_node};
   }
 }
-h7::FlightBoard g_board{h7::CycleClock{}, make_state_input<Board::kStateSource>(), make_esc_output<Board::kEscProtocol>(),
-                        h7::NoArmingInput{}, h7::DroppingTelemetry{}, &g_can, &g_node};
+h7::FlightBoard g_board{h7::CycleClock{},
+                        make_state_input<Board::kStateSource>(),
+                        make_esc_output<Board::kEscProtocol>(),
+                        h7::NoArmingInput{},
+                        h7::DroppingTelemetry{},
+                        &g_can,
+                        &g_node,
+                        h7::NodePilotInput{&g_node}};
 app::FlightLoop<h7::FlightBoard> g_loop(g_board);
 
 void start_pins_and_peripherals() {
@@ -238,6 +246,7 @@ int main() {
   // On the estimate the frame's origin is the first fix, off by the receiver's error: the hold
   // point is where the vehicle arms (mission.hpp).
   loop.mission_frame = kEstimate ? app::MissionFrame::kFromArming : app::MissionFrame::kAbsolute;
+  loop.pilot.enabled = true;  // the RC receiver arms and selects the mode (flight_board.hpp)
   if (!g_loop.configure(nominal, config, loop).ok()) {
     cm::trap(kTrapConfig);
   }

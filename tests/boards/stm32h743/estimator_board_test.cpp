@@ -5,9 +5,10 @@
 // (FcNode); the on-board estimator; and the flight loop with the board's mission frame. The board's
 // EstimatorStateInput is the image's (flight_board.hpp), instantiated on the models.
 //
-// What it shows: the loop refuses to arm until the estimate is flyable, then arms on a request,
-// holds where it armed, and every layer counted what it should (no SPI error, a sample per
-// millisecond, fixes fused). An IMU that stops answering fails safe within the loop's stale limit.
+// What it shows: the loop refuses the RC receiver's arm switch until the estimate is flyable, then
+// arms on the switch (RCInput frames into the node, the image's pilot input), holds where it
+// armed, and every layer counted what it should (no SPI error, a sample per millisecond, fixes
+// fused). An IMU that stops answering fails safe within the loop's stale limit.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,6 +27,7 @@
 #include "firmware/app/sensor_messages.hpp"
 #include "firmware/app/settings.hpp"
 #include "firmware/estimation/eskf.hpp"
+#include "firmware/protocol/messages/rc_input.hpp"
 #include "hal/memory/memory_hal.hpp"
 #include "tests/app/inject_message.hpp"
 #include "tests/boards/stm32h743/icm42688_model.hpp"
@@ -49,6 +51,12 @@ using Estimator = app::EstimatedState<ModelImu, decltype(app::FcSensorQueues::ba
                                       decltype(app::FcSensorQueues::gnss), decltype(app::FcSensorQueues::ext)>;
 using StateInput = BasicEstimatorStateInput<Node, ModelImu, DataReadyLine, Estimator>;
 
+// The pilot input as the image takes it (flight_board.hpp NodePilotInput), on this node type.
+struct NodePilot {
+  Node* node;
+  [[nodiscard]] bool latest(hal::PilotSample& out) const { return node->latest_pilot(out); }
+};
+
 struct TestBoard {
   hal::memory::ManualClock clock;
   StateInput state;
@@ -56,14 +64,17 @@ struct TestBoard {
   hal::memory::MemoryArming arming;
   hal::memory::MemoryTelemetry<app::TelemetryRecord> telemetry;
   Node* node;
+  NodePilot pilot;
   void service(std::uint64_t now_us) {
     node->service(now_us);
     state.service(now_us);
   }
 };
 static_assert(hal::FlightBoard<TestBoard, app::TelemetryRecord>);
+static_assert(hal::HasPilotInput<TestBoard>);
 
 constexpr std::uint8_t kSensorNode = Board::kSensorNodeId;
+constexpr std::uint8_t kRcNode = Board::kRcNodeId;
 constexpr unsigned kReadyLine = Board::kImuPins.data_ready.number;
 
 // The vehicle standing still, level, facing north: what each sensor reads, with its noise.
@@ -131,6 +142,7 @@ class EstimatorBoard : public ::testing::Test {
     loop.rate_hz = Board::kLoopRateHz;
     loop.mission = app::Mission::kHold;
     loop.mission_frame = app::MissionFrame::kFromArming;  // as the image sets it on the estimate
+    loop.pilot.enabled = true;                            // and its RC receiver arms
     ASSERT_TRUE(loop_.configure(nominal, config, loop).ok());
   }
 
@@ -165,6 +177,17 @@ class EstimatorBoard : public ::testing::Test {
       app::test::inject(port_, app::to_fix2(vehicle_.fix(), plane_), kSensorNode, fix_tid_, t);
       fix_tid_ = static_cast<std::uint8_t>((fix_tid_ + 1U) % 32U);
     }
+    if (t % 20'000U == 10'000U && rc_alive_) {
+      // The receiver at 50 Hz: sticks centred, throttle down, position hold, the arm switch as set.
+      dronecan::RcInput rc;
+      const std::uint16_t arm_us = arm_switch_ ? 2000U : 1000U;
+      for (const std::uint16_t us : {std::uint16_t{1500}, std::uint16_t{1500}, std::uint16_t{1000}, std::uint16_t{1500}, arm_us,
+                                     std::uint16_t{1000}}) {
+        (void)rc.rcin.push_back(us);
+      }
+      app::test::inject(port_, rc, kRcNode, rc_tid_, t);
+      rc_tid_ = static_cast<std::uint8_t>((rc_tid_ + 1U) % 32U);
+    }
     chip_.now_us = t;
     loop_.step(board_.clock.now_ns());
     // CPUPR1 is write-1-to-clear: a 1 the driver wrote there cleared the latch.
@@ -186,18 +209,22 @@ class EstimatorBoard : public ::testing::Test {
     app::FcNodeConfig c;
     c.sensor_node_id = kSensorNode;
     c.gnss_delay_us = Board::kGnssDelayUs;
+    c.rc_node_id = kRcNode;
     return c;
   }());
   estimation::Eskf filter_{};
   Estimator estimator_{filter_, imu_, node_->sensors().baro, node_->sensors().mag, node_->sensors().gnss,
                        node_->sensors().ext};
-  TestBoard board_{{}, StateInput{node_.get(), &imu_, &ready_, &estimator_}, {}, {}, {}, node_.get()};
+  TestBoard board_{{}, StateInput{node_.get(), &imu_, &ready_, &estimator_}, {}, {}, {}, node_.get(), NodePilot{node_.get()}};
   std::unique_ptr<app::FlightLoop<TestBoard>> loop_owner_ = std::make_unique<app::FlightLoop<TestBoard>>(board_);
   app::FlightLoop<TestBoard>& loop_ = *loop_owner_;
   StandingVehicle vehicle_{};
   app::LocalTangentPlane plane_{app::GeodeticOrigin{47.397742, 8.545594, 488.0}};
   std::uint8_t tid_{0};
   std::uint8_t fix_tid_{0};
+  std::uint8_t rc_tid_{0};
+  bool arm_switch_{false};
+  bool rc_alive_{true};
 };
 
 TEST_F(EstimatorBoard, ArmsOnItsOwnSensorsOnceTheEstimateIsFlyableAndHoldsWhereItArmed) {
@@ -205,36 +232,38 @@ TEST_F(EstimatorBoard, ArmsOnItsOwnSensorsOnceTheEstimateIsFlyableAndHoldsWhereI
   std::uint64_t armed_at_step = 0;
   std::uint64_t refusals_before = 0;
   for (std::uint64_t k = 0; k < 6000 && armed_at_step == 0; ++k) {
-    if (k % 100 == 0) {
-      board_.arming.request(hal::ArmRequest::kArm);  // a pilot's request every 100 ms
-    }
+    arm_switch_ = (k / 100U) % 2U == 1U;  // a pilot flipping the arm switch every 100 ms
     step();
     if (loop_.safety().mode() == app::FlightMode::kArmed) {
       armed_at_step = k;
-    } else if (k % 100 == 0) {
+    } else {
       refusals_before = loop_.safety().counters().arm_refusals;
     }
   }
   ASSERT_NE(armed_at_step, 0U) << "never armed; last refusal "
                                << app::to_string(loop_.safety().last_refusal());
-  // Refused while the filter aligned (1 s) and waited for its first fix and barometer; armed
-  // within 3 s of power-on. Arming before the estimate had position, velocity and height would be
-  // the bug this catches.
-  EXPECT_GE(refusals_before, 10U);
+  // The switch's edges were refused while the filter aligned (1 s) and waited for its first fix;
+  // armed within 3 s of power-on, on an edge. Arming before the estimate had position, velocity
+  // and height would be the bug this catches.
+  EXPECT_GE(refusals_before, 5U);
+  // On the first RCInput (50 Hz) after the switch went on: within 20 ms of the flip.
+  EXPECT_GE(armed_at_step % 200U, 100U);
+  EXPECT_LT(armed_at_step % 200U, 120U);
   EXPECT_LE(armed_at_step, 3000U);
   const estimation::Health h = estimator_.health();
   EXPECT_TRUE(app::flyable(h));
   EXPECT_GE(h.accepted[static_cast<std::size_t>(estimation::Sensor::kMag)], 1U);
 
-  // The hold point is where the estimate put the vehicle at arming (the first fix's frame).
+  // Position hold (the mode switch low): the hold point is where the estimate put the vehicle.
   hal::StateSample s;
   ASSERT_TRUE(board_.state.latest(s));
-  const control::Setpoint start = app::mission_setpoint(app::Mission::kHold, 0.0F);
-  EXPECT_NEAR(loop_.mission_offset_m()[2], s.position_m[2] - start.z.pos, 0.05F);
+  EXPECT_EQ(loop_.pilot_mode(), app::PilotMode::kPositionHold);
   EXPECT_NEAR(loop_.setpoint().z.pos, s.position_m[2], 0.05F);
+  EXPECT_NEAR(loop_.setpoint().x.pos, s.position_m[0], 0.05F);
   EXPECT_TRUE(board_.esc.last().armed);
 
-  // Two more seconds armed on the bench: the estimate stays flyable, no failsafe.
+  // Two more seconds armed on the bench (switch kept on): the estimate stays flyable, no failsafe.
+  arm_switch_ = true;
   for (int k = 0; k < 2000; ++k) {
     step();
   }
@@ -260,9 +289,7 @@ TEST_F(EstimatorBoard, ArmsOnItsOwnSensorsOnceTheEstimateIsFlyableAndHoldsWhereI
 TEST_F(EstimatorBoard, AnImuThatStopsFailsSafeWithinTheStaleLimit) {
   board_.clock.set_ns(1'000'000'000ULL);
   for (std::uint64_t k = 0; k < 3000; ++k) {
-    if (k % 100 == 0) {
-      board_.arming.request(hal::ArmRequest::kArm);
-    }
+    arm_switch_ = k >= 2000U;  // on once the estimate is flyable
     step();
   }
   ASSERT_EQ(loop_.safety().mode(), app::FlightMode::kArmed);
