@@ -55,36 +55,41 @@ T required(const nlohmann::json& doc, const char* key, const std::string& contex
   }
 }
 
+// The squared position error a controller was given to correct, summed over [settle_s, end]: owned
+// by the job, so that it outlives the controller (run_closed_loop() destroys that when it returns).
+struct SeenError {
+  std::uint64_t samples{0};
+  double sum_sq{0.0};
+  // The 3-D RMS (NaN when no step was in the window).
+  [[nodiscard]] double rms() const { return samples > 0 ? std::sqrt(sum_sq / static_cast<double>(samples)) : kNaN; }
+};
+
 // The controller under test, unchanged, and the position error it is given to correct: against the
 // estimate this is the error the controller sees, the true error being that plus the estimate's.
 class SeenErrorController final : public FlightController {
  public:
-  SeenErrorController(std::unique_ptr<FlightController> inner, double settle_s, double rate_hz)
-      : inner_(std::move(inner)), settle_s_(settle_s), rate_hz_(rate_hz) {}
+  SeenErrorController(std::unique_ptr<FlightController> inner, double settle_s, double rate_hz, SeenError& seen)
+      : inner_(std::move(inner)), settle_s_(settle_s), rate_hz_(rate_hz), seen_(seen) {}
   void reset() override { inner_->reset(); }
   const control::CascadeOutput& step(const control::VehicleState& state, const control::Setpoint& sp) override {
     if (static_cast<double>(step_) / rate_hz_ >= settle_s_) {
       const double ex = static_cast<double>(sp.x.pos) - static_cast<double>(state.position_m(0));
       const double ey = static_cast<double>(sp.y.pos) - static_cast<double>(state.position_m(1));
       const double ez = static_cast<double>(sp.z.pos) - static_cast<double>(state.position_m(2));
-      sum_sq_ += ex * ex + ey * ey + ez * ez;
-      ++samples_;
+      seen_.sum_sq += ex * ex + ey * ey + ez * ez;
+      ++seen_.samples;
     }
     ++step_;
     return inner_->step(state, sp);
   }
   [[nodiscard]] const control::CascadeStatus& status() const override { return inner_->status(); }
 
-  // The 3-D RMS over [settle_s, end] of the flight (NaN when no step was in that window).
-  [[nodiscard]] double rms() const { return samples_ > 0 ? std::sqrt(sum_sq_ / static_cast<double>(samples_)) : kNaN; }
-
  private:
   std::unique_ptr<FlightController> inner_;
   double settle_s_;
   double rate_hz_;
+  SeenError& seen_;
   std::uint64_t step_{0};
-  std::uint64_t samples_{0};
-  double sum_sq_{0.0};
 };
 
 }  // namespace
@@ -283,7 +288,7 @@ RunResult run_job(const Job& job, const Resources& resources, const CampaignSpec
   RunMeter meter(std::min(cfg.scenario.settle_s, cfg.duration_s), 1.0 / cfg.rate_hz);
   cfg.on_step = [&meter](const StepSample& s) { meter.record(s); };
   const bool estimate = spec.state_source == StateSource::kEstimate;
-  SeenErrorController* seen = nullptr;
+  SeenError seen;
   if (estimate) {
     // The same controller as make_run_config() chose, behind the meter of what it is given.
     auto make_inner = cfg.make_controller;
@@ -293,9 +298,9 @@ RunResult run_job(const Job& job, const Resources& resources, const CampaignSpec
                                                                float rate_hz) {
       std::unique_ptr<FlightController> inner =
           make_inner ? make_inner(nominal, rate_hz) : std::make_unique<CascadeController>(nominal, gains, rate_hz);
-      auto wrapped = std::make_unique<SeenErrorController>(std::move(inner), settle_s, static_cast<double>(rate_hz));
-      seen = wrapped.get();
-      return std::unique_ptr<FlightController>(std::move(wrapped));
+      seen = SeenError{};  // a controller made again starts its count again
+      return std::unique_ptr<FlightController>(
+          std::make_unique<SeenErrorController>(std::move(inner), settle_s, static_cast<double>(rate_hz), seen));
     };
   }
   const Summary s = run_closed_loop(cfg, nullptr);
@@ -342,7 +347,7 @@ RunResult run_job(const Job& job, const Resources& resources, const CampaignSpec
     const EstimationSummary& e = *s.estimation;
     // Ended by an unflyable estimate (before take-off or during the flight), not by the plant.
     r.failsafe = s.diverged && (e.invalid_steps > 0 || s.steps == 0);
-    r.seen_position_rms_m = seen != nullptr ? seen->rms() : kNaN;
+    r.seen_position_rms_m = seen.rms();
     r.estimate_tilt_rms_rad = 0.5 * (e.attitude_rms_rad[0] + e.attitude_rms_rad[1]);
     r.estimate_yaw_rms_rad = e.attitude_rms_rad[2];
     r.estimate_velocity_rms_m_s = e.velocity_rms_m_s;
