@@ -30,3 +30,10 @@ windhover_add_gtest(compare_estimate_test
 add_test(NAME compare_cli
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:windhover-compare>)
 set_tests_properties(compare_cli PROPERTIES LABELS compare TIMEOUT 120)
+
+# A campaign on Slurm (a one-node cluster brought up by the test, root only) and on GNU parallel,
+# merged equal to one run (tools/campaign, docs/campaigns.md).
+add_test(NAME compare_cluster_campaign
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_campaign_test.sh $<TARGET_FILE:windhover-compare>)
+set_tests_properties(compare_cluster_campaign PROPERTIES LABELS "compare;cluster" TIMEOUT 300
+  SKIP_RETURN_CODE 77 RESOURCE_LOCK slurm)
