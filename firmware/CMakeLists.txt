@@ -3,6 +3,10 @@ add_subdirectory(control)
 add_subdirectory(estimation)
 add_subdirectory(protocol)
 
+# The ULog writer (header-only, allocation-free: firmware/log/ulog.hpp, docs/ulog.md).
+add_library(windhover_log INTERFACE)
+target_link_libraries(windhover_log INTERFACE windhover_hal_contracts)
+
 # The flight loop (header-only templates over a board: firmware/app/flight_loop.hpp).
 add_library(windhover_app INTERFACE)
 target_link_libraries(windhover_app INTERFACE windhover_control windhover_hal_contracts)

@@ -17,3 +17,9 @@ add_library(windhover_hal_linux_params STATIC linux/file_param_storage.cpp)
 windhover_strict_warnings(windhover_hal_linux_params)
 target_link_libraries(windhover_hal_linux_params PUBLIC windhover_hal_contracts)
 target_compile_features(windhover_hal_linux_params PUBLIC cxx_std_20)
+
+# ULog files written by a thread of their own behind a ring (hal/linux/ulog_file_sink.hpp).
+add_library(windhover_hal_linux_ulog STATIC linux/ulog_file_sink.cpp)
+windhover_strict_warnings(windhover_hal_linux_ulog)
+target_link_libraries(windhover_hal_linux_ulog PUBLIC windhover_hal_contracts windhover_log Threads::Threads)
+target_compile_features(windhover_hal_linux_ulog PUBLIC cxx_std_20)

@@ -12,13 +12,14 @@ add_library(windhover_sim
   plant_harness.cpp
   scenario.cpp
   step_record.cpp
+  step_ulog.cpp
   sim_options.cpp
   summary_json.cpp)
 target_include_directories(windhover_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_sim PUBLIC windhover_control windhover_estimation windhover_plant windhover_sim_gains windhover_sil_config
-  nlohmann_json::nlohmann_json)
+  windhover_app windhover_log windhover_hal_linux_ulog nlohmann_json::nlohmann_json)
 windhover_strict_warnings(windhover_sim)
 
 add_executable(windhover-sim main.cpp)
-target_link_libraries(windhover-sim PRIVATE windhover_sim)
+target_link_libraries(windhover-sim PRIVATE windhover_sim windhover_build_revision)
 windhover_strict_warnings(windhover-sim)

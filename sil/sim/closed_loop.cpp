@@ -160,8 +160,9 @@ Summary run_closed_loop(const RunConfig& cfg, std::FILE* log_csv) {
     if (cfg.on_step) {
       cfg.on_step(StepSample{t, vehicle.plant(), out, controller->status(), vehicle.true_disturbance()});
     }
-    if (log_csv != nullptr && log_every > 0 && k % log_every == 0) {
-      write_log_row(log_csv, r);
+    if (log_every > 0 && k % log_every == 0) {
+      if (log_csv != nullptr) write_log_row(log_csv, r);
+      if (cfg.on_log_row) cfg.on_log_row(r);
     }
     summary.diverged_reason = divergence_reason(r);
     if (!summary.diverged_reason.empty()) {

@@ -23,6 +23,8 @@
 
 namespace windhover::sil {
 
+struct StepRecord;  // sil/sim/step_record.hpp
+
 class Plant;
 
 // What RunConfig::on_step sees once per control step; the references are valid during the call only.
@@ -56,6 +58,9 @@ struct RunConfig {
   std::FILE* estimate_log_csv{nullptr};  // estimate mode: one row per logged step (may be null)
   std::optional<WindParams> wind;  // replaces scenario_wind() for DisturbanceKind::kWind
   double log_rate_hz{500.0};      // rows per second in log.csv; 0 = no log
+  // Called with every row log.csv gets (at log_rate_hz; also without a CSV); empty: never.
+  // windhover-sim writes log.ulg from it.
+  std::function<void(const StepRecord&)> on_log_row;
   // Builds the controller to fly from the nominal model and the rate; empty: the paper's cascade
   // with `gains` (CascadeController).
   std::function<std::unique_ptr<FlightController>(const control::VehicleParams<float>&, float rate_hz)>

@@ -13,7 +13,9 @@
 #include "sil/sim/closed_loop.hpp"
 #include "sil/sim/gain_file.hpp"
 #include "sil/sim/sim_options.hpp"
+#include "sil/sim/step_ulog.hpp"
 #include "sil/sim/summary_json.hpp"
+#include "windhover/build_revision.hpp"
 
 namespace {
 
@@ -51,6 +53,7 @@ class OutputFolder {
   void clean_up() const {
     std::error_code ec;
     std::filesystem::remove(dir_ / "log.csv.partial", ec);
+    std::filesystem::remove(dir_ / "log.ulg.partial", ec);
     std::filesystem::remove(dir_ / "summary.json.partial", ec);
     if (!existed_ && std::filesystem::is_empty(dir_, ec)) {
       std::filesystem::remove(dir_, ec);
@@ -74,6 +77,39 @@ void write_atomically(const std::filesystem::path& path, const std::string& text
     }
   }
   std::filesystem::rename(tmp, path);
+}
+
+// log.ulg's definitions: what flew (information) and every setting of the flight (parameters:
+// the flown gains and airframe, the loop at the flight's rate, the estimator's defaults).
+std::unique_ptr<StepUlog> open_step_ulog(const std::string& path, const SimOptions& options, const RunConfig& config) {
+  windhover::app::ParamSet set;
+  set.controller = config.gains;
+  set.airframe = config.airframe.cast<float>();
+  set.loop.rate_hz = static_cast<float>(config.rate_hz);
+  const windhover::app::ParamTable params(set);
+  const std::vector<std::pair<std::string, std::string>> info{
+      {"sys_name", "Windhover"},
+      {"ver_sw", windhover::build::kVcsRevisionText},
+      {"sys_toolchain", "windhover-sim"},
+      {"scenario", options.scenario},
+      {"airframe", config.airframe_name},
+      {"gains", config.gains_name},
+      {"state_source", options.state_source},
+      {"seed", std::to_string(options.seed)}};
+  std::string error;
+  std::unique_ptr<StepUlog> log = StepUlog::open(path, info, params, error);
+  if (!log) std::cerr << "windhover-sim: " << error << "\n";
+  return log;
+}
+
+// Rows the file sink had no room for (the disk did not keep up): the file marks each gap with a
+// dropout message; say so, since the CSV has those rows.
+void report_ulog_drops(const StepUlog& log) {
+  const windhover::hal::posix::UlogSinkCounters c = log.sink_counters();
+  if (c.dropped_messages > 0) {
+    std::cerr << "windhover-sim: log.ulg lost " << c.dropped_messages << " rows in " << c.dropouts
+              << " gaps (the disk did not keep up; log.csv has them)\n";
+  }
 }
 
 }  // namespace
@@ -129,9 +165,29 @@ int main(int argc, char** argv) {
       }
       config.estimate_log_csv = estimate_log;
     }
+    // log.ulg: the same rows as log.csv, for the ULog tools (docs/ulog.md).
+    const std::filesystem::path ulog_path = out_dir / "log.ulg";
+    const std::filesystem::path ulog_tmp = out_dir / "log.ulg.partial";
+    std::unique_ptr<StepUlog> ulog;
+    if (log != nullptr) {
+      ulog = open_step_ulog(ulog_tmp.string(), options, config);
+      if (!ulog) {
+        std::fclose(log);
+        if (estimate_log != nullptr) std::fclose(estimate_log);
+        out.clean_up();
+        return kExitUsage;
+      }
+      config.on_log_row = [&ulog](const StepRecord& r) { ulog->row(r); };
+    }
     catch_stop_signals();
     config.stop_requested = [] { return g_signal != 0; };
     const Summary summary = run_closed_loop(config, log);
+    if (ulog) {
+      std::string error;
+      if (!ulog->close(error)) throw std::runtime_error(error);
+      report_ulog_drops(*ulog);
+      std::filesystem::rename(ulog_tmp, ulog_path);
+    }
     const bool wrote_log = log != nullptr;
     if (log != nullptr) {
       const bool written = std::ferror(log) == 0;
@@ -167,7 +223,7 @@ int main(int argc, char** argv) {
                 << static_cast<double>(summary.steps) / config.rate_hz << " s of " << config.duration_s
                 << " s; the files cover the flight up to there\n";
     }
-    std::cout << "wrote " << (wrote_log ? log_path.string() + " and " : std::string())
+    std::cout << "wrote " << (wrote_log ? log_path.string() + " and " + ulog_path.string() + " and " : std::string())
               << (estimate_log != nullptr ? estimate_path.string() + " and " : std::string())
               << (out_dir / "summary.json").string() << "\n";
     if (signal != 0) {

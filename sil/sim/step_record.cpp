@@ -171,8 +171,12 @@ std::string log_header() {
   return h;
 }
 
-void write_log_row(std::FILE* out, const StepRecord& r) {
-  CsvRow row;
+namespace {
+
+// The columns of log.csv in order (log_header() names them), into any row: the CSV's text row
+// and the ULog topic's packed row are filled by this one list, so the two cannot disagree.
+template <typename Row>
+void fill_row(Row& row, const StepRecord& r) {
   row.add_time(r.t_s);
   row.add(r.position_m);
   row.add(r.velocity_m_s);
@@ -196,7 +200,50 @@ void write_log_row(std::FILE* out, const StepRecord& r) {
   for (bool flag : r.saturation) {
     row.add(flag ? 1.0 : 0.0);
   }
+}
+
+// The ULog row: the time as the topic's uint64 timestamp (microseconds; the CSV prints t_s with
+// 6 decimals, the same number), every other column as the float the CSV prints.
+class UlogRow {
+ public:
+  explicit UlogRow(StepLogPacker& packer) : packer_(packer) {}
+  void add_time(double t_s) { packer_.put(static_cast<std::uint64_t>(std::llround(t_s * 1e6))); }
+  void add(double v) { packer_.put(static_cast<float>(v)); }
+  template <std::size_t N>
+  void add(const std::array<double, N>& values) {
+    for (double v : values) add(v);
+  }
+  void add(const Eigen::Vector3d& v) {
+    for (int i = 0; i < 3; ++i) add(v(i));
+  }
+
+ private:
+  StepLogPacker& packer_;
+};
+
+}  // namespace
+
+void write_log_row(std::FILE* out, const StepRecord& r) {
+  CsvRow row;
+  fill_row(row, r);
   row.write(out);
+}
+
+std::string log_ulog_fields() {
+  std::string fields = "uint64_t timestamp;";
+  const std::string header = log_header();
+  std::size_t at = header.find(',') + 1;  // t_s is the timestamp
+  while (at != 0 && at <= header.size()) {
+    const std::size_t end = header.find(',', at);
+    fields += "float " + header.substr(at, end == std::string::npos ? std::string::npos : end - at) + ";";
+    at = end == std::string::npos ? 0 : end + 1;
+  }
+  return fields;
+}
+
+void pack_log_row(StepLogPacker& packer, const StepRecord& r) {
+  UlogRow row(packer);
+  fill_row(row, r);
 }
 
 }  // namespace windhover::sil

@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include "firmware/log/ulog.hpp"
+
 namespace windhover::sil {
 
 struct Summary;
@@ -73,5 +75,11 @@ class Metrics {
 // Column names of log.csv, in order (tools/plot_figures.py reads them by name).
 [[nodiscard]] std::string log_header();
 void write_log_row(std::FILE* out, const StepRecord& r);
+
+// The same columns as one ULog topic (docs/ulog.md, "Topics"): the format's fields
+// ("uint64_t timestamp;float x_m;..."), and a row packed in that order.
+using StepLogPacker = ulog::Packer<512>;
+[[nodiscard]] std::string log_ulog_fields();
+void pack_log_row(StepLogPacker& packer, const StepRecord& r);
 
 }  // namespace windhover::sil
