@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "firmware/app/dna_server.hpp"
 #include "firmware/app/estimated_state.hpp"
 #include "firmware/app/fc_node.hpp"
 #include "firmware/app/telemetry_record.hpp"
@@ -18,7 +19,8 @@ namespace windhover::boards::linux_board {
 
 using hal::posix::SocketCanPort;
 
-using Node = app::FcNode<SocketCanPort>;
+// With the dynamic node ID allocator (docs/dna.md), attached when --dna-table is given.
+using Node = app::FcNode<SocketCanPort, app::DnaServer>;
 
 // The state input: the plant's VehicleState as the node received it ...
 struct NodeState {

@@ -4,10 +4,14 @@
 //
 //   windhover-fc [--iface vcan0] [--airframe iris] [--gains NAME] [--rate-hz 400] [--esc-rate-hz 400]
 //                [--mission hold|step|figure8|paper] [--lockstep] [--duration-s S] [--log FILE]
-//                [--param-file PATH] [--pilot none|rc] [--rc-node-id 30] [--rc-loss land|hold] ...
+//                [--param-file PATH] [--pilot none|rc] [--rc-node-id 30] [--rc-loss land|hold]
+//                [--dna-table PATH] ...
 // Parameters (docs/parameters.md): the table of every setting is served over the bus; accepted
 // sets are put into force between two steps (service_params()), SAVE/ERASE go to --param-file,
 // and RestartNode re-executes this binary with the same arguments once the loop has stopped.
+// Dynamic node ID allocation (docs/dna.md): with --dna-table the node serves Allocation requests
+// from that table, which is saved between two steps after every new entry (DnaService).
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -22,6 +26,8 @@
 
 #include "boards/linux/fc_board.hpp"
 #include "boards/linux/fc_options.hpp"
+#include "firmware/app/dna_server.hpp"
+#include "firmware/app/dna_table.hpp"
 #include "firmware/app/flight_loop.hpp"
 #include "firmware/app/param_record.hpp"
 #include "firmware/app/params.hpp"
@@ -228,9 +234,64 @@ void service_params(Loop& loop, app::ParamTable& params, Node& node, estimation:
   }
 }
 
+// The allocator's board side (docs/dna.md, "Persistence"): between two steps, as the parameters'
+// SAVE (service_params()), so that the file's fsyncs never fall inside a step: a line for every
+// node ID given out, and the table saved when it gained an entry. A failed save is reported and
+// tried again a second later (loop time) while the table differs from the file.
+class DnaService {
+ public:
+  DnaService(app::DnaServer* server, hal::posix::FileParamStorage* storage) : server_(server), storage_(storage) {}
+
+  void after_step(std::uint64_t now_us) {
+    if (server_ == nullptr) {
+      return;
+    }
+    if (server_->grants() != grants_) {
+      grants_ = server_->grants();
+      const app::DnaGrant& g = server_->last_grant();
+      std::fprintf(stderr, "windhover-fc: dna: node id %d %s unique_id %s\n", g.node_id,
+                   g.known ? "given again to the known" : "allocated to", hal::posix::unique_id_hex(g.unique_id).c_str());
+    }
+    if (!server_->table_changed() || now_us < retry_at_us_) {
+      return;
+    }
+    const hal::StorageResult r = app::save_dna_table(server_->table(), *storage_);
+    if (r == hal::StorageResult::kOk) {
+      server_->mark_saved();
+      std::fprintf(stderr, "windhover-fc: dna: table saved to %s (%zu entries)\n", storage_->path().c_str(),
+                   server_->table().size());
+    } else {
+      std::fprintf(stderr, "windhover-fc: dna: saving the table to %s failed: %s (%s); trying again in 1 s\n",
+                   storage_->path().c_str(), hal::to_string(r), storage_->describe_error().c_str());
+      retry_at_us_ = now_us + 1'000'000U;
+    }
+  }
+
+  void report() const {
+    if (server_ == nullptr) {
+      return;
+    }
+    const app::DnaServerCounters& c = server_->counters();
+    std::fprintf(stderr,
+                 "  dna: %zu entries%s; %llu requests, %llu allocated, %llu known, %llu stage timeouts, %llu unexpected "
+                 "stage, %llu malformed, %llu from other allocators, %llu without a free id\n",
+                 server_->table().size(), server_->table_changed() ? " (not saved)" : "",
+                 static_cast<unsigned long long>(c.requests), static_cast<unsigned long long>(c.allocations),
+                 static_cast<unsigned long long>(c.known), static_cast<unsigned long long>(c.stage_timeouts),
+                 static_cast<unsigned long long>(c.unexpected_stage), static_cast<unsigned long long>(c.malformed),
+                 static_cast<unsigned long long>(c.non_anonymous), static_cast<unsigned long long>(c.no_free_id));
+  }
+
+ private:
+  app::DnaServer* server_;
+  hal::posix::FileParamStorage* storage_;
+  std::uint64_t grants_{0};
+  std::uint64_t retry_at_us_{0};
+};
+
 template <typename Clock, typename State>
 int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State state, app::ParamTable& params,
-        estimation::Eskf* filter, hal::posix::FileParamStorage* storage, std::FILE* log_file) {
+        estimation::Eskf* filter, hal::posix::FileParamStorage* storage, std::FILE* log_file, DnaService& dna) {
   const control::VehicleParams<float>& airframe = params.active().airframe;
   const control::ControllerConfig& gains = params.active().controller;
   hal::posix::StreamTelemetry<app::TelemetryRecord> telemetry(stderr, &print_record);
@@ -268,11 +329,13 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
     log.row(*loop, node.last_state_sequence(), loop->last_check() == app::SampleCheck::kFresh &&
                                                     loop->safety().mode() == app::FlightMode::kArmed);
     service_params(*loop, params, node, filter, storage);
+    dna.after_step(board.clock.now_ns() / 1000U);
   });
   // Stop the motors on the way out, whatever the state: one last safe command.
   node.write(hal::EscCommand{});
   log.close();
   print_exit_report(*loop, node, can);
+  dna.report();
   return 0;
 }
 
@@ -313,6 +376,41 @@ bool load_param_file(app::ParamTable& params, hal::posix::FileParamStorage& stor
     std::fprintf(stderr, "windhover-fc: parameters loaded from %s: %zu parameters, %d differ from the defaults\n", path,
                  params.size(), differ);
   }
+  return true;
+}
+
+// At start with --dna-table (docs/dna.md, "Persistence"): the stored table, if the file holds a
+// whole one. A missing file is the first run; a corrupt one is reported (the file and what is
+// wrong) and the allocator starts with an empty table, the file left as it is until the next new
+// entry replaces it: nodes then get their preferred IDs again, so refusing to start would only
+// keep every node on the bus without one. Only a folder that cannot be written stops the start.
+bool load_dna_file(app::DnaServer& server, hal::posix::FileParamStorage& storage) {
+  const char* path = storage.path().c_str();
+  if (::access(storage.folder().c_str(), W_OK) != 0) {
+    std::fprintf(stderr, "windhover-fc: --dna-table %s: cannot write to its folder %s: %s\n", path,
+                 storage.folder().c_str(), std::strerror(errno));
+    return false;
+  }
+  struct stat st{};
+  if (::stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+    std::fprintf(stderr, "windhover-fc: --dna-table %s is a folder; give the path of a file in it (e.g. %s/dna.bin)\n",
+                 path, path);
+    return false;
+  }
+  app::DnaTable table;
+  const app::DnaLoadResult r = app::load_dna_table(table, storage);
+  if (r.storage == hal::StorageResult::kEmpty) {
+    std::fprintf(stderr, "windhover-fc: dna: %s does not exist yet, starting with an empty table (the first allocation writes it)\n", path);
+  } else if (r.storage != hal::StorageResult::kOk) {
+    std::fprintf(stderr, "windhover-fc: dna: cannot read %s (%s: %s); starting with an empty table\n", path,
+                 hal::to_string(r.storage), storage.describe_error().c_str());
+  } else if (r.record != app::DnaRecordStatus::kOk) {
+    std::fprintf(stderr, "windhover-fc: dna: %s is %s; starting with an empty table (the next allocation replaces the file)\n",
+                 path, app::to_string(r.record));
+  } else {
+    std::fprintf(stderr, "windhover-fc: dna: table loaded from %s: %zu entries\n", path, table.size());
+  }
+  server.replace_table(table);
   return true;
 }
 
@@ -374,6 +472,14 @@ int main(int argc, char** argv) {
   } else {
     std::fprintf(stderr, "windhover-fc: no --param-file: parameters set over the bus last until exit (SAVE is refused)\n");
   }
+  static app::DnaServer dna_server(static_cast<std::uint8_t>(o.node_id));
+  std::optional<hal::posix::FileParamStorage> dna_storage;
+  if (!o.dna_table.empty()) {
+    dna_storage.emplace(o.dna_table);
+    if (!load_dna_file(dna_server, *dna_storage)) {
+      return 2;
+    }
+  }
   SocketCanPort can;
   const hal::posix::CanOpenResult opened = can.open(o.iface.c_str());
   if (!opened.ok()) {
@@ -421,6 +527,11 @@ int main(int argc, char** argv) {
   static Node node(can, node_config);
   node.attach_params(params);
   hal::posix::FileParamStorage* store = storage ? &*storage : nullptr;
+  DnaService dna(dna_storage ? &dna_server : nullptr, dna_storage ? &*dna_storage : nullptr);
+  if (dna_storage) {
+    node.attach_allocator(dna_server);
+    std::fprintf(stderr, "windhover-fc: dynamic node ID allocator on (docs/dna.md), table %s\n", dna_storage->path().c_str());
+  }
   std::fprintf(stderr, "windhover-fc: node %d on %s, airframe %s, gains %s, %s at %.0f Hz, RawCommand at %.0f Hz, mission %s\n",
                o.node_id, o.iface.c_str(), o.airframe.c_str(), o.gains.c_str(), o.lockstep ? "lockstep" : "real time",
                o.rate_hz, static_cast<double>(node_config.esc_rate_hz), mission_name(o.mission));
@@ -451,17 +562,17 @@ int main(int argc, char** argv) {
                  o.sensor_node_id, o.gnss_origin ? "given" : "the first 3-D fix");
     if (o.lockstep) {
       return restart_if_asked(
-          fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), state, params, &filter, store, log_file),
+          fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), state, params, &filter, store, log_file, dna),
           node, argv);
     }
-    return restart_if_asked(fly(o, can, node, hal::posix::MonotonicClock{}, state, params, &filter, store, log_file),
+    return restart_if_asked(fly(o, can, node, hal::posix::MonotonicClock{}, state, params, &filter, store, log_file, dna),
                             node, argv);
   }
   if (o.lockstep) {
     return restart_if_asked(fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), NodeState{&node}, params,
-                                nullptr, store, log_file),
+                                nullptr, store, log_file, dna),
                             node, argv);
   }
   return restart_if_asked(
-      fly(o, can, node, hal::posix::MonotonicClock{}, NodeState{&node}, params, nullptr, store, log_file), node, argv);
+      fly(o, can, node, hal::posix::MonotonicClock{}, NodeState{&node}, params, nullptr, store, log_file, dna), node, argv);
 }

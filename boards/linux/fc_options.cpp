@@ -102,6 +102,10 @@ std::string fc_usage() {
          "                        airframe and gains and --rate-hz, --stale-limit-periods), written by\n"
          "                        SAVE, removed by ERASE (default: none, nothing is persisted and SAVE\n"
          "                        is refused); its folder must exist\n"
+         "  --dna-table PATH      run the dynamic node ID allocator (uavcan.protocol.dynamic_node_id,\n"
+         "                        docs/dna.md) with its unique_id -> node ID table in PATH: loaded at\n"
+         "                        start, saved after every new entry (default: none, no allocator);\n"
+         "                        its folder must exist\n"
          "  --help                this text\n";
 }
 
@@ -182,6 +186,11 @@ FcOptions parse_fc_options(const std::vector<std::string>& args) {
       if (o.param_file.empty()) {
         throw FcUsageError("--param-file needs a path, got ''");
       }
+    } else if (a == "--dna-table") {
+      o.dna_table = value();
+      if (o.dna_table.empty()) {
+        throw FcUsageError("--dna-table needs a path, got ''");
+      }
     } else if (a == "--no-arm") {
       o.arm = false;
       o.arm_given = true;
@@ -227,6 +236,9 @@ FcOptions parse_fc_options(const std::vector<std::string>& args) {
   }
   if (o.node_id == o.sensor_node_id) {
     throw FcUsageError("--node-id and --sensor-node-id must differ (both " + std::to_string(o.node_id) + ")");
+  }
+  if (!o.dna_table.empty() && o.dna_table == o.param_file) {
+    throw FcUsageError("--dna-table and --param-file must name different files (both " + o.dna_table + ")");
   }
   if (o.pilot_rc && o.arm_given) {
     throw FcUsageError("--no-arm and --arm-after-s belong to the automatic arming; with --pilot rc the pilot's "

@@ -53,6 +53,9 @@ struct FcOptions {
   // --param-file: where SAVE writes the parameters and where they are loaded from at start;
   // empty (the default): nothing is persisted, SAVE and ERASE are refused (docs/parameters.md).
   std::string param_file;
+  // --dna-table: runs the dynamic node ID allocator (docs/dna.md) with its table in this file
+  // (loaded at start, saved after each new entry); empty (the default): no allocator.
+  std::string dna_table;
   // Flying with a pilot (docs/pilot.md): --pilot rc takes RCInput from --rc-node-id, arms by its
   // switch and flies what its mode switch selects; the default (none) arms by itself (AutoArm)
   // and flies --mission, as every SIL run without a pilot does.

@@ -9,6 +9,9 @@
 //             dronecan.sensors.rc.RCInput -> the pilot input (latest_pilot()), from the configured
 //             RC receiver node only, through the channel mapping (rc_mapping.hpp, docs/pilot.md)
 //             uavcan.protocol.GetNodeInfo -> answered
+//             uavcan.protocol.dynamic_node_id.Allocation -> the allocator, when the board has one
+//             (dna_server.hpp, docs/dna.md), whose replies the node broadcasts; NodeStatus tells
+//             it which node IDs are in use
 //             uavcan.protocol.param.GetSet, param.ExecuteOpcode, RestartNode, GetTransportStats ->
 //             answered (the parameter services, docs/parameters.md; handle_param_service())
 //   sends     uavcan.equipment.esc.RawCommand at esc_rate_hz (<= the loop rate)
@@ -24,6 +27,7 @@
 #include <optional>
 #include <string_view>
 #include <cstdint>
+#include <type_traits>
 
 #include "firmware/app/dronecan_node.hpp"
 #include "firmware/app/gnss_local.hpp"
@@ -31,6 +35,7 @@
 #include "firmware/app/rc_mapping.hpp"
 #include "firmware/app/sample_queue.hpp"
 #include "firmware/app/sensor_messages.hpp"
+#include "firmware/protocol/messages/dynamic_node_id_allocation.hpp"
 #include "firmware/protocol/messages/get_transport_stats.hpp"
 #include "firmware/protocol/messages/param_execute_opcode.hpp"
 #include "firmware/protocol/messages/param_get_set.hpp"
@@ -91,7 +96,11 @@ struct FcSensorQueues {
   SampleQueue<hal::ExtPositionSample, 8> ext;
 };
 
-template <hal::CanPort Can>
+// The allocator of a node without one (FcNode's default): Allocation transfers are dropped.
+struct NoAllocator {};
+
+// Allocator: NoAllocator, or a DnaServer (dna_server.hpp) attached with attach_allocator().
+template <hal::CanPort Can, typename Allocator = NoAllocator>
 class FcNode {
  public:
   static constexpr std::array kAcceptedTypes{dronecan::accepted_type_of<dronecan::VehicleState>(),
@@ -108,7 +117,8 @@ class FcNode {
                                              dronecan::accepted_type_of<dronecan::ParamExecuteOpcodeRequest>(),
                                              dronecan::accepted_type_of<dronecan::RestartNodeRequest>(),
                                              dronecan::accepted_type_of<dronecan::GetTransportStatsRequest>(),
-                                             dronecan::accepted_type_of<dronecan::RcInput>()};
+                                             dronecan::accepted_type_of<dronecan::RcInput>(),
+                                             dronecan::accepted_type_of<dronecan::DynamicNodeIdAllocation>()};
   // The largest accepted payload (a GetSet request with a 128-byte string and a 92-byte name; Fix2
   // with both covariances and its ECEF solution is 2 bytes less).
   static constexpr std::size_t kMaxPayloadBytes =
@@ -140,7 +150,11 @@ class FcNode {
       const std::uint64_t t = config_.use_frame_timestamps && frame.timestamp_us != 0 ? frame.timestamp_us : now_us;
       const dronecan::RxResult r = receiver_.receive(frame, t);
       if (r.status == dronecan::RxStatus::kDelivered) {
-        dispatch(r.transfer, t);
+        // The allocation's timing is the allocatee's wall clock, also in lockstep: the frame's
+        // reception time when the driver stamps it (docs/dna.md, "Timing").
+        if (!take_allocation(r.transfer, frame.timestamp_us != 0 ? frame.timestamp_us : now_us)) {
+          dispatch(r.transfer, t);
+        }
       }
     }
     (void)receiver_.expire(now_us);
@@ -236,7 +250,29 @@ class FcNode {
   // A RestartNode request was accepted and answered: the board restarts between steps.
   [[nodiscard]] bool restart_requested() const { return restart_requested_; }
 
+  // ---- Dynamic node ID allocation (docs/dna.md): the board's allocator, if it runs one.
+  void attach_allocator(Allocator& allocator) { allocator_ = &allocator; }
+
  private:
+  static constexpr bool kHasAllocator = !std::is_same_v<Allocator, NoAllocator>;
+
+  // An Allocation message to the allocator, and its reply to the bus; true if `t` was one
+  // (without an allocator they are dropped, not counted: a node asking for an ID is no error).
+  bool take_allocation(const dronecan::RxTransfer& t, std::uint64_t wall_us) {
+    if (t.kind != dronecan::TransferKind::kMessage || t.data_type_id != dronecan::DynamicNodeIdAllocation::kDataTypeId) {
+      return false;
+    }
+    if constexpr (kHasAllocator) {
+      dronecan::DynamicNodeIdAllocation m;
+      if (allocator_ != nullptr && decode_or_count(t, m)) {
+        if (const auto reply = allocator_->on_allocation(t.source_node_id, m, wall_us)) {
+          (void)core_.publish(*reply, kPriorityStatus);
+        }
+      }
+    }
+    return true;
+  }
+
   static dronecan::ReceiverConfig receiver_config(const FcNodeConfig& c) {
     dronecan::ReceiverConfig r;
     r.accepted_types = kAcceptedTypes;
@@ -295,7 +331,13 @@ class FcNode {
       }
       take_sensor(t, time_us);
     }
-    // NodeStatus of other nodes: accepted (no error counted), nothing to do with it here.
+    // NodeStatus of other nodes: accepted (no error counted); the allocator keeps their IDs.
+    if constexpr (kHasAllocator) {
+      if (allocator_ != nullptr && t.data_type_id == dronecan::NodeStatus::kDataTypeId &&
+          t.kind == dronecan::TransferKind::kMessage) {
+        allocator_->on_node_status(t.source_node_id);
+      }
+    }
   }
 
   static constexpr bool is_sensor_type(std::uint16_t id) {
@@ -581,6 +623,7 @@ class FcNode {
   std::uint8_t opcode_{0};
   ServiceRequestHeader opcode_from_{};
   bool restart_requested_{false};
+  Allocator* allocator_{nullptr};
 };
 
 }  // namespace windhover::app

@@ -1,5 +1,5 @@
 # The plant as a DroneCAN node on SocketCAN: windhover-plant (ESCs and state sensors of the SIL).
-add_executable(windhover-plant plant_main.cpp)
+add_executable(windhover-plant plant_main.cpp plant_dna.cpp)
 target_link_libraries(windhover-plant PRIVATE windhover_sim windhover_app windhover_hal_linux_can windhover_hal_linux
   windhover_dronecan windhover_build_revision)
 windhover_strict_warnings(windhover-plant)

@@ -24,6 +24,7 @@
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
 #include "sil/can/esc_emulator.hpp"
+#include "sil/can/plant_dna.hpp"
 #include "sil/config/json_fields.hpp"
 #include "sil/plant/raw_sensors.hpp"
 #include "sil/sim/plant_harness.hpp"
@@ -42,6 +43,7 @@ struct PlantOptions {
   SimOptions sim;
   std::string iface{"vcan0"};
   int node_id{20};
+  bool node_id_auto{false};  // --node-id auto[:N]: node_id is the preferred one (sil/can/plant_dna.hpp)
   int fc_node_id{10};
   std::optional<app::UniqueId> unique_id;  // --unique-id; unset: from the host (hal/linux/host_identity.hpp)
   bool lockstep{false};
@@ -63,7 +65,8 @@ std::string plant_usage() {
          "\n"
          "CAN options:\n"
          "  --iface NAME          CAN interface (default vcan0)\n"
-         "  --node-id N           this node's id, 1 to 127 (default 20)\n"
+         "  --node-id N           this node's id, 1 to 127 (default 20); auto or auto:N: asks the bus's\n"
+         "                        allocator for one, preferring N (default 20), for up to --arm-timeout-s (docs/dna.md)\n"
          "  --fc-node-id N        the flight controller whose RawCommand and ArmingStatus are obeyed (default 10)\n" +
          hal::posix::unique_id_option_help() +
          "  --lockstep            one plant step per RawCommand (windhover-fc --lockstep)\n"
@@ -113,7 +116,9 @@ PlantOptions parse_plant_options(const std::vector<std::string>& args) {
     if (a == "--iface") {
       o.iface = value();
     } else if (a == "--node-id") {
-      o.node_id = whole(1, 127);
+      const PlantNodeIdOption id = parse_plant_node_id(a, value());
+      o.node_id = id.node_id;
+      o.node_id_auto = id.automatic;
     } else if (a == "--fc-node-id") {
       o.fc_node_id = whole(1, 127);
     } else if (a == "--unique-id") {
@@ -388,8 +393,17 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
 
   PlantHarness vehicle(cfg);
+  // With an allocated id the unique_id cannot depend on it: it is hashed with node id 0 (docs/dna.md).
   const hal::posix::HostUniqueId unique_id =
-      hal::posix::host_unique_id(PlantNode::kName, static_cast<std::uint8_t>(o.node_id), o.unique_id);
+      hal::posix::host_unique_id(PlantNode::kName, static_cast<std::uint8_t>(o.node_id_auto ? 0 : o.node_id), o.unique_id);
+  if (o.node_id_auto) {
+    const std::optional<std::uint8_t> id = allocate_plant_node_id(can, unique_id.id, static_cast<std::uint8_t>(o.node_id),
+                                                                  o.arm_timeout_s, g_stop);
+    if (!id) {
+      return 1;
+    }
+    o.node_id = *id;
+  }
   auto node = std::make_unique<PlantNode>(can, o, unique_id.id, vehicle.truth());
   const double dt_s = 1.0 / cfg.rate_hz;
   const auto period_ns = static_cast<std::uint64_t>(1e9 / cfg.rate_hz);

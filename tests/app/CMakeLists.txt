@@ -54,3 +54,11 @@ windhover_add_gtest(app_params_test
   LIBS windhover_app windhover_hal_memory windhover_sim windhover_dronecan
   LABELS app)
 target_compile_definitions(app_params_test PRIVATE WINDHOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Dynamic node ID allocation (docs/dna.md): the allocator's logic, its table and stored form (in
+# memory and in a file), and the whole exchange between FcNode's allocator and allocatees over
+# memory CAN ports through the codec and the transfer layer.
+windhover_add_gtest(app_dna_test
+  SOURCES dna_server_test.cpp dna_table_test.cpp dna_exchange_test.cpp
+  LIBS windhover_app windhover_hal_memory windhover_hal_linux_params windhover_dronecan
+  LABELS app)
