@@ -5,6 +5,7 @@
 # under CI=true, where that is a failure.
 #
 #   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | estimate | estimate-outdoor | raw-rate | esc-stop | realtime | params | pilot
+#                                             | dna
 set -u -o pipefail
 build=$1 case=$2
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -310,6 +311,96 @@ PY
     n=$(grep -c "src=30 rc.RCInput" "$out/decoded.txt")
     echo "rc.RCInput from node 30: $n transfers decoded"
     [ "$n" -ge 300 ] || fail "only $n RCInput transfers decoded (50 Hz for 7 s)"
+    ;;
+  dna)
+    # Dynamic node ID allocation (docs/dna.md), lockstep. 1: windhover-fc --dna-table on a fresh
+    # table, windhover-plant --node-id auto gets 20 (its preferred id) over vcan0 and the flight
+    # runs. 2: windhover-fc restarted on the same table (--no-arm, it only serves) gives a
+    # restarted plant 20 again, and again after one more plant restart; a plant with another
+    # unique_id preferring 20 gets 21. Every Allocation frame decodes with windhover-candump, and
+    # the plant sends nothing but anonymous requests until it has its id.
+    b=$build
+    tbl="$out/dna.bin"
+    (cd "$out" && exec candump -l -r 33554432 vcan0 2>"$out/candump.txt") &
+    candump_pid=$!
+    sleep 0.3
+    "$b/boards/linux/windhover-fc" --lockstep --rate-hz 400 --duration-s 3 --telemetry-every 0 --dna-table "$tbl" \
+      2>"$out/fc1.txt" &
+    fc=$!
+    sleep 0.3
+    "$b/sil/can/windhover-plant" --lockstep --scenario hover --rate-hz 400 --duration-s 60 --node-id auto \
+      2>"$out/plant1.txt" &
+    plant=$!
+    wait $fc; fc_status=$?
+    kill -INT $plant 2>/dev/null; wait $plant; plant_status=$?
+    [ $fc_status -eq 0 ] || { cat "$out/fc1.txt"; fail "windhover-fc exited $fc_status"; }
+    [ $plant_status -eq 0 ] || { cat "$out/plant1.txt"; fail "windhover-plant exited $plant_status"; }
+    grep "allocated\|dna:" "$out/plant1.txt" "$out/fc1.txt"
+    grep -q "windhover-plant: node id 20 allocated by node 10 " "$out/plant1.txt" || fail "the plant did not get node 20"
+    grep -q "windhover-plant: node 20 on vcan0" "$out/plant1.txt" || fail "the plant did not start as node 20"
+    grep -q "dna: node id 20 allocated to unique_id " "$out/fc1.txt" || fail "the allocator did not log the allocation"
+    grep -q "dna: table saved to $tbl (1 entries)" "$out/fc1.txt" || fail "the table was not saved"
+    [ "$(stat -c %s "$tbl")" -eq 33 ] || fail "the table file is $(stat -c %s "$tbl") bytes, not 33 (one entry)"
+    # The flight ran: armed, fed by the plant's states, no failsafe.
+    grep -q " 0 failsafes" "$out/fc1.txt" || { cat "$out/fc1.txt"; fail "the controller failed safe"; }
+    states=$(sed -n 's/.*node: \([0-9]*\) states.*/\1/p' "$out/fc1.txt")
+    echo "flight after the allocation: $states states"
+    [ -n "$states" ] && [ "$states" -ge 1150 ] || fail "only ${states:-?} states for 3 s at 400 Hz"
+    grep -q "steps (.*); RawCommand [1-9]" "$out/plant1.txt" || fail "the plant took no RawCommand: $(tail -1 "$out/plant1.txt")"
+
+    "$b/boards/linux/windhover-fc" --lockstep --no-arm --rate-hz 400 --telemetry-every 0 --dna-table "$tbl" \
+      2>"$out/fc2.txt" &
+    fc=$!
+    sleep 0.3
+    # Starts a plant with --node-id auto and the extra options, waits for its allocation, stops it.
+    allocate() {  # allocate LOG [options]
+      local log=$1; shift
+      "$b/sil/can/windhover-plant" --lockstep --scenario hover --rate-hz 400 --duration-s 60 --arm-timeout-s 30 "$@" \
+        2>"$log" &
+      local p=$!
+      for _ in $(seq 1 100); do grep -q "allocated by node" "$log" && break; sleep 0.1; done
+      kill -INT $p 2>/dev/null; wait $p
+      grep -o "node id [0-9]* allocated by node [0-9]*" "$log" || { cat "$log"; fail "no allocation in 10 s"; }
+    }
+    allocate "$out/plant2.txt" --node-id auto | grep -q "node id 20 allocated by node 10" || fail "restarted plant: not 20"
+    allocate "$out/plant3.txt" --node-id auto:20 | grep -q "node id 20 allocated by node 10" || fail "plant again: not 20"
+    allocate "$out/plant4.txt" --node-id auto:20 --unique-id 00112233445566778899aabbccddeeff |
+      grep -q "node id 21 allocated by node 10" || fail "another unique_id preferring 20 did not get 21"
+    kill -TERM $fc; wait $fc
+    grep "dna:" "$out/fc2.txt"
+    grep -q "dna: table loaded from $tbl: 1 entries" "$out/fc2.txt" || fail "the restarted fc did not load the table"
+    [ "$(grep -c "dna: node id 20 given again to the known unique_id" "$out/fc2.txt")" -eq 2 ] ||
+      fail "the restarted fc did not give 20 again twice"
+    grep -q "dna: node id 21 allocated to unique_id 00112233445566778899aabbccddeeff" "$out/fc2.txt" || fail "no 21"
+    [ "$(stat -c %s "$tbl")" -eq 50 ] || fail "the table file is $(stat -c %s "$tbl") bytes, not 50 (two entries)"
+
+    sleep 0.3; kill -INT $candump_pid 2>/dev/null; wait $candump_pid 2>/dev/null
+    mv "$out"/candump-*.log "$out/candump.log"
+    "$b/tools/candump/windhover-candump" "$out/candump.log" >"$out/decoded.txt" || fail "windhover-candump"
+    req=$(grep -c "src=anon dynamic_node_id.Allocation " "$out/decoded.txt")
+    rep=$(grep -c "src=10 dynamic_node_id.Allocation " "$out/decoded.txt")
+    echo "dynamic_node_id.Allocation decoded: $req anonymous requests, $rep replies from node 10"
+    [ "$req" -ge 12 ] && [ "$rep" -ge 12 ] || fail "four allocations take 3 requests and 3 replies each"
+    grep -q "src=10 dynamic_node_id.Allocation tid=[0-9]* node_id=20 first_part_of_unique_id=false unique_id=[0-9A-F]\{32\}$" \
+      "$out/decoded.txt" || fail "no decoded reply granting node 20 with the whole unique_id"
+    grep -q "src=10 dynamic_node_id.Allocation tid=[0-9]* node_id=21 .* unique_id=00112233445566778899AABBCCDDEEFF$" \
+      "$out/decoded.txt" || fail "no decoded reply granting node 21"
+    # Until the first grant of node 20, nothing from node 20: the plant sends only anonymous requests.
+    $py - "$out/candump.log" <<'PY' || fail "the plant sent more than anonymous requests before it had an id"
+import sys
+frames = [l.split()[2].split("#") for l in open(sys.argv[1]) if "#" in l]
+ids = [(int(i, 16), d) for i, d in frames]
+src = lambda i: i & 0x7F
+msg = lambda i: not (i >> 7) & 1
+anon = [k for k, (i, d) in enumerate(ids) if msg(i) and src(i) == 0]
+first20 = next(k for k, (i, d) in enumerate(ids) if msg(i) and src(i) == 20)
+assert anon and anon[0] < first20, "no anonymous request before the plant's first frame as node 20"
+# The grant: the first frame of node 10's 3-frame reply (CRC in bytes 0-1, then node_id << 1).
+grant = next(k for k, (i, d) in enumerate(ids) if msg(i) and src(i) == 10 and (i >> 8) & 0xFFFF == 1
+             and len(d) == 16 and int(d[14:16], 16) & 0xC0 == 0x80 and int(d[4:6], 16) >> 1 == 20)
+assert grant < first20, f"node 20's first frame (#{first20}) before the grant (#{grant})"
+print(f"{len(anon)} anonymous frames; the first frame from node 20 (#{first20}) follows the grant (#{grant})")
+PY
     ;;
   *) echo "unknown case '$case'"; exit 2 ;;
 esac
