@@ -234,6 +234,9 @@ void service_params(Loop& loop, app::ParamTable& params, Node& node, estimation:
   }
 }
 
+// "1 entry", "2 entries" (the allocator's log lines).
+std::string entries(std::size_t n) { return std::to_string(n) + (n == 1 ? " entry" : " entries"); }
+
 // The allocator's board side (docs/dna.md, "Persistence"): between two steps, as the parameters'
 // SAVE (service_params()), so that the file's fsyncs never fall inside a step: a line for every
 // node ID given out, and the table saved when it gained an entry. A failed save is reported and
@@ -258,8 +261,8 @@ class DnaService {
     const hal::StorageResult r = app::save_dna_table(server_->table(), *storage_);
     if (r == hal::StorageResult::kOk) {
       server_->mark_saved();
-      std::fprintf(stderr, "windhover-fc: dna: table saved to %s (%zu entries)\n", storage_->path().c_str(),
-                   server_->table().size());
+      std::fprintf(stderr, "windhover-fc: dna: table saved to %s (%s)\n", storage_->path().c_str(),
+                   entries(server_->table().size()).c_str());
     } else {
       std::fprintf(stderr, "windhover-fc: dna: saving the table to %s failed: %s (%s); trying again in 1 s\n",
                    storage_->path().c_str(), hal::to_string(r), storage_->describe_error().c_str());
@@ -273,9 +276,9 @@ class DnaService {
     }
     const app::DnaServerCounters& c = server_->counters();
     std::fprintf(stderr,
-                 "  dna: %zu entries%s; %llu requests, %llu allocated, %llu known, %llu stage timeouts, %llu unexpected "
+                 "  dna: %s%s; %llu requests, %llu allocated, %llu known, %llu stage timeouts, %llu unexpected "
                  "stage, %llu malformed, %llu from other allocators, %llu without a free id\n",
-                 server_->table().size(), server_->table_changed() ? " (not saved)" : "",
+                 entries(server_->table().size()).c_str(), server_->table_changed() ? " (not saved)" : "",
                  static_cast<unsigned long long>(c.requests), static_cast<unsigned long long>(c.allocations),
                  static_cast<unsigned long long>(c.known), static_cast<unsigned long long>(c.stage_timeouts),
                  static_cast<unsigned long long>(c.unexpected_stage), static_cast<unsigned long long>(c.malformed),
@@ -408,7 +411,7 @@ bool load_dna_file(app::DnaServer& server, hal::posix::FileParamStorage& storage
     std::fprintf(stderr, "windhover-fc: dna: %s is %s; starting with an empty table (the next allocation replaces the file)\n",
                  path, app::to_string(r.record));
   } else {
-    std::fprintf(stderr, "windhover-fc: dna: table loaded from %s: %zu entries\n", path, table.size());
+    std::fprintf(stderr, "windhover-fc: dna: table loaded from %s: %s\n", path, entries(table.size()).c_str());
   }
   server.replace_table(table);
   return true;

@@ -339,7 +339,7 @@ PY
     grep -q "windhover-plant: node id 20 allocated by node 10 " "$out/plant1.txt" || fail "the plant did not get node 20"
     grep -q "windhover-plant: node 20 on vcan0" "$out/plant1.txt" || fail "the plant did not start as node 20"
     grep -q "dna: node id 20 allocated to unique_id " "$out/fc1.txt" || fail "the allocator did not log the allocation"
-    grep -q "dna: table saved to $tbl (1 entries)" "$out/fc1.txt" || fail "the table was not saved"
+    grep -q "dna: table saved to $tbl (1 entry)" "$out/fc1.txt" || fail "the table was not saved"
     [ "$(stat -c %s "$tbl")" -eq 33 ] || fail "the table file is $(stat -c %s "$tbl") bytes, not 33 (one entry)"
     # The flight ran: armed, fed by the plant's states, no failsafe.
     grep -q " 0 failsafes" "$out/fc1.txt" || { cat "$out/fc1.txt"; fail "the controller failed safe"; }
@@ -368,7 +368,7 @@ PY
       grep -q "node id 21 allocated by node 10" || fail "another unique_id preferring 20 did not get 21"
     kill -TERM $fc; wait $fc
     grep "dna:" "$out/fc2.txt"
-    grep -q "dna: table loaded from $tbl: 1 entries" "$out/fc2.txt" || fail "the restarted fc did not load the table"
+    grep -q "dna: table loaded from $tbl: 1 entry$" "$out/fc2.txt" || fail "the restarted fc did not load the table"
     [ "$(grep -c "dna: node id 20 given again to the known unique_id" "$out/fc2.txt")" -eq 2 ] ||
       fail "the restarted fc did not give 20 again twice"
     grep -q "dna: node id 21 allocated to unique_id 00112233445566778899aabbccddeeff" "$out/fc2.txt" || fail "no 21"
