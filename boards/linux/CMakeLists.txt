@@ -7,7 +7,7 @@ target_link_libraries(windhover_fc_options PUBLIC windhover_compiled_settings wi
 windhover_strict_warnings(windhover_fc_options)
 
 add_executable(windhover-fc fc_main.cpp)
-target_link_libraries(windhover-fc PRIVATE windhover_fc_options windhover_app windhover_estimation windhover_hal_linux windhover_hal_linux_params windhover_dronecan
+target_link_libraries(windhover-fc PRIVATE windhover_fc_options windhover_app windhover_estimation windhover_hal_linux windhover_hal_linux_params windhover_hal_linux_ulog windhover_dronecan
   windhover_build_revision)
 windhover_strict_warnings(windhover-fc)
 install(TARGETS windhover-fc)

@@ -31,6 +31,8 @@
 #include "firmware/app/flight_loop.hpp"
 #include "firmware/app/param_record.hpp"
 #include "firmware/app/params.hpp"
+#include "boards/linux/fc_step_columns.hpp"
+#include "boards/linux/fc_ulog.hpp"
 #include "hal/linux/file_param_storage.hpp"
 #include "hal/linux/host_identity.hpp"
 #include "hal/linux/realtime.hpp"
@@ -117,19 +119,20 @@ class PilotEvents {
 };
 
 // One row per step of the controller's side of the flight, joined with the plant's log on the
-// state sequence by windhover-sil-report.
+// state sequence by windhover-sil-report. Its columns are fc_step_columns.hpp's list, which the
+// ULog file's windhover_fc_step also takes.
 class StepLog {
  public:
-  explicit StepLog(std::FILE* out) : out_(out) {
+  template <typename Loop>
+  StepLog(std::FILE* out, const Loop& loop) : out_(out) {
     if (out_ != nullptr) {
       std::setvbuf(out_, nullptr, _IOFBF, 1 << 20);
-      std::fprintf(out_,
-                   "seq,mode,x_ref_m,y_ref_m,z_ref_m,yaw_ref_rad,roll_ref_rad,pitch_ref_rad,"
-                   "U1_demand_Nm,U2_demand_Nm,U3_demand_Nm,U4_demand_N,F1_hat,F2_hat,F3_hat,F4_hat,F5_hat,F6_hat,"
-                   "theta_hat_roll,theta_hat_pitch,theta_hat_yaw,m_hat_z,m_hat_x,m_hat_y,"
-                   "eta_hat_roll,eta_hat_pitch,eta_hat_yaw,eta_hat_z,eta_hat_x,eta_hat_y,S_roll,S_pitch,S_yaw,S_z,S_x,S_y,"
-                   "omega1_cmd,omega2_cmd,omega3_cmd,omega4_cmd,sat_roll,sat_pitch,sat_yaw,sat_thrust,tilt_limited,"
-                   "esc1,esc2,esc3,esc4,mission_offset_x_m,mission_offset_y_m,mission_offset_z_m\n");
+      bool first = true;
+      fc::for_each_step_column(loop, 0, [&](const char* name, auto) {
+        std::fprintf(out_, first ? "%s" : ",%s", name);
+        first = false;
+      });
+      std::fputc('\n', out_);
     }
   }
   template <typename Loop>
@@ -137,25 +140,12 @@ class StepLog {
     if (out_ == nullptr || !flew) {
       return;
     }
-    const control::CascadeStatus& st = loop.cascade().status();
-    const control::CascadeOutput& out = loop.cascade().output();
-    const control::Setpoint& sp = loop.setpoint();
-    std::fprintf(out_, "%u,%d,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g", seq, static_cast<int>(loop.safety().mode()),
-                 static_cast<double>(sp.x.pos), static_cast<double>(sp.y.pos), static_cast<double>(sp.z.pos),
-                 static_cast<double>(sp.yaw.pos), static_cast<double>(st.attitude_ref_rad(0)),
-                 static_cast<double>(st.attitude_ref_rad(1)));
-    std::fprintf(out_, ",%.7g,%.7g,%.7g,%.7g", static_cast<double>(out.demand.roll_Nm),
-                 static_cast<double>(out.demand.pitch_Nm), static_cast<double>(out.demand.yaw_Nm),
-                 static_cast<double>(out.demand.thrust_N));
-    for (float f : st.disturbance_estimate) std::fprintf(out_, ",%.7g", static_cast<double>(f));
-    for (const auto& c : st.channel) std::fprintf(out_, ",%.7g", static_cast<double>(c.theta_hat));
-    for (const auto& c : st.channel) std::fprintf(out_, ",%.7g", static_cast<double>(c.eta_hat));
-    for (const auto& c : st.channel) std::fprintf(out_, ",%.7g", static_cast<double>(c.surface));
-    for (float w : out.mixer.rotor_speed_rad_s) std::fprintf(out_, ",%.7g", static_cast<double>(w));
-    const control::AxisSaturation& s = out.mixer.saturation;
-    std::fprintf(out_, ",%d,%d,%d,%d,%d", s.roll, s.pitch, s.yaw, s.thrust, st.tilt_limited);
-    for (std::int16_t e : loop.command().raw) std::fprintf(out_, ",%d", e);
-    for (float m : loop.mission_offset_m()) std::fprintf(out_, ",%.7g", static_cast<double>(m));
+    bool first = true;
+    fc::for_each_step_column(loop, seq, [&](const char*, auto value) {
+      if (!first) std::fputc(',', out_);
+      first = false;
+      print(value);
+    });
     std::fputc('\n', out_);
     // Flush on a row boundary well before the 1 MiB buffer fills (a row is under 1 KiB): stdio
     // never writes half a row by itself, so a process killed outright (SIGKILL, a crash) leaves
@@ -173,6 +163,11 @@ class StepLog {
   }
 
  private:
+  void print(std::uint32_t v) { std::fprintf(out_, "%u", v); }
+  void print(std::uint8_t v) { std::fprintf(out_, "%d", v); }
+  void print(std::int16_t v) { std::fprintf(out_, "%d", v); }
+  void print(float v) { std::fprintf(out_, "%.7g", static_cast<double>(v)); }
+
   static constexpr std::uint64_t kRowsPerFlush = 512;
   std::FILE* out_;
   std::uint64_t rows_{0};
@@ -292,6 +287,47 @@ class DnaService {
   std::uint64_t retry_at_us_{0};
 };
 
+// The ULog file beside --log-file (docs/ulog.md): FILE.csv gives FILE.ulg, any other name
+// FILE.ulg appended. Not being able to create it ends nothing: the CSV is the log of record, and
+// the message says what is missing.
+inline std::string ulog_path_for(const std::string& csv) {
+  const std::string ext = ".csv";
+  if (csv.size() > ext.size() && csv.compare(csv.size() - ext.size(), ext.size(), ext) == 0) {
+    return csv.substr(0, csv.size() - ext.size()) + ".ulg";
+  }
+  return csv + ".ulg";
+}
+
+template <typename Loop>
+std::unique_ptr<fc::FcUlog> open_fc_ulog(const FcOptions& o, const app::ParamTable& params, const Loop& loop) {
+  if (o.log_file.empty()) return nullptr;
+  const std::string path = ulog_path_for(o.log_file);
+  const std::vector<std::pair<std::string, std::string>> info{
+      {"sys_name", "Windhover"},
+      {"ver_sw", windhover::build::kVcsRevisionText},
+      {"sys_toolchain", "windhover-fc"},
+      {"airframe", o.airframe},
+      {"gains", o.gains},
+      {"interface", o.iface},
+      {"state_source", o.estimate ? "estimate" : "vehicle-state"},
+      {"clock", o.lockstep ? "lockstep" : "monotonic"}};
+  std::string error;
+  std::unique_ptr<fc::FcUlog> log = fc::FcUlog::open(path, info, params, loop, error);
+  if (!log) std::fprintf(stderr, "windhover-fc: no ULog file: %s\n", error.c_str());
+  return log;
+}
+
+inline void close_fc_ulog(fc::FcUlog* log) {
+  if (log == nullptr) return;
+  std::string error;
+  if (!log->close(error)) std::fprintf(stderr, "windhover-fc: the ULog file is incomplete: %s\n", error.c_str());
+  const hal::posix::UlogSinkCounters c = log->sink_counters();
+  if (c.dropped_messages > 0) {
+    std::fprintf(stderr, "windhover-fc: the ULog file lost %llu messages in %llu gaps (the disk did not keep up)\n",
+                 static_cast<unsigned long long>(c.dropped_messages), static_cast<unsigned long long>(c.dropouts));
+  }
+}
+
 template <typename Clock, typename State>
 int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State state, app::ParamTable& params,
         estimation::Eskf* filter, hal::posix::FileParamStorage* storage, std::FILE* log_file, DnaService& dna) {
@@ -320,7 +356,8 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
     }
     return 2;
   }
-  StepLog log(log_file);
+  StepLog log(log_file, *loop);
+  std::unique_ptr<fc::FcUlog> ulog = open_fc_ulog(o, params, *loop);
   PilotEvents events;
   const std::uint64_t max_steps =
       o.duration_s > 0.0 ? static_cast<std::uint64_t>(o.duration_s * static_cast<double>(config.rate_hz) + 0.5) : 0;
@@ -329,14 +366,20 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
     if (o.pilot_rc) {
       events.after_step(*loop, board.clock.now_ns() / 1000U, node);
     }
-    log.row(*loop, node.last_state_sequence(), loop->last_check() == app::SampleCheck::kFresh &&
-                                                    loop->safety().mode() == app::FlightMode::kArmed);
+    const bool flew = loop->last_check() == app::SampleCheck::kFresh && loop->safety().mode() == app::FlightMode::kArmed;
+    log.row(*loop, node.last_state_sequence(), flew);
+    if (ulog && flew) {
+      hal::StateSample flown;
+      (void)board.state.latest(flown);
+      ulog->step(*loop, node.last_state_sequence(), board.clock.now_ns() / 1000U, flown);
+    }
     service_params(*loop, params, node, filter, storage);
     dna.after_step(board.clock.now_ns() / 1000U);
   });
   // Stop the motors on the way out, whatever the state: one last safe command.
   node.write(hal::EscCommand{});
   log.close();
+  close_fc_ulog(ulog.get());
   print_exit_report(*loop, node, can);
   dna.report();
   return 0;

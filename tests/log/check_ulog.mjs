@@ -1,9 +1,12 @@
 // Reads a Windhover .ulg with @foxglove/ulog (Foxglove's reader: no one here wrote it) and checks
 // it against the CSV the same run wrote (docs/ulog.md, "Checked by another reader"):
 //   node check_ulog.mjs ULG TOPIC CSV [--info KEY=VALUE]... [--param NAME=VALUE]... [--min-params N]
-// Every data message of TOPIC is one CSV row, in order; its timestamp is the CSV's first column
-// (seconds) in microseconds; every other field equals the CSV's value of the same name, read as
-// the float32 the file holds. Exits 1 naming the first difference; prints a summary when all agree.
+//                       [--time-column NAME|none]
+// Every data message of TOPIC is one CSV row, in order; its timestamp is the time column's value
+// (seconds; default the CSV's first column, "none": not compared) in microseconds; every other CSV
+// column is a field of the topic with an equal value: float fields read as the float32 the file
+// holds, integer fields exactly. Exits 1 naming the first difference; prints a summary when all
+// agree.
 import { readFileSync } from "node:fs";
 import { createRequire } from "node:module";
 
@@ -21,11 +24,13 @@ if (!ulgPath || !topic || !csvPath) fail("usage: check_ulog.mjs ULG TOPIC CSV [-
 const expectInfo = [];
 const expectParams = [];
 let minParams = 0;
+let timeColumn;
 for (let i = 0; i < rest.length; i += 2) {
   const [key, value] = rest[i + 1].split(/=(.*)/s);
   if (rest[i] === "--info") expectInfo.push([key, value]);
   else if (rest[i] === "--param") expectParams.push([key, Number(value)]);
   else if (rest[i] === "--min-params") minParams = Number(rest[i + 1]);
+  else if (rest[i] === "--time-column") timeColumn = rest[i + 1];
   else fail(`unknown option ${rest[i]}`);
 }
 
@@ -52,23 +57,41 @@ if (msgId === undefined) fail(`no subscription to '${topic}' (have: ${[...ulog.s
 const lines = readFileSync(csvPath, "utf8").trim().split("\n");
 const columns = lines[0].split(",");
 const rows = lines.slice(1).map((l) => l.split(","));
+const timeIndex = timeColumn === "none" ? -1 : timeColumn === undefined ? 0 : columns.indexOf(timeColumn);
+if (timeColumn !== undefined && timeColumn !== "none" && timeIndex < 0) fail(`the CSV has no column '${timeColumn}'`);
+const fieldType = new Map(ulog.subscriptions.get(msgId).fields.map((f) => [f.name, f.type]));
+for (let c = 0; c < columns.length; ++c) {
+  if (c !== timeIndex && !fieldType.has(columns[c])) fail(`the topic has no field '${columns[c]}'`);
+}
+
+function equal(type, got, text) {
+  if (type === "float" || type === "double") {
+    const want = type === "float" ? Math.fround(Number(text)) : Number(text);
+    return got === want || (Number.isNaN(got) && Number.isNaN(want));
+  }
+  return BigInt(got) === BigInt(text);  // integers (and bool) exactly, whatever their width
+}
 
 let index = 0;
 let dropouts = 0;
+let lastTimestamp = -1n;
 for await (const msg of ulog.readMessages()) {
   if (msg.type === 0x4f) dropouts += 1;  // 'O'
   if (msg.type !== 0x44 || msg.msgId !== msgId) continue;  // 'D' of the topic
   if (index >= rows.length) fail(`more messages than the CSV's ${rows.length} rows`);
   const row = rows[index];
   const value = msg.value;
-  const t_us = BigInt(Math.round(Number(row[0]) * 1e6));
-  if (value.timestamp !== t_us) fail(`row ${index + 1}: timestamp ${value.timestamp}, CSV ${columns[0]} ${row[0]}`);
-  for (let c = 1; c < columns.length; ++c) {
+  if (value.timestamp <= lastTimestamp) fail(`row ${index + 1}: timestamp ${value.timestamp} after ${lastTimestamp}`);
+  lastTimestamp = value.timestamp;
+  if (timeIndex >= 0) {
+    const t_us = BigInt(Math.round(Number(row[timeIndex]) * 1e6));
+    if (value.timestamp !== t_us) fail(`row ${index + 1}: timestamp ${value.timestamp}, CSV ${columns[timeIndex]} ${row[timeIndex]}`);
+  }
+  for (let c = 0; c < columns.length; ++c) {
+    if (c === timeIndex) continue;
     const got = value[columns[c]];
-    if (got === undefined) fail(`the topic has no field '${columns[c]}'`);
-    const want = Math.fround(Number(row[c]));
-    if (!(got === want || (Number.isNaN(got) && Number.isNaN(want)))) {
-      fail(`row ${index + 1}, ${columns[c]}: ULog ${got}, CSV ${row[c]} (${want} as float32)`);
+    if (!equal(fieldType.get(columns[c]), got, row[c])) {
+      fail(`row ${index + 1}, ${columns[c]} (${fieldType.get(columns[c])}): ULog ${got}, CSV ${row[c]}`);
     }
   }
   index += 1;

@@ -11,12 +11,33 @@ build=$1 case=$2
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 py=python3
 
+# Checks that need no bus run on the host after the guest is done, on files the guest copies into
+# WINDHOVER_SIL_KEEP (the guest's /tmp is the host's): the controller's ULog file of the lockstep
+# flight read by @foxglove/ulog, which is Node.js code better not run 50 times slower in an emulated
+# CPU.
+host_checks() {  # KEEP_DIR
+  local keep=$1 reader="$build/npm-ulog-reader"
+  "$root/tests/log/install_reader.sh" "$reader" || { echo "FAIL: cannot install the ULog reader"; return 1; }
+  WINDHOVER_NPM_PREFIX=$reader node "$root/tests/log/check_ulog.mjs" "$keep/fc_log.ulg" windhover_fc_step "$keep/fc_log.csv" \
+    --time-column none --info sys_toolchain=windhover-fc --info clock=lockstep --min-params 191 ||
+    { echo "FAIL: the controller's fc_log.ulg does not read back as its fc_log.csv (files kept in $keep)"; return 1; }
+}
+
 if [ -z "${WINDHOVER_VCAN_RUN:-}" ]; then
+  keep=""
+  if [ "$case" = lockstep ]; then
+    keep=$(mktemp -d /tmp/windhover-sil-keep.XXXXXX)
+    export WINDHOVER_SIL_KEEP=$keep
+  fi
   "$root/tools/vcan-run" --timeout 900 -- "$0" "$@"
   status=$?
   if [ $status -eq 125 ] && [ "${CI:-}" != true ]; then
     echo "no CAN bus on this machine, skipped (under CI=true this fails)"; exit 77
   fi
+  if [ $status -eq 0 ] && [ -n "$keep" ]; then
+    host_checks "$keep" || exit 1
+  fi
+  [ -z "$keep" ] || rm -rf "$keep"
   exit $status
 fi
 
@@ -404,5 +425,8 @@ PY
     ;;
   *) echo "unknown case '$case'"; exit 2 ;;
 esac
+if [ -n "${WINDHOVER_SIL_KEEP:-}" ]; then
+  cp "$out/fc_log.csv" "$out/fc_log.ulg" "$WINDHOVER_SIL_KEEP/" || fail "cannot keep the controller's logs for the host's checks"
+fi
 echo "PASS: $case"
 rm -rf "$out"
