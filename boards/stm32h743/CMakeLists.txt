@@ -11,6 +11,7 @@ add_library(windhover_stm32h743_drivers STATIC
   drivers/clock_tree.cpp
   drivers/data_ready_line.cpp
   drivers/fdcan_port.cpp
+  drivers/flash_param_storage.cpp
   drivers/icm42688.cpp
   drivers/pwm_output.cpp
   drivers/spi_port.cpp)
@@ -29,12 +30,20 @@ target_link_libraries(windhover-stm32h743 PRIVATE
   windhover_stm32h743_startup windhover_stm32h743_drivers windhover_app windhover_estimation windhover_compiled_settings
   windhover_build_revision windhover_dronecan windhover_control windhover_cortex_m)
 windhover_firmware_target(windhover-stm32h743)
-# Budgets of the flight code: 128 KiB of flash, 32 KiB of RAM (static data + stack).
+# Budgets of the flight code (static data + stack for RAM). They are not the chip's limits (bank 1
+# alone is 1 MiB, the DTCM 128 KiB): they keep growth a decision, each raise with its reason.
+#   flash 160 KiB: was 128 KiB until the parameters came to the board (the table's descriptor walk
+#     over every config list, the stored record's codec, the flash sector-pair driver and the
+#     board's parameter service: 122.0 -> 132.6 KiB, after dropping the unused compiled-in sets).
+#     The image must stay in bank 1 (stm32h743.ld: bank 2 holds the parameter sectors).
+#   RAM 64 KiB: was 32 KiB until the parameters: app::ParamTable holds 192 descriptors of 128 B
+#     (a 93-byte name, min/max/default as doubles) built at start-up, and three whole ParamSets:
+#     26.9 KiB, plus the flash job's 1 KiB record buffer; 53.8 KiB in all. Half the DTCM.
 windhover_board_image(windhover-stm32h743
   LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/stm32h743.ld
-  FLASH_REGIONS FLASH:0x08000000:0x200000
+  FLASH_REGIONS FLASH:0x08000000:0x100000
   RAM_REGIONS DTCM:0x20000000:0x20000 AXI_SRAM:0x24000000:0x80000 ITCM:0x00000000:0x10000
-  FLASH_BUDGET 131072
-  RAM_BUDGET 32768
+  FLASH_BUDGET 163840
+  RAM_BUDGET 65536
   STACK_ROOTS main "FlightLoop<.*>::step\\(" SysTick_Handler
   EXTRA_STACK "SysTick exception entry with FPU state (26 words + alignment)=108")

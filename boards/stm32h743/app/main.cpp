@@ -1,15 +1,19 @@
 // The stm32h743 flight image: clocks to 480 MHz, FDCAN1 at 1 Mbit/s with the DroneCAN filters,
 // PWM if the board says so, the cycle clock and its 1 kHz tick, the ICM-42688-P on SPI1 and the
 // on-board estimator when the board flies on its estimate (board.hpp kStateSource), then the
-// flight loop (app::FlightLoop) on the compiled-in airframe and gains, for ever. Any failure
-// before the loop traps (no flying on a half-configured board).
+// flight loop (app::FlightLoop) on the compiled-in airframe and gains, or on the parameters stored
+// in the flash sector pair (board_params.hpp, docs/parameters.md "Storage"), for ever. Any failure
+// before the loop traps (no flying on a half-configured board); a stored set that is missing or
+// refused is not a failure: the defaults fly and g_param_status says why.
 #include <array>
 #include <cstdint>
-#include <numbers>
+#include <optional>
 
 #include "boards/common/cortex_m/core_registers.hpp"
 #include "boards/common/cortex_m/runtime.hpp"
 #include "boards/stm32h743/board.hpp"
+#include "boards/stm32h743/board_params.hpp"
+#include "boards/stm32h743/drivers/flash_param_storage.hpp"
 #include "boards/stm32h743/drivers/gpio_io.hpp"
 #include "boards/stm32h743/drivers/spi_pins.hpp"
 #include "boards/stm32h743/drivers/unique_id.hpp"
@@ -18,6 +22,8 @@
 #include "boards/stm32h743/registers/gpio.hpp"
 #include "boards/stm32h743/registers/spi.hpp"
 #include "firmware/app/flight_loop.hpp"
+#include "firmware/app/param_record.hpp"
+#include "firmware/app/params.hpp"
 #include "firmware/app/settings.hpp"
 #include "firmware/estimation/eskf.hpp"
 #include "windhover/build_revision.hpp"
@@ -68,7 +74,7 @@ constexpr auto kCanFilters = [] {
 static_assert(kCanFilters.size() <= Board::kCanRam.extended_filters);
 
 template <std::size_t N>
-const app::SettingSet* find_set(const std::array<app::SettingSet, N>& sets, const char* name) {
+constexpr const app::SettingSet* find_set(const std::array<app::SettingSet, N>& sets, const char* name) {
   for (const app::SettingSet& s : sets) {
     const char* a = s.name;
     const char* b = name;
@@ -82,6 +88,16 @@ const app::SettingSet* find_set(const std::array<app::SettingSet, N>& sets, cons
   }
   return nullptr;
 }
+// The board's airframe and gains, chosen at compile time: only their settings are linked (the
+// other compiled-in sets are not referenced, so the linker drops them: 2.6 KiB per gains set),
+// and a name board.hpp misspells is a compile error rather than a trap at start-up.
+static_assert(find_set(app::compiled::kAirframeSets, Board::kAirframe) != nullptr,
+              "Board::kAirframe names no compiled-in airframe (app::compiled::kAirframeSets)");
+static_assert(find_set(app::compiled::kGainsSets, Board::kGains) != nullptr,
+              "Board::kGains names no compiled-in gains set (app::compiled::kGainsSets)");
+constexpr std::span<const app::Setting> kAirframeSettings =
+    find_set(app::compiled::kAirframeSets, Board::kAirframe)->settings;
+constexpr std::span<const app::Setting> kGainsSettings = find_set(app::compiled::kGainsSets, Board::kGains)->settings;
 
 // Static storage: counted as RAM in the size report, not as stack.
 h7::FdcanPort g_can(cm::at<h7::FdcanRegisters>(h7::kFdcan1Address),
@@ -145,6 +161,14 @@ h7::FlightBoard g_board{h7::CycleClock{},
                         h7::NodePilotInput{&g_node}};
 app::FlightLoop<h7::FlightBoard> g_loop(g_board);
 
+// Parameters: the table (built in main() from the compiled-in defaults: it needs them), the
+// sector pair of bank 2 (sectors 6 and 7, reserved in stm32h743.ld), the status a debugger reads.
+std::optional<app::ParamTable> g_params;
+h7::FlashParamStorage g_flash{h7::FlashMmio{cm::at<h7::FlashBankRegisters>(h7::kFlashBank2RegistersAddress)},
+                              h7::FlashPairLayout{}};
+static_assert(app::kParamRecordMaxBytes <= h7::kFlashMaxRecordBytes);
+h7::BoardParamStatus g_param_status;
+
 void start_pins_and_peripherals() {
   h7::RccRegisters& rcc = cm::at<h7::RccRegisters>(h7::kRccAddress);
   rcc.AHB4ENR = rcc.AHB4ENR | h7::rcc::ahb4enr_gpio_en(static_cast<unsigned>(Board::kCanRx.port)) |
@@ -174,7 +198,7 @@ void start_pins_and_peripherals() {
 
 // SPI1 and its pins, the data-ready line, the chip's start-up (icm42688.hpp: WHO_AM_I, reset,
 // configuration read back, low-noise mode), the estimator's site settings. False on any failure.
-bool start_imu_and_estimator(const windhover::control::VehicleParams<float>& airframe) {
+bool start_imu_and_estimator(const windhover::estimation::EskfConfig& estimator) {
   constexpr h7::SpiDevicePins pins = Board::kImuPins;
   h7::RccRegisters& rcc = cm::at<h7::RccRegisters>(h7::kRccAddress);
   rcc.AHB4ENR = rcc.AHB4ENR | h7::rcc::ahb4enr_gpio_en(static_cast<unsigned>(pins.sck.port)) |
@@ -193,10 +217,24 @@ bool start_imu_and_estimator(const windhover::control::VehicleParams<float>& air
   if (!g_imu.start(h7::Icm42688Config{}).ok()) {
     return false;
   }
-  windhover::estimation::EskfConfig ec;
-  ec.gravity_m_s2 = airframe.gravity_m_s2;
-  ec.mag_declination_rad = Board::kMagDeclinationDeg * std::numbers::pi_v<float> / 180.0F;
-  return g_filter.configure(ec).ok();
+  return g_filter.configure(estimator).ok();
+}
+
+// The parameters: the defaults must be flyable (they are what the board flies without a stored
+// set); a stored set of this build replaces them (board_params.hpp), and g_param_status says which.
+// Not inlined: the defaults' copy and the load's buffers stay out of main()'s frame, which is
+// under every step for ever (the stack report's worst path from main).
+[[gnu::noinline]] app::ParamTable& start_params(const windhover::control::VehicleParams<float>& airframe,
+                                                const windhover::control::ControllerConfig& gains,
+                                                const app::LoopConfig& loop) {
+  const app::ParamSet defaults = h7::board_param_defaults(airframe, gains, loop);
+  if (!app::validate(defaults).ok()) {
+    cm::trap(kTrapConfig);
+  }
+  app::ParamTable& params = g_params.emplace(defaults);
+  g_param_status = h7::load_board_params(params, g_flash);
+  g_node.attach_params(params);
+  return params;
 }
 
 }  // namespace
@@ -227,18 +265,10 @@ int main() {
     }
   }
 
-  const app::SettingSet* airframe = find_set(app::compiled::kAirframeSets, Board::kAirframe);
-  const app::SettingSet* gains = find_set(app::compiled::kGainsSets, Board::kGains);
   windhover::control::VehicleParams<float> nominal{};
   windhover::control::ControllerConfig config{};
-  if (airframe == nullptr || gains == nullptr || !app::apply_airframe(airframe->settings, nominal).ok() ||
-      !app::apply_gains(gains->settings, config).ok()) {
+  if (!app::apply_airframe(kAirframeSettings, nominal).ok() || !app::apply_gains(kGainsSettings, config).ok()) {
     cm::trap(kTrapConfig);
-  }
-  if constexpr (kEstimate) {
-    if (!start_imu_and_estimator(nominal)) {
-      cm::trap(g_imu.started() ? kTrapEstimator : kTrapImu);
-    }
   }
   app::LoopConfig loop;
   loop.rate_hz = Board::kLoopRateHz;
@@ -247,11 +277,25 @@ int main() {
   // point is where the vehicle arms (mission.hpp).
   loop.mission_frame = kEstimate ? app::MissionFrame::kFromArming : app::MissionFrame::kAbsolute;
   loop.pilot.enabled = true;  // the RC receiver arms and selects the mode (flight_board.hpp)
-  if (!g_loop.configure(nominal, config, loop).ok()) {
+  app::ParamTable& params = start_params(nominal, config, loop);
+  const app::ParamSet& active = params.active();
+  if constexpr (kEstimate) {
+    if (!start_imu_and_estimator(active.estimator)) {
+      cm::trap(g_imu.started() ? kTrapEstimator : kTrapImu);
+    }
+  }
+  if (!g_loop.configure(active.airframe, active.controller, active.loop).ok()) {
     cm::trap(kTrapConfig);
   }
   cm::enable_interrupts();
   static volatile bool stop = false;  // never set: the loop runs until power-off
-  g_loop.run(stop);
+  // Between two steps: accepted parameters into force, then one step of a SAVE/ERASE flash job.
+  h7::BoardParamService<h7::FlashParamStorage> param_service{params, g_flash, g_param_status};
+  g_loop.run(stop, 0, [&param_service] {
+    param_service.after_step(g_loop, g_node, g_board.clock.now_ns() / 1000U,
+                             [](const windhover::estimation::EskfConfig& c) {
+                               return kEstimate ? g_filter.configure(c) : windhover::control::ConfigIssue{};
+                             });
+  });
   return 0;
 }

@@ -24,3 +24,12 @@ windhover_add_gtest(board_stm32h743_estimator_test
   LIBS windhover_stm32h743_drivers_host windhover_app windhover_estimation windhover_control windhover_compiled_settings
     windhover_hal_memory windhover_dronecan
   LABELS board)
+
+# Parameters in a flash sector pair (drivers/flash_param_storage.hpp, header-only template) on the
+# flash controller model: the storage contract, every power cut of a save and an erase; and the
+# board's parameter service on it (board_params.hpp: boot, SAVE/ERASE through the opcode).
+windhover_add_gtest(board_stm32h743_flash_test
+  SOURCES flash_param_storage_test.cpp board_params_test.cpp
+  LIBS windhover_stm32h743_drivers_host windhover_app windhover_estimation windhover_control windhover_compiled_settings
+    windhover_dronecan
+  LABELS board)
