@@ -34,7 +34,7 @@ windhover_firmware_target(windhover-stm32h743)
 # alone is 1 MiB, the DTCM 128 KiB): they keep growth a decision, each raise with its reason.
 #   flash 160 KiB: was 128 KiB until the parameters came to the board (the table's descriptor walk
 #     over every config list, the stored record's codec, the flash sector-pair driver and the
-#     board's parameter service: 122.0 -> 132.6 KiB, after dropping the unused compiled-in sets).
+#     board's parameter service: 122.0 -> 132.7 KiB, after dropping the unused compiled-in sets).
 #     The image must stay in bank 1 (stm32h743.ld: bank 2 holds the parameter sectors).
 #   RAM 64 KiB: was 32 KiB until the parameters: app::ParamTable holds 192 descriptors of 128 B
 #     (a 93-byte name, min/max/default as doubles) built at start-up, and three whole ParamSets:

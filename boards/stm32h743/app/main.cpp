@@ -237,6 +237,31 @@ bool start_imu_and_estimator(const windhover::estimation::EskfConfig& estimator)
   return params;
 }
 
+// RestartNode (docs/parameters.md, "Restart"): FcNode accepted it while disarmed and answered; the
+// board resets 100 ms later (the answer has left the FDCAN Tx FIFO: 16 frames take under 2 ms at
+// 1 Mbit/s) once no flash job runs (a reset would cut it: safe, but the SAVE would be lost) and the
+// loop is still disarmed, after one last safe command. Then the boot loads the saved set.
+// AIRCR = VECTKEY 0x05FA | SYSRESETREQ (Armv7-M ARM B3.2.6).
+constexpr std::uint64_t kRestartDelayUs = 100'000U;
+std::uint64_t g_restart_at_us = 0;  // 0: no restart accepted yet
+void restart_if_asked(std::uint64_t now_us) {
+  if (!g_node.restart_requested()) {
+    return;
+  }
+  if (g_restart_at_us == 0) {
+    g_restart_at_us = now_us + kRestartDelayUs;
+  }
+  if (now_us < g_restart_at_us || g_flash.busy() || g_loop.safety().mode() != app::FlightMode::kDisarmed) {
+    return;
+  }
+  g_board.esc.write(windhover::hal::EscCommand{});
+  cm::dsb();
+  cm::at<cm::ScbRegisters>(cm::kScbAddress).AIRCR = (0x05FAU << 16U) | (1U << 2U);
+  cm::dsb();
+  for (;;) {
+  }
+}
+
 }  // namespace
 
 int main() {
@@ -289,13 +314,15 @@ int main() {
   }
   cm::enable_interrupts();
   static volatile bool stop = false;  // never set: the loop runs until power-off
-  // Between two steps: accepted parameters into force, then one step of a SAVE/ERASE flash job.
+  // Between two steps: accepted parameters into force, one step of a SAVE/ERASE flash job, and
+  // a reset when RestartNode was accepted.
   h7::BoardParamService<h7::FlashParamStorage> param_service{params, g_flash, g_param_status};
   g_loop.run(stop, 0, [&param_service] {
-    param_service.after_step(g_loop, g_node, g_board.clock.now_ns() / 1000U,
-                             [](const windhover::estimation::EskfConfig& c) {
-                               return kEstimate ? g_filter.configure(c) : windhover::control::ConfigIssue{};
-                             });
+    const std::uint64_t now_us = g_board.clock.now_ns() / 1000U;
+    param_service.after_step(g_loop, g_node, now_us, [](const windhover::estimation::EskfConfig& c) {
+      return kEstimate ? g_filter.configure(c) : windhover::control::ConfigIssue{};
+    });
+    restart_if_asked(now_us);
   });
   return 0;
 }

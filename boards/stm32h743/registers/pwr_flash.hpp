@@ -56,12 +56,12 @@ inline constexpr Field kAcrWrHighFreq{4, 2};
 // 0x100 higher, where offset 0x00 reads as an alias of FLASH_ACR). Each bank has its own keys,
 // lock, busy and error flags, so bank 2 can be erased while bank 1 (the code) is read.
 struct FlashBankRegisters {
-  Reg32 ACR;        // 0x00 FLASH_ACR (bank 2: its alias)
-  Reg32 KEYR;       // 0x04 FLASH_KEYRx: KEY1 then KEY2 clears CR.LOCK; any other write locks until reset
-  Reg32 OPTKEYR;    // 0x08 (bank 2: alias)
-  Reg32 CR;         // 0x0C FLASH_CRx: write-protected while LOCK = 1
-  Reg32 SR;         // 0x10 FLASH_SRx: busy and error flags, read only
-  Reg32 CCR;        // 0x14 FLASH_CCRx: write 1 to clear the SR flag at the same position
+  Reg32 ACR;      // 0x00 FLASH_ACR (bank 2: its alias)
+  Reg32 KEYR;     // 0x04 FLASH_KEYRx: KEY1 then KEY2 clears CR.LOCK; any other write locks until reset
+  Reg32 OPTKEYR;  // 0x08 (bank 2: alias)
+  Reg32 CR;       // 0x0C FLASH_CRx: write-protected while LOCK = 1
+  Reg32 SR;       // 0x10 FLASH_SRx: busy and error flags, read only
+  Reg32 CCR;      // 0x14 FLASH_CCRx: write 1 to clear the SR flag at the same position
 };
 static_assert(offsetof(FlashBankRegisters, KEYR) == 0x04);
 static_assert(offsetof(FlashBankRegisters, CR) == 0x0C);
@@ -86,11 +86,11 @@ namespace flash {
 inline constexpr std::uint32_t kKey1 = 0x45670123U;
 inline constexpr std::uint32_t kKey2 = 0xCDEF89ABU;
 // CR
-inline constexpr std::uint32_t kCrLock = bit(0);   // set: CR write-protected (set by software, cleared by the keys)
-inline constexpr std::uint32_t kCrPg = bit(1);     // program: stores to the bank go to the write buffer
-inline constexpr std::uint32_t kCrSer = bit(2);    // sector erase (with START and SNB)
-inline constexpr std::uint32_t kCrBer = bit(3);    // bank erase
-inline constexpr Field kCrPsize{4, 2};             // program/erase parallelism: 0b10 x32 (2.7-3.6 V supply)
+inline constexpr std::uint32_t kCrLock = bit(0);  // set: CR write-protected (set by software, cleared by the keys)
+inline constexpr std::uint32_t kCrPg = bit(1);    // program: stores to the bank go to the write buffer
+inline constexpr std::uint32_t kCrSer = bit(2);   // sector erase (with START and SNB)
+inline constexpr std::uint32_t kCrBer = bit(3);   // bank erase
+inline constexpr Field kCrPsize{4, 2};            // program/erase parallelism: 0b10 x32 (2.7-3.6 V supply)
 inline constexpr std::uint32_t kPsizeX32 = 0b10U;
 inline constexpr std::uint32_t kCrFw = bit(6);     // force write: program a partly filled write buffer (the rest 0xFF)
 inline constexpr std::uint32_t kCrStart = bit(7);  // start the erase SER/BER selects
@@ -102,7 +102,7 @@ inline constexpr std::uint32_t kSrQw = bit(2);    // an operation is queued or r
 inline constexpr std::uint32_t kSrCrcBusy = bit(3);
 inline constexpr std::uint32_t kSrEop = bit(16);      // end of operation
 inline constexpr std::uint32_t kSrWrpErr = bit(17);   // write protection: the sector is protected
-inline constexpr std::uint32_t kSrPgsErr = bit(18);   // programming sequence: a store without PG, or a new one while busy
+inline constexpr std::uint32_t kSrPgsErr = bit(18);   // sequence: a store without PG, or while busy
 inline constexpr std::uint32_t kSrStrbErr = bit(19);  // strobe: the same bytes of the write buffer written twice
 inline constexpr std::uint32_t kSrIncErr = bit(21);   // inconsistency: a store to another flash word than the buffer's
 inline constexpr std::uint32_t kSrOpErr = bit(22);    // an erase or program failed
@@ -113,8 +113,8 @@ inline constexpr std::uint32_t kSrDbeccErr = bit(26);  // double ECC error detec
 inline constexpr std::uint32_t kSrCrcEnd = bit(27);
 // The flags a program or erase can fail with, and everything CCR clears.
 inline constexpr std::uint32_t kSrProgramErrors = kSrWrpErr | kSrPgsErr | kSrStrbErr | kSrIncErr | kSrOpErr;
-inline constexpr std::uint32_t kCcrAll = kSrEop | kSrProgramErrors | kSrRdpErr | kSrRdsErr | kSrSneccErr | kSrDbeccErr |
-                                         kSrCrcEnd;
+inline constexpr std::uint32_t kCcrAll =
+    kSrEop | kSrProgramErrors | kSrRdpErr | kSrRdsErr | kSrSneccErr | kSrDbeccErr | kSrCrcEnd;
 }  // namespace flash
 
 }  // namespace windhover::boards::stm32h743
