@@ -1,7 +1,13 @@
+# The plant node's parameter table and services (docs/parameters.md, the plant node's parameters).
+add_library(windhover_plant_params STATIC plant_params.cpp)
+target_link_libraries(windhover_plant_params PUBLIC windhover_plant windhover_app windhover_dronecan
+  windhover_hal_linux_params)
+windhover_strict_warnings(windhover_plant_params)
+
 # The plant as a DroneCAN node on SocketCAN: windhover-plant (ESCs and state sensors of the SIL).
 add_executable(windhover-plant plant_main.cpp)
 target_link_libraries(windhover-plant PRIVATE windhover_sim windhover_app windhover_hal_linux_can windhover_hal_linux
-  windhover_dronecan windhover_build_revision)
+  windhover_dronecan windhover_build_revision windhover_plant_params)
 windhover_strict_warnings(windhover-plant)
 install(TARGETS windhover-plant)
 

@@ -25,7 +25,23 @@ struct EscEmulatorConfig {
   double ambient_K{298.15};
   double thermal_resistance_K_W{2.0};         // winding + ESC to air
   double thermal_time_constant_s{30.0};
+  // esc.Status per ESC in real time: the plant node sends them at this rate (lockstep: every step).
+  std::uint32_t status_rate_hz{50};
 };
+
+// Every setting with its range, f(key, field, min, max), as the other config lists: the plant
+// node's parameter table walks it (sil/can/plant_params.hpp, docs/parameters.md). The timeout's
+// and the status rate's ranges are those of windhover-plant's --esc-timeout-ms (1 to 10000 ms)
+// and --esc-status-hz (1 to 1000); a thermal time constant of 0 would divide by zero.
+template <typename Config, typename F>
+constexpr void for_each_esc_field(Config& c, F&& f) {
+  f("command_timeout_us", c.command_timeout_us, 1'000.0, 10'000'000.0);
+  f("arming_timeout_us", c.arming_timeout_us, 1'000.0, 10'000'000.0);
+  f("ambient_K", c.ambient_K, 200.0, 400.0);
+  f("thermal_resistance_K_W", c.thermal_resistance_K_W, 0.0, 100.0);
+  f("thermal_time_constant_s", c.thermal_time_constant_s, 0.1, 3600.0);
+  f("status_rate_hz", c.status_rate_hz, 1.0, 1000.0);
+}
 
 struct EscCounters {
   std::uint64_t commands{0};
@@ -119,6 +135,11 @@ class EscEmulator {
 
   [[nodiscard]] const EscCounters& counters() const { return counters_; }
   [[nodiscard]] bool armed() const { return armed_; }
+
+  // New settings between two steps (the plant's parameters): every one is read afresh by
+  // throttle() and status(); the motors' temperatures carry on from where they are.
+  void configure(const EscEmulatorConfig& config) { config_ = config; }
+  [[nodiscard]] const EscEmulatorConfig& config() const { return config_; }
 
  private:
   control::VehicleParams<double> motor_;

@@ -2,7 +2,11 @@
 // (scenarios, airframes, disturbances) and plays what the flight controller talks to: four ESCs
 // (uavcan.equipment.esc.RawCommand in, esc.Status out, motors stopped when commands stop) and the
 // state sensors (windhover.sil.VehicleState out). Real time, or lockstep (one plant step per
-// RawCommand: deterministic, as fast as the bus allows).
+// RawCommand: deterministic, as fast as the bus allows). Its sensor and ESC settings are DroneCAN
+// parameters (sil/can/plant_params.hpp, docs/parameters.md): GetSet, SAVE/ERASE to --param-file,
+// and RestartNode, which re-executes this binary with the same arguments.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <csignal>
@@ -24,6 +28,7 @@
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
 #include "sil/can/esc_emulator.hpp"
+#include "sil/can/plant_params.hpp"
 #include "sil/config/json_fields.hpp"
 #include "sil/plant/raw_sensors.hpp"
 #include "sil/sim/plant_harness.hpp"
@@ -48,6 +53,7 @@ struct PlantOptions {
   double esc_status_hz{50.0};  // per ESC, real time; lockstep sends every step
   double esc_timeout_ms{100.0};
   std::string log_file;
+  std::string param_file;      // --param-file: the plant's parameters, loaded at start, SAVE writes them
   double fc_timeout_s{2.0};    // lockstep: give up when the controller is silent this long
   double arm_timeout_s{60.0};  // real time: give up when the controller has not armed after this long
   bool ground{false};          // --ground-at-start: a flat ground at the start height
@@ -74,6 +80,8 @@ std::string plant_usage() {
          "                        until it arms the vehicle is held at its start point. Lockstep: how long\n"
          "                        to wait for its first command (the first state is sent again every 0.1 s)\n"
          "  --log FILE            one CSV row per plant step (for windhover-sil-report)\n"
+         "  --param-file PATH     the sensor and ESC parameters (docs/parameters.md): loaded at start,\n"
+         "                        written by a SAVE over the bus (windhover-param --node 20 save)\n"
          "  --ground-at-start     a flat ground at the start height: the vehicle stands on it, can take off\n"
          "                        from it and land on it (flights with a pilot: docs/pilot.md)\n"
          "  --gnss-origin LAT,LON,ALT  with --state-source estimate: where the world origin is\n"
@@ -136,6 +144,11 @@ PlantOptions parse_plant_options(const std::vector<std::string>& args) {
       o.arm_timeout_s = whole(1, 3600);
     } else if (a == "--log") {
       o.log_file = value();
+    } else if (a == "--param-file") {
+      o.param_file = value();
+      if (o.param_file.empty()) {
+        throw UsageError("--param-file needs a path, got ''");
+      }
     } else if (a == "--gnss-origin") {
       const hal::posix::GeodeticOriginOption g = hal::posix::parse_geodetic_origin(a, value());
       if (!g.origin) {
@@ -163,7 +176,11 @@ class PlantNode {
   static constexpr std::array kAccepted{dronecan::accepted_type_of<dronecan::EscRawCommand>(),
                                         dronecan::accepted_type_of<dronecan::ArmingStatus>(),
                                         dronecan::accepted_type_of<dronecan::GetNodeInfoRequest>(),
-                                        dronecan::accepted_type_of<dronecan::NodeStatus>()};
+                                        dronecan::accepted_type_of<dronecan::NodeStatus>(),
+                                        PlantParamServer::kAcceptedTypes[0],
+                                        PlantParamServer::kAcceptedTypes[1],
+                                        PlantParamServer::kAcceptedTypes[2],
+                                        PlantParamServer::kAcceptedTypes[3]};
 
   static constexpr std::string_view kName = "org.windhover.sil.plant";
 
@@ -188,7 +205,8 @@ class PlantNode {
         continue;
       }
       const dronecan::RxTransfer& t = r.transfer;
-      if (core_.handle_get_node_info(t)) {
+      if (core_.handle_get_node_info(t) ||
+          (params_ != nullptr && params_->handle(t, core_, can_, receiver_.counters(), escs_.armed()))) {
         continue;
       }
       if (t.kind != dronecan::TransferKind::kMessage) {
@@ -268,6 +286,14 @@ class PlantNode {
     }
   }
 
+  // The parameter services (sil/can/plant_params.hpp); between_steps() at every step boundary.
+  void attach_params(PlantParamServer& params) { params_ = &params; }
+  void between_steps(RawSensorModel* sensors) {
+    if (params_ != nullptr) {
+      params_->between_steps(core_, escs_, sensors, escs_.armed());
+    }
+  }
+
   EscEmulator& escs() { return escs_; }
   [[nodiscard]] std::uint64_t untrusted() const { return untrusted_; }
   [[nodiscard]] std::uint64_t undecodable() const { return undecodable_; }
@@ -296,8 +322,9 @@ class PlantNode {
   std::uint8_t fc_node_id_;
   // Fix2 with its covariance is 8 frames, at most 32; ten message types with their transfer IDs.
   app::NodeCore<Can, dronecan::max_frame_count_of<dronecan::GnssFix2>(), 16> core_;
-  dronecan::Receiver<8, 8> receiver_;
+  dronecan::Receiver<8, PlantParamServer::kMaxRequestBytes> receiver_;
   EscEmulator escs_;
+  PlantParamServer* params_{nullptr};
   std::uint64_t untrusted_{0};
   std::uint64_t undecodable_{0};
 };
@@ -364,6 +391,23 @@ int main(int argc, char** argv) {
                  cfg.scenario.name.c_str());
     return 2;
   }
+  // The parameters' defaults: the command line and the models' own; a stored set overrides them
+  // (before the bus opens, so that a bad --param-file is reported on any machine).
+  PlantParamSet defaults{cfg.sensors, cfg.noise, EscEmulatorConfig{}, cfg.mismatch};
+  defaults.esc.command_timeout_us = static_cast<std::uint64_t>(o.esc_timeout_ms * 1000.0);
+  defaults.esc.status_rate_hz = static_cast<std::uint32_t>(o.esc_status_hz);
+  PlantParamTable params(defaults);
+  std::optional<hal::posix::FileParamStorage> param_storage;
+  if (!o.param_file.empty()) {
+    param_storage.emplace(o.param_file);
+    if (!load_plant_param_file(params, *param_storage)) {
+      return 2;
+    }
+  }
+  cfg.sensors = params.active().sensors;
+  cfg.noise = params.active().state_noise;
+  cfg.mismatch = params.active().mismatch;
+  PlantParamServer param_server(params, param_storage ? &*param_storage : nullptr);
   Can can;
   const hal::posix::CanOpenResult opened = can.open(o.iface.c_str());
   if (!opened.ok()) {
@@ -391,10 +435,15 @@ int main(int argc, char** argv) {
   const hal::posix::HostUniqueId unique_id =
       hal::posix::host_unique_id(PlantNode::kName, static_cast<std::uint8_t>(o.node_id), o.unique_id);
   auto node = std::make_unique<PlantNode>(can, o, unique_id.id, vehicle.truth());
+  node->escs() = EscEmulator(vehicle.truth(), params.active().esc);  // the parameters' ESC settings
+  node->attach_params(param_server);
   const double dt_s = 1.0 / cfg.rate_hz;
   const auto period_ns = static_cast<std::uint64_t>(1e9 / cfg.rate_hz);
   const auto steps = static_cast<std::uint64_t>(std::llround(cfg.duration_s * cfg.rate_hz));
-  const auto esc_every = o.lockstep ? 1ULL : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(cfg.rate_hz / o.esc_status_hz));
+  auto esc_every = [&] {  // esc.status_rate_hz is a live parameter
+    const double hz = params.active().esc.status_rate_hz;
+    return o.lockstep ? 1ULL : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(cfg.rate_hz / hz));
+  };
   std::fprintf(stderr, "windhover-plant: node %d on %s, scenario %s, airframe %s, %s at %.0f Hz for %.1f s\n", o.node_id,
                o.iface.c_str(), cfg.scenario.name.c_str(), cfg.airframe_name.c_str(), o.lockstep ? "lockstep" : "real time",
                cfg.rate_hz, cfg.duration_s);
@@ -497,6 +546,8 @@ int main(int argc, char** argv) {
       wall.sleep_until_ns(deadline);
       (void)node->service(bus_time_us(k));
     }
+    node->between_steps(sensors.get());  // the step boundary: accepted parameters, SAVE/ERASE
+    g_stop = g_stop || param_server.restart_requested();  // RestartNode: this step, then re-execute
     started = started || node->escs().armed();
     if (!started) {
       if (++held_steps > hold_limit) {
@@ -525,8 +576,8 @@ int main(int argc, char** argv) {
       write_log_row(log, seq, vehicle, throttle);
     }
     can.hold();  // this step's ESC telemetry, sensor messages and state leave in one system call
-    if (k % esc_every == 0) {
-      node->publish_esc_status(vehicle.state().rotor_speed_rad_s, dt_s * static_cast<double>(esc_every));
+    if (k % esc_every() == 0) {
+      node->publish_esc_status(vehicle.state().rotor_speed_rad_s, dt_s * static_cast<double>(esc_every()));
     }
     sample_sensors(before, vehicle.state());
     node->publish_state(vehicle.measure(), seq);  // last: in lockstep it tells the controller the step is complete
@@ -550,5 +601,15 @@ int main(int argc, char** argv) {
                static_cast<unsigned long long>(node->tx_counters().frames),
                static_cast<unsigned long long>(node->tx_counters().dropped_frames), node->rx_counters().delivered(),
                node->rx_counters().total_rejections());
+  if (param_server.restart_requested()) {
+    // RestartNode (docs/parameters.md): the log is closed and the exit line printed; the same
+    // binary starts again with the same arguments, and so with the saved parameters. The CAN
+    // socket is close-on-exec.
+    std::fprintf(stderr, "windhover-plant: restarting (uavcan.protocol.RestartNode)\n");
+    std::fflush(nullptr);
+    ::execv("/proc/self/exe", argv);
+    std::fprintf(stderr, "windhover-plant: restart failed: execv(/proc/self/exe): %s\n", std::strerror(errno));
+    return 1;
+  }
   return fc_lost || never_armed ? 1 : 0;
 }

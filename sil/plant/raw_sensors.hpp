@@ -192,6 +192,13 @@ class RawSensorModel {
   [[nodiscard]] const Eigen::Vector3d& gyro_bias_rad_s() const { return gyro_bias_; }
   [[nodiscard]] const Eigen::Vector3d& accel_bias_m_s2() const { return accel_bias_; }
   [[nodiscard]] const RawSensorParams& params() const { return params_; }
+  // New parameters between two samples (the plant node's parameters, docs/parameters.md). Only
+  // those read afresh at every sample take effect: noise, drift, random walks, vibration, the GNSS
+  // error model, the barometer's origin altitude and die temperature. The turn-on biases and the
+  // world field were drawn at construction, and the rates and latencies set the schedule and the
+  // pending queues' order; the plant's table changes those only on a restart and passes them as
+  // they were.
+  void retune(const RawSensorParams& params) { params_ = params; }
   // The world magnetic field (gauss) the magnetometer reads.
   [[nodiscard]] const Eigen::Vector3d& world_field_gauss() const { return field_world_; }
 

@@ -19,3 +19,10 @@ windhover_add_gtest(windhover_esc_emulator_test
   SOURCES esc_emulator_test.cpp
   LIBS windhover_plant windhover_dronecan
   LABELS plant sil)
+
+# The plant node's parameter table, its stored form and services (sil/can/plant_params.hpp).
+windhover_add_gtest(windhover_plant_params_test
+  SOURCES plant_params_test.cpp
+  LIBS windhover_plant_params windhover_hal_memory
+  LABELS plant sil)
+target_compile_definitions(windhover_plant_params_test PRIVATE WINDHOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
