@@ -3,9 +3,9 @@
 # of skipping. Label realtime: both nodes on the wall clock, so inside an emulated kernel the
 # outcome depends on its scheduling, and tools/run-bus-tests.sh allows such a test one more try
 # there (lockstep cases never get one).
-foreach(case lockstep estimate estimate-outdoor raw-rate esc-stop realtime params pilot)
+foreach(case lockstep estimate estimate-outdoor raw-rate esc-stop realtime params plant-params pilot)
   set(labels "sil;vcan")
-  if(NOT case MATCHES "^(lockstep|estimate|estimate-outdoor|params|pilot)$")
+  if(NOT case MATCHES "^(lockstep|estimate|estimate-outdoor|params|plant-params|pilot)$")
     list(APPEND labels realtime)
   endif()
   add_test(NAME sil.vcan.${case}

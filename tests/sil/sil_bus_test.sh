@@ -4,7 +4,7 @@
 # WINDHOVER_VCAN_MODE forces one). A machine that can provide no bus skips (exit 77), except
 # under CI=true, where that is a failure.
 #
-#   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | estimate | estimate-outdoor | raw-rate | esc-stop | realtime | params | pilot
+#   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | estimate | estimate-outdoor | raw-rate | esc-stop | realtime | params | plant-params | pilot
 set -u -o pipefail
 build=$1 case=$2
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -218,6 +218,81 @@ PY
       echo "$t: $k transfers decoded"
       [ "$k" -ge 1 ] || fail "no $t decoded"
     done
+    ;;
+  plant-params)
+    # The plant node's parameters (docs/parameters.md, "The plant node's parameters"): windhover-param
+    # lists them on node 20 (windhover-plant in real time, no controller: the vehicle is held),
+    # sets an ESC setting the ESCs report (esc.ambient_K: with the motors stopped, esc.Status
+    # carries it as the temperature) and a sensor rate that takes effect on restart, and saves
+    # them to --param-file. The plant is killed (-9) and started again on the same file: both are
+    # in force (the start-up log lists them; the first esc.Status says 310 K, not 298). Out of
+    # range: refused, the old value kept. RestartNode re-executes it (same pid) with the saved
+    # values; every service transfer in the candump log decodes.
+    b=$build
+    param() { "$b/tools/param/windhover-param" --node 20 --timeout-ms 1000 "$@"; }
+    pf="$out/plant-params.bin"
+    (cd "$out" && exec candump -l -r 33554432 vcan0 2>"$out/candump.txt") &
+    dump=$!
+    sleep 0.5
+    start_plant() {
+      "$b/sil/can/windhover-plant" --scenario hover --rate-hz 400 --arm-timeout-s 600 --param-file "$pf" \
+        2>>"$out/plant.txt" & plant=$!
+    }
+    wait_plant() {  # until it answers a get
+      for _ in $(seq 1 50); do param get esc.ambient_K >/dev/null 2>&1 && return 0; sleep 0.2; done
+      cat "$out/plant.txt"; fail "windhover-plant does not answer"
+    }
+    start_plant; wait_plant
+    param list >"$out/list.txt" 2>"$out/list-err.txt" || fail "list"
+    n=$(wc -l <"$out/list.txt")
+    [ "$n" -eq 48 ] || fail "list: $n parameters"
+    grep -q "^   0 sensor.imu.gyro_noise_density_rad_s_sqrt_hz = 4.88[67]" "$out/list.txt" || fail "list: $(head -1 "$out/list.txt")"
+    grep -q "^  35 esc.command_timeout_us = 100000 (default 100000, range \[1000, 10000000\])" "$out/list.txt" ||
+      fail "list: $(sed -n 36p "$out/list.txt")"
+    param set esc.ambient_K 310 >"$out/set.txt" 2>&1 || { cat "$out/set.txt"; fail "set esc.ambient_K"; }
+    grep -q "^esc.ambient_K = 310 (default 298.149994" "$out/set.txt" || fail "set answered: $(cat "$out/set.txt")"
+    param set sensor.gnss.rate_hz 5 >/dev/null || fail "set sensor.gnss.rate_hz"
+    grep -q "parameter sensor.gnss.rate_hz = 5 accepted: in force after a restart" "$out/plant.txt" ||
+      { cat "$out/plant.txt"; fail "no restart notice for the rate"; }
+    param save || fail "save"
+    [ -s "$pf" ] || fail "no parameter file after save"
+    kill -KILL $plant; wait $plant 2>/dev/null
+    : >"$out/plant.txt"
+    start_plant; wait_plant
+    param get esc.ambient_K | grep -q "^esc.ambient_K = 310 " || fail "after kill -9 and a new start: $(param get esc.ambient_K)"
+    grep -q "parameters loaded from $pf: 48 parameters, 2 differ" "$out/plant.txt" || { cat "$out/plant.txt"; fail "load message"; }
+    grep -q "parameters: sensor.gnss.rate_hz = 5 (default 10)" "$out/plant.txt" || fail "the rate is not in the log"
+    # Out of range: refused (exit 1), the answer shows the old value, nothing changes.
+    param set esc.ambient_K 500 >"$out/refused.txt" 2>&1 && fail "an out-of-range value was accepted"
+    grep -q "refused esc.ambient_K = 500: it keeps 310 (allowed range \[200, 400\]" "$out/refused.txt" ||
+      fail "refusal message: $(cat "$out/refused.txt")"
+    param get esc.ambient_K | grep -q "^esc.ambient_K = 310 " || fail "the refused set changed the value"
+    param set esc.ambient_K 320 >/dev/null || fail "second set"
+    param stats >"$out/stats.txt" || fail "stats"
+    grep -qE "^can0 frames tx [1-9]" "$out/stats.txt" || fail "stats: $(cat "$out/stats.txt")"
+    # RestartNode: the same process re-executes (same pid), the unsaved 320 is gone, the saved 310 back.
+    param restart || fail "restart"
+    sleep 1; wait_plant
+    kill -0 $plant || fail "windhover-plant did not come back as the same process"
+    grep -q "restarting (uavcan.protocol.RestartNode)" "$out/plant.txt" || fail "no restart in the log"
+    param get esc.ambient_K | grep -q "^esc.ambient_K = 310 " || fail "after restart: $(param get esc.ambient_K)"
+    param erase || fail "erase"
+    [ ! -e "$pf" ] || fail "the file is still there after erase"
+    kill -TERM $plant; wait $plant
+    kill -INT $dump; wait $dump 2>/dev/null
+    mv "$out"/candump-*.log "$out/candump.log"
+    "$b/tools/candump/windhover-candump" "$out/candump.log" >"$out/decoded.txt" || fail "windhover-candump"
+    for t in param.GetSet.Request param.GetSet.Response param.ExecuteOpcode.Request param.ExecuteOpcode.Response \
+             RestartNode.Request RestartNode.Response GetTransportStats.Request GetTransportStats.Response; do
+      k=$(grep -c " $t " "$out/decoded.txt")
+      echo "$t: $k transfers decoded"
+      [ "$k" -ge 1 ] || fail "no $t decoded"
+    done
+    # The ESCs' temperature: 298 K (float16 of 298.15) at the first start, 310 K after each
+    # start on the saved file (the kill -9 one and the RestartNode one).
+    temps=$(grep "src=20 esc.Status " "$out/decoded.txt" | sed -n 's/.* temperature=\([0-9.]*\) .*esc_index=0$/\1/p' | tr '\n' ' ')
+    echo "esc.Status temperature of ESC 0, at each start: $temps"
+    [ "$temps" = "298.25 310 310 " ] || fail "esc.Status temperatures $temps, expected 298.25 310 310"
     ;;
   pilot)
     # A flight with a pilot (docs/pilot.md), lockstep at 400 Hz: windhover-pilot plays
