@@ -273,6 +273,11 @@ bool load_plant_param_file(PlantParamTable& table, hal::posix::FileParamStorage&
   if (r.storage == hal::StorageResult::kEmpty) {
     std::fprintf(stderr, "windhover-plant: parameters: %s does not exist yet, using the defaults (SAVE writes it)\n",
                  path);
+  } else if (r.storage == hal::StorageResult::kTooLarge) {
+    std::fprintf(stderr,
+                 "windhover-plant: parameters: %s is longer than any parameter record of this build (at most %zu "
+                 "bytes); using the defaults (SAVE replaces the file)\n",
+                 path, app::param_record_bytes(PlantParamTable::kCapacity));
   } else if (r.storage != hal::StorageResult::kOk) {
     std::fprintf(stderr, "windhover-plant: parameters: cannot read %s (%s: %s); using the defaults\n", path,
                  hal::to_string(r.storage), storage.describe_error().c_str());
