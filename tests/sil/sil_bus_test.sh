@@ -231,7 +231,10 @@ PY
     b=$build
     param() { "$b/tools/param/windhover-param" --node 20 --timeout-ms 1000 "$@"; }
     pf="$out/plant-params.bin"
-    (cd "$out" && exec candump -l -r 33554432 vcan0 2>"$out/candump.txt") &
+    # Only service frames (bit 7 of the CAN id) and esc.Status (data type 1034): the held plant's
+    # 400 Hz VehicleState would leave candump seconds behind inside an emulated kernel, and the
+    # log would end before the last requests (measured: cut 4 s early inside user-mode Linux).
+    (cd "$out" && exec candump -l -r 33554432 vcan0,00000080:00000080,00040A00:00FFFF80 2>"$out/candump.txt") &
     dump=$!
     sleep 0.5
     start_plant() {

@@ -5,6 +5,9 @@
 //                   list | get NAME | set NAME VALUE | save | erase | restart | stats
 //
 // Exit status: 0 done, 1 the node refused or did not answer, 2 bad usage or no bus.
+#include <linux/can.h>
+#include <linux/can/raw.h>
+#include <sys/socket.h>
 #include <time.h>
 
 #include <cerrno>
@@ -145,7 +148,13 @@ class Client {
     tid_ = static_cast<std::uint8_t>((static_cast<std::uint64_t>(ts.tv_sec) * 1000U +
                                       static_cast<std::uint64_t>(ts.tv_nsec) / 1'000'000U) / 63U % 32U);
   }
-  hal::posix::CanOpenResult open() { return can_.open(o_.iface.c_str()); }
+  hal::posix::CanOpenResult open() {
+    const hal::posix::CanOpenResult r = can_.open(o_.iface.c_str());
+    if (r.ok()) {
+      take_only_responses_to_us();
+    }
+    return r;
+  }
 
   // Sends the request and waits for the node's answer (one retry with the next transfer id).
   template <typename Request, typename Response>
@@ -192,6 +201,18 @@ class Client {
   }
 
  private:
+  // The kernel passes this socket only service responses addressed to this tool (DroneCAN's
+  // 29-bit id: bit 7 service, bit 15 request (0: response), bits 8 to 14 the destination). On a
+  // bus the plant fills with its 400 Hz state (2,800 frames/s) the socket's queue otherwise
+  // overflowed while the tool was not scheduled inside an emulated kernel, and an answer went
+  // with it (seen: a GetSet answer in a list of the plant's 48 lost on both tries). A
+  // refused filter only costs that protection.
+  void take_only_responses_to_us() {
+    can_filter f{};
+    f.can_id = CAN_EFF_FLAG | (static_cast<canid_t>(o_.own_node_id) << 8U) | 0x80U;
+    f.can_mask = CAN_EFF_FLAG | CAN_RTR_FLAG | 0xFF80U;
+    (void)::setsockopt(can_.socket().fd(), SOL_CAN_RAW, CAN_RAW_FILTER, &f, sizeof f);
+  }
   static dronecan::ReceiverConfig config(const Options& o) {
     dronecan::ReceiverConfig c;
     c.accepted_types = kResponseTypes;
