@@ -375,7 +375,7 @@ int run(const Options& o, Client& c) {
       static constexpr const char* kWhy[] = {"", "the vehicle is not disarmed", "unknown opcode",
                                              "another save or erase is in progress",
                                              "the storage failed (the node's log says why)",
-                                             "the node persists nothing (windhover-fc without --param-file)"};
+                                             "the node persists nothing (started without --param-file)"};
       const char* why = r.argument >= 1 && r.argument <= 5 ? kWhy[r.argument] : "error";
       std::fprintf(stderr, "windhover-param: node %d refused %s: %s (code %lld)\n", o.node, cmd.c_str(), why,
                    static_cast<long long>(r.argument));
