@@ -32,6 +32,10 @@ add_library(windhover_hal_contracts INTERFACE)
 target_include_directories(windhover_hal_contracts INTERFACE ${PROJECT_SOURCE_DIR})
 
 add_subdirectory(firmware)
+# The scripted test missions (header-only, host code): every board's tree defines the target, so
+# that the host programs, the tests and the Cortex-M7 equivalence replay can link it; no flight
+# image does (docs/pilot.md, "Modes and the setpoint contract").
+add_subdirectory(sil/missions)
 
 if(WINDHOVER_BOARD STREQUAL "host" OR WINDHOVER_BOARD STREQUAL "linux-aarch64")
   add_subdirectory(hal)

@@ -3,7 +3,7 @@
 add_library(windhover_fc_options fc_options.cpp)
 target_include_directories(windhover_fc_options PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_fc_options PUBLIC windhover_compiled_settings windhover_estimation windhover_hal_linux_can windhover_hal_linux
-  windhover_dronecan)
+  windhover_dronecan windhover_missions)
 windhover_strict_warnings(windhover_fc_options)
 
 add_executable(windhover-fc fc_main.cpp)

@@ -28,6 +28,7 @@
 #include "hal/linux/file_param_storage.hpp"
 #include "hal/linux/host_identity.hpp"
 #include "hal/linux/realtime.hpp"
+#include "sil/missions/mission_player.hpp"
 #include "windhover/build_revision.hpp"
 #include "windhover/compiled_settings.hpp"
 
@@ -239,9 +240,9 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
   // With --pilot rc the automatic arming is off: the pilot's switch arms (docs/pilot.md).
   Board board{clock,     state, NodeEsc{&node}, AutoArm(o.arm && !o.pilot_rc, static_cast<std::uint64_t>(o.arm_after_s * 1e6)),
               telemetry, &node, NodePilot{&node}};
-  auto loop = std::make_unique<app::FlightLoop<Board>>(board);
+  auto loop =
+      std::make_unique<app::FlightLoop<Board, missions::MissionPlayer>>(board, missions::MissionPlayer(o.mission));
   app::LoopConfig config = params.active().loop;
-  config.mission = o.mission;
   config.mission_frame = o.mission_frame;
   config.pilot.enabled = o.pilot_rc;
   config.pilot.rc_loss_action = o.rc_loss;

@@ -44,12 +44,12 @@ const app::SettingSet* find(const Sets& sets, const std::string& name) {
 
 }  // namespace
 
-const char* mission_name(app::Mission m) {
+const char* mission_name(missions::Mission m) {
   switch (m) {
-    case app::Mission::kPaper: return "paper";
-    case app::Mission::kHold: return "hold";
-    case app::Mission::kStep: return "step";
-    case app::Mission::kFigure8: return "figure8";
+    case missions::Mission::kPaper: return "paper";
+    case missions::Mission::kHold: return "hold";
+    case missions::Mission::kStep: return "step";
+    case missions::Mission::kFigure8: return "figure8";
   }
   return "?";
 }
@@ -131,10 +131,10 @@ FcOptions parse_fc_options(const std::vector<std::string>& args) {
       esc_rate_given = true;
     } else if (a == "--mission") {
       const std::string m = value();
-      if (m == "hold") o.mission = app::Mission::kHold;
-      else if (m == "step") o.mission = app::Mission::kStep;
-      else if (m == "figure8") o.mission = app::Mission::kFigure8;
-      else if (m == "paper") o.mission = app::Mission::kPaper;
+      if (m == "hold") o.mission = missions::Mission::kHold;
+      else if (m == "step") o.mission = missions::Mission::kStep;
+      else if (m == "figure8") o.mission = missions::Mission::kFigure8;
+      else if (m == "paper") o.mission = missions::Mission::kPaper;
       else throw FcUsageError("--mission = '" + m + "' is not one of: hold, step, figure8, paper");
     } else if (a == "--mission-frame") {
       const std::string f = value();

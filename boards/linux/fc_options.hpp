@@ -9,11 +9,12 @@
 
 #include "boards/linux/fc_board.hpp"
 #include "firmware/app/gnss_local.hpp"
-#include "firmware/app/mission.hpp"
 #include "firmware/app/pilot.hpp"
 #include "firmware/app/node_unique_id.hpp"
+#include "firmware/app/setpoint_source.hpp"
 #include "firmware/control/controller_config.hpp"
 #include "firmware/control/vehicle_params.hpp"
+#include "sil/missions/mission.hpp"
 
 namespace windhover::boards::linux_board {
 
@@ -29,7 +30,7 @@ struct FcOptions {
   std::string gains;  // default: the airframe's tuned set
   double rate_hz{400.0};
   double esc_rate_hz{400.0};
-  app::Mission mission{app::Mission::kHold};
+  missions::Mission mission{missions::Mission::kHold};
   app::MissionFrame mission_frame{app::MissionFrame::kAbsolute};
   bool lockstep{false};
   double duration_s{0.0};  // 0: until SIGINT or SIGTERM
@@ -65,7 +66,7 @@ struct FcOptions {
 
 [[nodiscard]] FcOptions parse_fc_options(const std::vector<std::string>& args);
 [[nodiscard]] std::string fc_usage();
-[[nodiscard]] const char* mission_name(app::Mission m);
+[[nodiscard]] const char* mission_name(missions::Mission m);
 
 // Looks the airframe and gains up in the compiled-in sets; prints what is wrong and false if not.
 [[nodiscard]] bool load_compiled(FcOptions& o, control::VehicleParams<float>& airframe, control::ControllerConfig& gains);

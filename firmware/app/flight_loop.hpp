@@ -7,10 +7,11 @@
 // gap as a disturbance (Cascade::skip_observer_sample). No allocation after configure(), no
 // exceptions, no virtual calls: Board is a template parameter, one per binary.
 //
-// What it flies comes from a setpoint source (setpoint_source.hpp): without a pilot the
-// configured mission from arming, as always; with LoopConfig::pilot.enabled on a board with a
-// pilot input (hal/pilot_input.hpp) what the pilot selects, armed and disarmed by the pilot's
-// switch and by the land detector (pilot.hpp, docs/pilot.md).
+// What it flies comes from a setpoint source (setpoint_source.hpp): without a pilot its mission
+// source from arming; with LoopConfig::pilot.enabled on a board with a pilot input
+// (hal/pilot_input.hpp) what the pilot selects (the stick hold, or the mission source on the mode
+// switch's high position), armed and disarmed by the pilot's switch and by the land detector
+// (pilot.hpp, docs/pilot.md).
 #pragma once
 
 #include <array>
@@ -18,7 +19,6 @@
 
 #include "firmware/app/loop_config.hpp"
 #include "firmware/app/loop_supervisor.hpp"
-#include "firmware/app/mission.hpp"
 #include "firmware/app/pilot.hpp"
 #include "firmware/app/safety.hpp"
 #include "firmware/app/setpoint_source.hpp"
@@ -59,11 +59,18 @@ namespace windhover::app {
   return s;
 }
 
-template <typename Board>
-  requires hal::FlightBoard<Board, TelemetryRecord>
+// MissionT is the mission source (setpoint_source.hpp MissionSource): PointHold in the flight
+// image, a scripted test mission (sil/missions/ MissionPlayer) in the host programs and tests. It
+// is a template parameter, with no default, and the loop owns it by value, as it does Board's
+// type: one instantiation per binary, its size known at compile time (the loop stays a static
+// object, no allocation), next() a direct call the compiler can inline (no virtual call in the
+// step), and no reference whose lifetime the loop would depend on. The flight firmware thereby
+// links no mission it is not given.
+template <typename Board, typename MissionT>
+  requires hal::FlightBoard<Board, TelemetryRecord> && MissionSource<MissionT>
 class FlightLoop {
  public:
-  explicit FlightLoop(Board& board) : board_(board) {}
+  explicit FlightLoop(Board& board, MissionT mission = MissionT{}) : board_(board), mission_(mission) {}
 
   // Validates and applies the configuration; on failure nothing changes and the loop stays
   // disarmed. Call before the first step, never from the loop.
@@ -91,7 +98,7 @@ class FlightLoop {
   // (docs/parameters.md, "Staging"): without `rebuild` only the settings step() reads afresh
   // each time (the state limits, the telemetry interval), armed or not; with it the whole set
   // through configure(), which rebuilds the cascade and the safety monitor and so is refused
-  // unless disarmed (the mission and its frame are kept: they are not parameters).
+  // unless disarmed (the mission frame is kept, as is the mission source: they are not parameters).
   [[nodiscard]] control::ConfigIssue apply_staged(const control::VehicleParams<float>& nominal,
                                                   const control::ControllerConfig& gains, const LoopConfig& loop,
                                                   bool rebuild) {
@@ -104,7 +111,6 @@ class FlightLoop {
       return control::ConfigIssue::make("loop", 0.0, 0.0, 0.0, "not disarmed: configure() would reset the safety monitor");
     }
     LoopConfig c = loop;
-    c.mission = config_.mission;
     c.mission_frame = config_.mission_frame;
     return configure(nominal, gains, c);
   }
@@ -146,6 +152,7 @@ class FlightLoop {
 
     if (decision.just_armed) {
       mission_offset_m_ = arming_offset_m;
+      mission_.start(arming_offset_m);  // with a pilot, selecting the mission starts it again
       cascade_.reset();
       steps_since_arming_ = 0;
       has_flown_ = false;
@@ -208,8 +215,8 @@ class FlightLoop {
   [[nodiscard]] std::uint64_t steps() const { return steps_; }
   [[nodiscard]] std::uint64_t dt_guard_trips() const { return dt_guard_trips_; }
   [[nodiscard]] const LoopConfig& config() const { return config_; }
-  // The setpoint of the last step the controller ran (the mission at its time since arming, in
-  // the state's frame).
+  // The setpoint of the last step the controller ran (without a pilot the mission source at its
+  // time since arming, in the state's frame).
   [[nodiscard]] const control::Setpoint& setpoint() const { return setpoint_; }
   // Where the mission's origin is in the state's frame: zero for MissionFrame::kAbsolute, else
   // fixed at the last arming (the estimate's position then, minus the mission's start point).
@@ -220,6 +227,8 @@ class FlightLoop {
   [[nodiscard]] bool rc_usable() const { return link_.usable(); }
   [[nodiscard]] std::uint64_t land_disarms() const { return land_disarms_; }
   [[nodiscard]] const StickHold& hold() const { return hold_; }
+  // The mission source it was given.
+  [[nodiscard]] const MissionT& mission() const { return mission_; }
 
  private:
   [[nodiscard]] bool pilot_enabled() const {
@@ -284,9 +293,9 @@ class FlightLoop {
   void enter_pilot_mode(PilotMode mode, std::uint64_t now_us) {
     const std::array<float, 3>& at = last_fresh_.position_m;
     if (mode == PilotMode::kMission) {
-      const control::Setpoint start = mission_setpoint(config_.mission, 0.0F);
-      mission_.start(config_.mission, {at[0] - start.x.pos, at[1] - start.y.pos, at[2] - start.z.pos});
-      mission_offset_m_ = mission_.offset_m();
+      const control::Setpoint start = mission_.first_setpoint();
+      mission_offset_m_ = {at[0] - start.x.pos, at[1] - start.y.pos, at[2] - start.z.pos};
+      mission_.start(mission_offset_m_);
     } else {
       hold_.start(at, last_fresh_.attitude_rad[2]);
     }
@@ -333,8 +342,10 @@ class FlightLoop {
     if (pilot_mode_ != PilotMode::kNone) {
       setpoint_ = pilot_setpoint(sample, now_us);
     } else {
-      const float t_s = static_cast<float>(steps_since_arming_) * cascade_.dt_s();
-      setpoint_ = shifted(mission_setpoint(config_.mission, t_s), mission_offset_m_);
+      SetpointTick tick;
+      tick.t_s = static_cast<float>(steps_since_arming_) * cascade_.dt_s();
+      tick.dt_s = cascade_.dt_s();
+      setpoint_ = mission_.next(tick);  // started at arming with mission_offset_m_
     }
     const control::CascadeOutput& out = cascade_.step(to_vehicle_state(sample), setpoint_);
     command_.raw = out.esc_raw;
@@ -343,11 +354,12 @@ class FlightLoop {
     last_flown_us_ = sample.timestamp_us;
   }
 
-  // The mission's origin in the state's frame if the loop armed on this sample (mission.hpp).
+  // The mission's origin in the state's frame if the loop armed on this sample (MissionFrame,
+  // setpoint_source.hpp).
   [[nodiscard]] std::array<float, 3> mission_offset_at(const hal::StateSample& sample) const {
     std::array<float, 3> offset_m{};
     if (config_.mission_frame == MissionFrame::kFromArming) {
-      const control::Setpoint start = mission_setpoint(config_.mission, 0.0F);
+      const control::Setpoint start = mission_.first_setpoint();
       offset_m = {sample.position_m[0] - start.x.pos, sample.position_m[1] - start.y.pos,
                   sample.position_m[2] - start.z.pos};
     }
@@ -359,7 +371,7 @@ class FlightLoop {
   // With a pilot the first setpoint is where the vehicle is (the hold, or the mission moved there).
   float thrust_demand_ratio_at_arming(const hal::StateSample& sample, const std::array<float, 3>& offset_m, bool pilot) {
     cascade_.reset();
-    control::Setpoint first = shifted(mission_setpoint(config_.mission, 0.0F), offset_m);
+    control::Setpoint first = shifted(mission_.first_setpoint(), offset_m);
     if (pilot) {
       first = control::Setpoint{};
       first.x.pos = sample.position_m[0];
@@ -395,6 +407,7 @@ class FlightLoop {
   }
 
   Board& board_;
+  MissionT mission_;
   LoopConfig config_{};
   control::Cascade cascade_{};
   SafetyMonitor safety_{};
@@ -417,7 +430,6 @@ class FlightLoop {
   hal::StateSample last_fresh_{};
   PilotLink link_{};
   LandDetector land_{};
-  MissionPlayer mission_{};
   StickHold hold_{};
   PilotMode pilot_mode_{PilotMode::kNone};
   std::uint8_t rc_loss_switch_{0};

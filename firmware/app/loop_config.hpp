@@ -3,9 +3,9 @@
 
 #include <cstdint>
 
-#include "firmware/app/mission.hpp"
 #include "firmware/app/pilot.hpp"
 #include "firmware/app/safety.hpp"
+#include "firmware/app/setpoint_source.hpp"
 #include "firmware/app/state_check.hpp"
 #include "firmware/control/config_check.hpp"
 
@@ -16,10 +16,11 @@ struct LoopConfig {
   float stale_limit_periods{3.0F};   // a state older than this many periods is stale
   SafetyConfig safety{};
   StateLimits limits{};
-  Mission mission{Mission::kHold};
+  // Where the mission source's origin is (setpoint_source.hpp). The mission itself is not
+  // configuration: it is the loop's mission source (FlightLoop's MissionT).
   MissionFrame mission_frame{MissionFrame::kAbsolute};
   std::uint32_t telemetry_every_steps{10};  // one telemetry record every N steps (0: none)
-  PilotConfig pilot{};  // enabled: fly what the pilot selects (docs/pilot.md); off: the mission
+  PilotConfig pilot{};  // enabled: fly what the pilot selects (docs/pilot.md); off: the mission source
 
   [[nodiscard]] std::uint64_t period_ns() const { return static_cast<std::uint64_t>(1.0e9F / rate_hz + 0.5F); }
   [[nodiscard]] std::uint64_t stale_limit_us() const {

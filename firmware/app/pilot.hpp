@@ -1,7 +1,7 @@
-// Flying with a pilot (docs/pilot.md): arming by switch, the stick-driven hold and the missions
-// selected by the mode switch, RC loss, and the land detector that disarms after landing. The
-// flight loop runs this only when LoopConfig::pilot.enabled and its board has a pilot input
-// (hal/pilot_input.hpp); otherwise it flies the configured mission exactly as before.
+// Flying with a pilot (docs/pilot.md): arming by switch, the stick-driven hold and the mission
+// source selected by the mode switch, RC loss, and the land detector that disarms after landing.
+// The flight loop runs this only when LoopConfig::pilot.enabled and its board has a pilot input
+// (hal/pilot_input.hpp); otherwise it flies its mission source from arming exactly as before.
 //
 // Every rule here is judged by time (the loop's clock, microseconds), never by a count of steps,
 // so it holds at every loop rate (docs/pilot.md, "Judged by time").
@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstdint>
 
-#include "firmware/app/mission.hpp"
 #include "firmware/control/config_check.hpp"
 #include "hal/arming_input.hpp"
 #include "hal/pilot_input.hpp"
@@ -22,9 +21,9 @@ enum class RcLossAction : std::uint8_t { kLand = 0, kHold = 1 };
 
 // What the vehicle flies while armed with a pilot.
 enum class PilotMode : std::uint8_t {
-  kNone = 0,        // no pilot (the configured mission), or disarmed
+  kNone = 0,        // no pilot (the mission source from arming), or disarmed
   kPositionHold = 1,// sticks move the hold point (mode switch low or middle)
-  kMission = 2,     // the configured mission, started where the vehicle is (mode switch high)
+  kMission = 2,     // the mission source, started where the vehicle is (mode switch high)
   kRcLossLand = 3,  // RC lost: descend at land_speed_m_s where it is, disarm on touchdown
   kRcLossHold = 4,  // RC lost: hold where it is
 };

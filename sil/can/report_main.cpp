@@ -182,9 +182,10 @@ int main(int argc, char** argv) {
                       f_th = f("theta_hat_roll"), f_eta = f("eta_hat_roll"), f_s = f("S_roll"), f_wc = f("omega1_cmd"),
                       f_sat = f("sat_roll");
     // The controller's setpoint is in its state's frame; with --mission-frame arming that frame's
-    // origin sits mission_offset from the mission's (firmware/app/mission.hpp). The truth is scored
-    // against the mission itself: where the vehicle is relative to where it stood at arming (the
-    // plant holds it at the mission's start point until then), as in windhover-sim.
+    // origin sits mission_offset from the mission's (MissionFrame, firmware/app/setpoint_source.hpp).
+    // The truth is scored against the mission itself: where the vehicle is relative to where it
+    // stood at arming (the plant holds it at the mission's start point until then), as in
+    // windhover-sim.
     const std::size_t f_offset = f("mission_offset_x_m");
 
     Summary summary;

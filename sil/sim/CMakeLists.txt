@@ -15,7 +15,7 @@ add_library(windhover_sim
   sim_options.cpp
   summary_json.cpp)
 target_include_directories(windhover_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(windhover_sim PUBLIC windhover_control windhover_estimation windhover_plant windhover_sim_gains windhover_sil_config
+target_link_libraries(windhover_sim PUBLIC windhover_control windhover_missions windhover_estimation windhover_plant windhover_sim_gains windhover_sil_config
   nlohmann_json::nlohmann_json)
 windhover_strict_warnings(windhover_sim)
 

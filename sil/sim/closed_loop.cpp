@@ -124,7 +124,7 @@ Summary run_closed_loop(const RunConfig& cfg, std::FILE* log_csv) {
       break;
     }
     const double t = static_cast<double>(k) * dt_s;
-    const control::Setpoint sp = app::mission_setpoint(sc.mission, static_cast<float>(t));
+    const control::Setpoint sp = missions::mission_setpoint(sc.mission, static_cast<float>(t));
     control::VehicleState measured = vehicle.measure();
     if (estimator) {
       estimator->score(t, vehicle.state(), log_every > 0 && k % log_every == 0 ? cfg.estimate_log_csv : nullptr);

@@ -10,7 +10,7 @@ std::vector<ScenarioSpec> make_scenarios() {
   {
     ScenarioSpec s;
     s.name = "paper";
-    s.mission = app::Mission::kPaper;
+    s.mission = missions::Mission::kPaper;
     s.description = "eq. 35 on the nominal plant with the paper's gains (Iris; circle in x-y, altitude rise, yaw sine)";
     s.default_airframe = "iris";
     s.default_gains = "paper";
@@ -25,7 +25,7 @@ std::vector<ScenarioSpec> make_scenarios() {
   {
     ScenarioSpec s;
     s.name = "hover";
-    s.mission = app::Mission::kHold;
+    s.mission = missions::Mission::kHold;
     s.description = "hold (0, 0, 1.5) m in wind gusts and turbulence, 20% mass and inertia mismatch";
     s.default_airframe = "iris";
     s.duration_s = 30.0;
@@ -38,7 +38,7 @@ std::vector<ScenarioSpec> make_scenarios() {
   {
     ScenarioSpec s;
     s.name = "step";
-    s.mission = app::Mission::kStep;
+    s.mission = missions::Mission::kStep;
     s.description = "1 m steps in x (t=2 s), y (6 s), z (10 s) and 0.5 rad in yaw (14 s), no disturbance";
     s.default_airframe = "iris";
     s.duration_s = 20.0;
@@ -49,7 +49,7 @@ std::vector<ScenarioSpec> make_scenarios() {
   {
     ScenarioSpec s;
     s.name = "figure8";
-    s.mission = app::Mission::kFigure8;
+    s.mission = missions::Mission::kFigure8;
     s.description = "x = 2 sin(2 pi t/10), y = sin(4 pi t/10), z = 1.5 m, yaw 0; wind gusts, turbulence, 20% mismatch";
     s.default_airframe = "iris";
     s.duration_s = 30.0;

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "firmware/app/mission.hpp"
 #include "firmware/control/types.hpp"
+#include "sil/missions/mission.hpp"
 #include "sil/plant/plant_types.hpp"
 
 namespace windhover::sil {
@@ -25,7 +25,7 @@ enum class DisturbanceKind : std::uint8_t { kNone, kPaper, kConstant, kWind };
 struct ScenarioSpec {
   std::string name;
   std::string description;
-  app::Mission mission{app::Mission::kHold};  // what the flight code flies (firmware/app/mission.hpp)
+  missions::Mission mission{missions::Mission::kHold};  // what the flight code flies (sil/missions/mission.hpp)
   std::string default_airframe;
   std::string default_gains;         // "" = the airframe's tuned set (gains/<airframe>.json)
   Fidelity fidelity{Fidelity::kFull};

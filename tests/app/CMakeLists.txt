@@ -23,6 +23,12 @@ add_test(NAME app.build_revision
           -DHEADER=${WINDHOVER_BUILD_REVISION_HEADER} -P ${CMAKE_CURRENT_SOURCE_DIR}/build_revision_test.cmake)
 set_tests_properties(app.build_revision PROPERTIES LABELS app TIMEOUT 60)
 
+# No flight source includes sil/ (the scripted test missions live there, behind the setpoint
+# contract: docs/pilot.md).
+add_test(NAME app.no_sil_in_flight_code
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/no_sil_in_flight_code.cmake)
+set_tests_properties(app.no_sil_in_flight_code PROPERTIES LABELS app TIMEOUT 60)
+
 # Every sequence of safety inputs up to a depth (the test prints the depth, sequences and time).
 # Depth 5 takes 4.9 s in Release and 10.9 s under gcc's ASan+UBSan here; sanitizer builds run
 # depth 4 (48x fewer sequences) to leave CI's 2-core sanitizer run a wide margin.

@@ -5,6 +5,7 @@
 #include "firmware/app/flight_loop.hpp"
 #include "hal/memory/memory_hal.hpp"
 #include "sil/config/airframe.hpp"
+#include "sil/missions/mission_player.hpp"
 #include "sil/plant/plant.hpp"
 #include "sil/plant/sensor_model.hpp"
 #include "sil/sim/gain_file.hpp"
@@ -20,9 +21,8 @@ TEST(FlightLoopEquivalence, CommandsEqualTheControlLibraryCalledDirectly) {
   const control::ControllerConfig gains = sil::load_gains(sil::find_gains("iris")).config;
   LoopConfig config;
   config.rate_hz = 1000.0F;
-  config.mission = Mission::kFigure8;
   Board board;
-  FlightLoop<Board> loop(board);
+  FlightLoop<Board, missions::MissionPlayer> loop(board, missions::MissionPlayer(missions::Mission::kFigure8));
   ASSERT_TRUE(loop.configure(nominal, gains, config).ok());
   control::Cascade direct;
   ASSERT_TRUE(direct.configure(nominal, gains, config.rate_hz).ok());
@@ -40,7 +40,7 @@ TEST(FlightLoopEquivalence, CommandsEqualTheControlLibraryCalledDirectly) {
     loop.step(board.clock.now_ns());
     board.clock.advance_ns(config.period_ns());
     ASSERT_EQ(loop.safety().mode(), FlightMode::kArmed) << k;
-    const control::CascadeOutput& out = direct.step(v, mission_setpoint(Mission::kFigure8, static_cast<float>(k) * 1e-3F));
+    const control::CascadeOutput& out = direct.step(v, missions::mission_setpoint(missions::Mission::kFigure8, static_cast<float>(k) * 1e-3F));
     ASSERT_EQ(board.esc.last().raw, out.esc_raw) << "step " << k;
     ++compared;
     sil::ActuatorInput in;

@@ -1,4 +1,5 @@
-// A flight loop on a memory board, flying the OS4 with the tuned gains, for the loop tests.
+// A flight loop on a memory board, flying the OS4 with the tuned gains, for the loop tests: LoopTest
+// on the test missions' hold (sil/missions/), LoopTestOn<PointHold> on the STM32H743 image's source.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include "firmware/app/flight_loop.hpp"
 #include "hal/memory/memory_hal.hpp"
 #include "sil/config/airframe.hpp"
+#include "sil/missions/mission_player.hpp"
 #include "sil/sim/gain_file.hpp"
 
 namespace windhover::app::testing {
@@ -22,13 +24,13 @@ inline hal::StateSample hover_sample(std::uint64_t now_us, float z_m = 1.5F) {
   return s;
 }
 
-class LoopTest : public ::testing::Test {
+template <typename MissionT>
+class LoopTestOn : public ::testing::Test {
  protected:
   void SetUp() override {
     nominal_ = sil::load_airframe_by_name("os4").params.cast<float>();
     gains_ = sil::load_gains(sil::find_gains("os4")).config;
     config_.rate_hz = 1000.0F;
-    config_.mission = Mission::kHold;
     ASSERT_TRUE(loop_.configure(nominal_, gains_, config_).ok());
   }
 
@@ -52,7 +54,10 @@ class LoopTest : public ::testing::Test {
   control::ControllerConfig gains_{};
   LoopConfig config_{};
   Board board_{};
-  FlightLoop<Board> loop_{board_};
+  FlightLoop<Board, MissionT> loop_{board_};
 };
+
+using LoopTest = LoopTestOn<missions::MissionPlayer>;  // MissionPlayer's default: the hold mission
+static_assert(missions::MissionPlayer{}.mission() == missions::Mission::kHold);
 
 }  // namespace windhover::app::testing

@@ -10,6 +10,7 @@
 #include "firmware/app/flight_loop.hpp"
 #include "hal/memory/memory_hal.hpp"
 #include "sil/config/airframe.hpp"
+#include "sil/missions/mission_player.hpp"
 #include "sil/sim/gain_file.hpp"
 #include "tests/support/counting_allocator.hpp"
 
@@ -26,10 +27,9 @@ TEST(FlightLoopAllocation, HundredThousandStepsAllocateNothing) {
   const control::VehicleParams<float> nominal = sil::load_airframe_by_name("iris").params.cast<float>();
   const control::ControllerConfig gains = sil::load_gains(sil::find_gains("iris")).config;
   LoopConfig config;
-  config.mission = Mission::kFigure8;
   config.telemetry_every_steps = 10;
   static Board board;
-  static FlightLoop<Board> loop(board);
+  static FlightLoop<Board, missions::MissionPlayer> loop(board, missions::MissionPlayer(missions::Mission::kFigure8));
   ASSERT_TRUE(loop.configure(nominal, gains, config).ok());
   board.arming.request(hal::ArmRequest::kArm);
 

@@ -222,7 +222,8 @@ TEST_F(ParamStagingTest, AppliedOnlyAtAStepBoundary) {
   ASSERT_TRUE(loop_.apply_staged(t.staged().airframe, t.staged().controller, t.staged().loop, true).ok());
   t.commit_all();
   EXPECT_FLOAT_EQ(loop_.cascade().dt_s(), 2.0e-3F);
-  EXPECT_EQ(loop_.config().mission, config_.mission);
+  EXPECT_EQ(loop_.config().mission_frame, config_.mission_frame);
+  EXPECT_EQ(loop_.mission().mission(), missions::Mission::kHold);
   EXPECT_EQ(t.pending(), 0U);
 }
 

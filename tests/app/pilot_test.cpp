@@ -12,6 +12,7 @@
 #include "firmware/app/rc_mapping.hpp"
 #include "hal/memory/memory_hal.hpp"
 #include "sil/config/airframe.hpp"
+#include "sil/missions/mission_player.hpp"
 #include "sil/sim/gain_file.hpp"
 
 namespace windhover::app {
@@ -29,11 +30,14 @@ struct Sticks {
   bool failsafe{false};
 };
 
-class PilotLoop {
+// A flight loop with a pilot on a memory board. MissionT is its mission source: the test missions'
+// player (PilotLoop: MissionPlayer's default, the hold mission), or PointHold as in the STM32H743
+// image.
+template <typename MissionT>
+class PilotLoopOn {
  public:
-  explicit PilotLoop(float rate_hz) {
+  explicit PilotLoopOn(float rate_hz, MissionT mission = MissionT{}) : loop_{board_, mission} {
     config_.rate_hz = rate_hz;
-    config_.mission = Mission::kHold;
     config_.pilot.enabled = true;
     const auto nominal = sil::load_airframe_by_name("os4").params.cast<float>();
     const auto gains = sil::load_gains(sil::find_gains("os4")).config;
@@ -105,9 +109,12 @@ class PilotLoop {
   float yaw_rad{0.0F};
   LoopConfig config_{};
   Board board_{};
-  FlightLoop<Board> loop_{board_};
+  FlightLoop<Board, MissionT> loop_;
   bool ok_{false};
 };
+
+using PilotLoop = PilotLoopOn<missions::MissionPlayer>;
+static_assert(missions::MissionPlayer{}.mission() == missions::Mission::kHold);
 
 TEST(PilotArming, SwitchWithThrottleHighIsRefused) {
   PilotLoop p(1000.0F);
@@ -341,6 +348,37 @@ TEST(PilotModes, SwitchingIsBumpless) {
   EXPECT_NEAR(p.loop_.setpoint().x.pos, 0.7F, 1e-6);
   EXPECT_NEAR(p.loop_.setpoint().z.pos, 1.7F, 1e-6);
   EXPECT_NEAR(p.loop_.setpoint().yaw.pos, -0.2F, 1e-6);
+}
+
+// The STM32H743 image's mission source (PointHold, no scripted mission): the mode switch's high
+// position holds exactly where the vehicle is when it is selected, yaw north, nothing moving, and
+// the point stays there while the vehicle drifts.
+TEST(PilotModes, ImageMissionSourceHoldsWhereTheVehicleIs) {
+  PilotLoopOn<PointHold> p(1000.0F);
+  ASSERT_TRUE(p.ok());
+  p.arm();
+  p.sticks.throttle = 0.5F;
+  p.step();
+  ASSERT_EQ(p.loop_.pilot_mode(), PilotMode::kPositionHold);
+  p.position_m = {2.5F, -1.25F, 3.75F};
+  p.yaw_rad = 0.4F;
+  p.step();
+  p.sticks.mode = 2;
+  p.step();
+  ASSERT_EQ(p.loop_.pilot_mode(), PilotMode::kMission);
+  for (int i = 0; i < 500; ++i) {  // 0.5 s, the vehicle drifting away from the point
+    p.position_m[0] += 1.0e-3F;
+    p.step();
+  }
+  ASSERT_TRUE(p.armed());
+  const control::Setpoint& sp = p.loop_.setpoint();
+  EXPECT_EQ(sp.x.pos, 2.5F);
+  EXPECT_EQ(sp.y.pos, -1.25F);
+  EXPECT_EQ(sp.z.pos, 3.75F);
+  EXPECT_EQ(sp.yaw.pos, 0.0F);
+  EXPECT_EQ(sp.x.vel, 0.0F);
+  EXPECT_EQ(sp.z.acc, 0.0F);
+  EXPECT_EQ(p.loop_.mission_offset_m(), (std::array<float, 3>{2.5F, -1.25F, 3.75F}));
 }
 
 TEST(PilotModes, StickVelocityMovesTheHoldPointAtTheCommandedSpeed) {

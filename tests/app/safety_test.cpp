@@ -236,6 +236,42 @@ TEST_F(LoopTest, AbsoluteMissionHasNoOffset) {
   EXPECT_FLOAT_EQ(loop_.setpoint().z.pos, 1.5F);
 }
 
+// The STM32H743 image's mission source (PointHold: no scripted mission) without a pilot: from the
+// arming point it holds exactly the estimate's position at arming, yaw north, nothing moving, and
+// later samples do not move it; in the absolute frame it holds the frame's origin.
+using PointHoldLoopTest = testing::LoopTestOn<PointHold>;
+
+TEST_F(PointHoldLoopTest, FromArmingHoldsExactlyTheArmingPoint) {
+  config_.mission_frame = MissionFrame::kFromArming;
+  ASSERT_TRUE(loop_.configure(nominal_, gains_, config_).ok());
+  hal::StateSample s = testing::hover_sample(now_us());
+  s.position_m = {0.7F, -0.4F, -28.5F};
+  board_.state.publish(s);
+  board_.arming.request(hal::ArmRequest::kArm);
+  step();
+  ASSERT_EQ(loop_.safety().mode(), FlightMode::kArmed);
+  EXPECT_EQ(loop_.mission_offset_m(), (std::array<float, 3>{0.7F, -0.4F, -28.5F}));
+  for (int i = 0; i < 5; ++i) {
+    step_with_fresh_state(-28.2F);
+  }
+  const control::Setpoint& sp = loop_.setpoint();
+  EXPECT_EQ(sp.x.pos, 0.7F);
+  EXPECT_EQ(sp.y.pos, -0.4F);
+  EXPECT_EQ(sp.z.pos, -28.5F);
+  EXPECT_EQ(sp.yaw.pos, 0.0F);
+  EXPECT_EQ(sp.z.vel, 0.0F);
+  EXPECT_EQ(sp.z.acc, 0.0F);
+  EXPECT_EQ(loop_.mission_offset_m()[2], -28.5F);
+}
+
+TEST_F(PointHoldLoopTest, AbsoluteHoldsTheFrameOrigin) {
+  arm_with_fresh_state(0.0F);
+  ASSERT_EQ(loop_.safety().mode(), FlightMode::kArmed);
+  EXPECT_EQ(loop_.mission_offset_m(), (std::array<float, 3>{}));
+  EXPECT_EQ(loop_.setpoint().z.pos, 0.0F);
+  EXPECT_EQ(loop_.setpoint().x.pos, 0.0F);
+}
+
 TEST(LoopConfigCheck, RateOutsideTheLoopRangeIsNamed) {
   LoopConfig c;
   c.rate_hz = 9000.0F;

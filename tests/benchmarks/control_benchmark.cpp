@@ -64,6 +64,7 @@ BENCHMARK(BM_CascadeStep);
 // cascade, ESC command, telemetry every 10th step, supervisor.
 #include "firmware/app/flight_loop.hpp"
 #include "hal/memory/memory_hal.hpp"
+#include "sil/missions/mission_player.hpp"
 
 namespace windhover::app {
 namespace {
@@ -74,9 +75,9 @@ void BM_FlightLoopStep(benchmark::State& bench) {
   const auto airframe = sil::load_airframe_by_name("iris").params.cast<float>();
   const auto gains = sil::load_gains(sil::find_gains("iris")).config;
   static MemoryBoard board;
-  static FlightLoop<MemoryBoard> loop(board);
+  static FlightLoop<MemoryBoard, missions::MissionPlayer> loop(board,
+                                                               missions::MissionPlayer(missions::Mission::kFigure8));
   LoopConfig config;
-  config.mission = Mission::kFigure8;
   if (!loop.configure(airframe, gains, config).ok()) {
     bench.SkipWithError("configuration rejected");
     return;

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <vector>
 
-#include "firmware/app/mission.hpp"
+#include "sil/missions/mission.hpp"
 #include "run_helpers.hpp"
 #include "sil/plant/plant.hpp"
 
@@ -137,7 +137,7 @@ INSTANTIATE_TEST_SUITE_P(BothAirframesBothRates, TunedFlight,
                                   std::to_string(static_cast<int>(p.param.rate_hz)) + "Hz";
                          });
 
-// Steps of 1 m in x (at 2 s), y (6 s), z (10 s) and 0.5 rad in yaw (14 s; firmware/app/mission.hpp).
+// Steps of 1 m in x (at 2 s), y (6 s), z (10 s) and 0.5 rad in yaw (14 s; sil/missions/mission.hpp).
 // What settling the design promises: on the sliding surface S = c2*Int(e) + de + c1*e = 0 the error
 // obeys e'' + c1*e' + c2*e = 0 (S differentiated), with roots (c1 -+ sqrt(c1^2 - 4*c2))/2: on the
 // Iris 0.24 and 1.26 rad/s for x and y (c1 1.5, c2 0.3), 0.29 and 1.71 for z, 0.27 and 3.73 for
@@ -165,9 +165,9 @@ TEST(TunedFlight, StepsSettleOnEveryAxis) {
                                    {"z", control::kZ, 10.0, 1.0},
                                    {"yaw", control::kYaw, 14.0, 0.5}}};
   RunConfig cfg = make_config("step", "iris", 1000.0);
-  const app::Mission mission = cfg.scenario.mission;
+  const missions::Mission mission = cfg.scenario.mission;
   const auto reference = [mission](control::Axis axis, double t) {
-    const control::Setpoint sp = app::mission_setpoint(mission, static_cast<float>(t));
+    const control::Setpoint sp = missions::mission_setpoint(mission, static_cast<float>(t));
     const control::AxisReference& r = axis == control::kX ? sp.x : axis == control::kY ? sp.y
                                                              : axis == control::kZ ? sp.z : sp.yaw;
     return static_cast<double>(r.pos);

@@ -17,6 +17,7 @@
 #include "hal/linux/realtime.hpp"
 #include "hal/memory/memory_hal.hpp"
 #include "sil/config/airframe.hpp"
+#include "sil/missions/mission_player.hpp"
 #include "sil/sim/gain_file.hpp"
 
 namespace {
@@ -142,10 +143,10 @@ int main(int argc, char** argv) {
   std::printf("|--------:|---------:|---------:|---------:|---------:|---------:|---------:|---------:|---------:|----------:|---------:|---------:|\n");
   for (double rate : rates) {
     static JitterBoard board;
-    static app::FlightLoop<JitterBoard> loop(board);
+    static app::FlightLoop<JitterBoard, missions::MissionPlayer> loop(
+        board, missions::MissionPlayer(missions::Mission::kHold));
     app::LoopConfig config;
     config.rate_hz = static_cast<float>(rate);
-    config.mission = app::Mission::kHold;
     const control::ConfigIssue issue = loop.configure(nominal, gains, config);
     if (!issue.ok()) {
       std::fprintf(stderr, "windhover-jitter: configuration rejected: %s\n", issue.key);

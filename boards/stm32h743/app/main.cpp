@@ -143,7 +143,9 @@ h7::FlightBoard g_board{h7::CycleClock{},
                         &g_can,
                         &g_node,
                         h7::NodePilotInput{&g_node}};
-app::FlightLoop<h7::FlightBoard> g_loop(g_board);
+// Its mission source is PointHold (setpoint_source.hpp): the image carries no scripted mission;
+// the mode switch's high position holds where the vehicle is (docs/pilot.md).
+app::FlightLoop<h7::FlightBoard, app::PointHold> g_loop(g_board);
 
 void start_pins_and_peripherals() {
   h7::RccRegisters& rcc = cm::at<h7::RccRegisters>(h7::kRccAddress);
@@ -242,9 +244,8 @@ int main() {
   }
   app::LoopConfig loop;
   loop.rate_hz = Board::kLoopRateHz;
-  loop.mission = app::Mission::kHold;
   // On the estimate the frame's origin is the first fix, off by the receiver's error: the hold
-  // point is where the vehicle arms (mission.hpp).
+  // point is where the vehicle arms (MissionFrame, setpoint_source.hpp).
   loop.mission_frame = kEstimate ? app::MissionFrame::kFromArming : app::MissionFrame::kAbsolute;
   loop.pilot.enabled = true;  // the RC receiver arms and selects the mode (flight_board.hpp)
   if (!g_loop.configure(nominal, config, loop).ok()) {

@@ -31,7 +31,7 @@ if(NOT TARGET windhover_sim)
 endif()
 
 add_executable(windhover-record-stimulus record_stimulus.cpp)
-target_link_libraries(windhover-record-stimulus PRIVATE windhover_sim windhover_app windhover_hal_memory)
+target_link_libraries(windhover-record-stimulus PRIVATE windhover_sim windhover_app windhover_missions windhover_hal_memory)
 windhover_strict_warnings(windhover-record-stimulus)
 
 # 6 s of the figure8 scenario on the Iris at 1 kHz: wind gusts and turbulence, 20% mass and
@@ -45,7 +45,7 @@ add_custom_target(windhover_stimulus ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/sti
 
 windhover_add_gtest(board_equivalence_host_test
   SOURCES replay_test.cpp
-  LIBS windhover_control windhover_app windhover_hal_memory
+  LIBS windhover_control windhover_app windhover_missions windhover_hal_memory
   LABELS board)
 target_compile_options(board_equivalence_host_test PRIVATE -Wno-double-promotion)
 add_dependencies(board_equivalence_host_test windhover_stimulus)

@@ -59,7 +59,7 @@ TEST(CrossTargetStimulus, ReplaysBitExactlyThroughTheHostCascade) {
   ASSERT_EQ(reader.open(cascade), ReplayError::kNone);
   static LoopReplay loop;
   ASSERT_TRUE(loop.configure(reader.nominal(), reader.config(), reader.header().rate_hz,
-                             static_cast<app::Mission>(reader.header().mission))
+                             static_cast<missions::Mission>(reader.header().mission))
                   .ok());
   Comparison comparison;
   StepInputs in;

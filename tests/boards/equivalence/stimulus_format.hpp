@@ -39,7 +39,7 @@ struct StimulusHeader {
   std::uint32_t vehicle_field_count{0};
   std::uint32_t controller_field_count{0};
   float rate_hz{0.0F};
-  std::uint32_t mission{0};  // app::Mission the flight loop flies (the recorded scenario's)
+  std::uint32_t mission{0};  // missions::Mission the flight loop flies (the recorded scenario's)
 };
 static_assert(sizeof(StimulusHeader) == 28);
 

@@ -1,7 +1,8 @@
 # The Cortex-M7 images of the cross-target tests, built by the mps2-an500 board and run in
 # qemu-system-arm -M mps2-an500 by ctest.
 add_executable(windhover_m7_equivalence equivalence_main.cpp)
-target_link_libraries(windhover_m7_equivalence PRIVATE windhover_board_mps2 windhover_control windhover_app)
+target_link_libraries(windhover_m7_equivalence PRIVATE windhover_board_mps2 windhover_control windhover_app
+  windhover_missions)
 windhover_firmware_target(windhover_m7_equivalence)
 windhover_board_image(windhover_m7_equivalence
   LINKER_SCRIPT ${WINDHOVER_MPS2_LINKER_SCRIPT}

@@ -63,7 +63,7 @@ int main() {
   }
 
   if (!g_loop.configure(reader.nominal(), reader.config(), reader.header().rate_hz,
-                        static_cast<windhover::app::Mission>(reader.header().mission))
+                        static_cast<windhover::missions::Mission>(reader.header().mission))
            .ok()) {
     out.text("equivalence: the flight loop rejected the recorded configuration").end_line();
     mps2::exit(2);

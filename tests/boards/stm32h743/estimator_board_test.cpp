@@ -2,7 +2,8 @@
 // register model behind the H7 SPI peripheral model, read by the board's Icm42688 driver over
 // SpiPort on its data-ready line (DataReadyLine on EXTI registers in memory); barometer,
 // magnetometer and GNSS as DroneCAN frames from the sensor node into the flight controller's node
-// (FcNode); the on-board estimator; and the flight loop with the board's mission frame. The board's
+// (FcNode); the on-board estimator; and the flight loop with the image's mission source (PointHold)
+// and mission frame. The board's
 // EstimatorStateInput is the image's (flight_board.hpp), instantiated on the models.
 //
 // What it shows: the loop refuses the RC receiver's arm switch until the estimate is flyable, then
@@ -140,7 +141,6 @@ class EstimatorBoard : public ::testing::Test {
     ASSERT_TRUE(app::apply_gains(gains->settings, config).ok());
     app::LoopConfig loop;
     loop.rate_hz = Board::kLoopRateHz;
-    loop.mission = app::Mission::kHold;
     loop.mission_frame = app::MissionFrame::kFromArming;  // as the image sets it on the estimate
     loop.pilot.enabled = true;                            // and its RC receiver arms
     ASSERT_TRUE(loop_.configure(nominal, config, loop).ok());
@@ -216,8 +216,9 @@ class EstimatorBoard : public ::testing::Test {
   Estimator estimator_{filter_, imu_, node_->sensors().baro, node_->sensors().mag, node_->sensors().gnss,
                        node_->sensors().ext};
   TestBoard board_{{}, StateInput{node_.get(), &imu_, &ready_, &estimator_}, {}, {}, {}, node_.get(), NodePilot{node_.get()}};
-  std::unique_ptr<app::FlightLoop<TestBoard>> loop_owner_ = std::make_unique<app::FlightLoop<TestBoard>>(board_);
-  app::FlightLoop<TestBoard>& loop_ = *loop_owner_;
+  using Loop = app::FlightLoop<TestBoard, app::PointHold>;  // the image's (boards/stm32h743/app/main.cpp)
+  std::unique_ptr<Loop> loop_owner_ = std::make_unique<Loop>(board_);
+  Loop& loop_ = *loop_owner_;
   StandingVehicle vehicle_{};
   app::LocalTangentPlane plane_{app::GeodeticOrigin{47.397742, 8.545594, 488.0}};
   std::uint8_t tid_{0};

@@ -1,6 +1,9 @@
-// Onboard missions: the setpoint (with derivatives) the vehicle flies, as a function of the time
-// since the mission started. The same code flies in the in-process simulator, in SIL over CAN and
-// on a board, so that their runs can be compared step by step.
+// The scripted test missions: the setpoint (with derivatives) the vehicle flies, as a function of
+// the time since the mission started. Test code, not flight code: the flight firmware carries no
+// mission (docs/pilot.md, "Modes and the setpoint contract"); the host programs and the tests fly
+// these through MissionPlayer (mission_player.hpp), the setpoint source the flight loop is
+// instantiated with. The same code flies in the in-process simulator, in SIL over CAN and in the
+// board replays, so that their runs can be compared step by step.
 //
 //   kHold     hold (0, 0, 1.5) m, yaw 0
 //   kStep     1 m steps in x (t = 2 s), y (6 s), z (10 s, from 1 m to 2 m), 0.5 rad of yaw (14 s)
@@ -10,34 +13,14 @@
 //             (the paper gives none; README "Readings of the paper")
 #pragma once
 
-#include <array>
 #include <cmath>
 #include <cstdint>
 
 #include "firmware/control/types.hpp"
 
-namespace windhover::app {
+namespace windhover::missions {
 
 enum class Mission : std::uint8_t { kPaper = 0, kHold = 1, kStep = 2, kFigure8 = 3 };
-
-// Where a mission's coordinates are measured from.
-//   kAbsolute   the state's own frame: right when that frame has a surveyed origin (the simulator's
-//               truth, motion capture), where the vehicle stands at the mission's start point.
-//   kFromArming the mission is moved so that its start point is where the estimate puts the vehicle
-//               when it arms (as PX4 and ArduPilot set home at arming). A GNSS-referenced estimate
-//               has no surveyed origin: its frame is off by the receiver's error, metres vertically,
-//               and that error wanders (docs/estimator.md, section 12), so an absolute mission would
-//               command a jump of that size at arming (which the thrust check refuses) and the
-//               arming would wait for the error to happen to be small. Yaw stays absolute (north).
-enum class MissionFrame : std::uint8_t { kAbsolute = 0, kFromArming = 1 };
-
-// The mission in a frame whose origin is offset_m from the mission's own (kFromArming).
-[[nodiscard]] inline control::Setpoint shifted(control::Setpoint sp, const std::array<float, 3>& offset_m) {
-  sp.x.pos += offset_m[0];
-  sp.y.pos += offset_m[1];
-  sp.z.pos += offset_m[2];
-  return sp;
-}
 
 namespace detail {
 
@@ -87,4 +70,4 @@ inline float step_at(float t_s, float at_s, float height) { return t_s >= at_s ?
   return sp;
 }
 
-}  // namespace windhover::app
+}  // namespace windhover::missions
