@@ -407,7 +407,6 @@ class FlightLoop {
   }
 
   Board& board_;
-  MissionT mission_;
   LoopConfig config_{};
   control::Cascade cascade_{};
   SafetyMonitor safety_{};
@@ -426,10 +425,11 @@ class FlightLoop {
   std::uint64_t steps_{0};
   std::uint64_t steps_since_arming_{0};
   std::uint64_t dt_guard_trips_{0};
-  // With a pilot (pilot.hpp).
+  // With a pilot (pilot.hpp); the mission source also without one.
   hal::StateSample last_fresh_{};
   PilotLink link_{};
   LandDetector land_{};
+  MissionT mission_;
   StickHold hold_{};
   PilotMode pilot_mode_{PilotMode::kNone};
   std::uint8_t rc_loss_switch_{0};
