@@ -159,7 +159,9 @@ h7::FlightBoard g_board{h7::CycleClock{},
                         &g_can,
                         &g_node,
                         h7::NodePilotInput{&g_node}};
-app::FlightLoop<h7::FlightBoard> g_loop(g_board);
+// Its mission source is PointHold (setpoint_source.hpp): the image carries no scripted mission;
+// the mode switch's high position holds where the vehicle is (docs/pilot.md).
+app::FlightLoop<h7::FlightBoard, app::PointHold> g_loop(g_board);
 
 // Parameters: the table (built in main() from the compiled-in defaults: it needs them), the
 // sector pair of bank 2 (sectors 6 and 7, reserved in stm32h743.ld), the status a debugger reads.
@@ -297,9 +299,8 @@ int main() {
   }
   app::LoopConfig loop;
   loop.rate_hz = Board::kLoopRateHz;
-  loop.mission = app::Mission::kHold;
   // On the estimate the frame's origin is the first fix, off by the receiver's error: the hold
-  // point is where the vehicle arms (mission.hpp).
+  // point is where the vehicle arms (MissionFrame, setpoint_source.hpp).
   loop.mission_frame = kEstimate ? app::MissionFrame::kFromArming : app::MissionFrame::kAbsolute;
   loop.pilot.enabled = true;  // the RC receiver arms and selects the mode (flight_board.hpp)
   app::ParamTable& params = start_params(nominal, config, loop);
