@@ -6,8 +6,7 @@
 //   windhover_fc_state   the state that step flew on (the plant's, or the on-board estimate)
 //                        and the rotor speeds of the ESC telemetry
 //   windhover_fc_timing  the step's execution time, overruns and rate violations so far
-// with the node's description as information and every parameter of its table, and the pilot's
-// and the safety monitor's events as logged text.
+// with the node's description as information and every parameter of its table.
 #pragma once
 
 #include <cstdint>
@@ -51,6 +50,7 @@ class FcUlog {
     log->state_topic_ = w.add_topic("windhover_fc_state", state.fields);
     log->timing_topic_ = w.add_topic("windhover_fc_timing",
                                      "uint64_t timestamp;uint32_t execution_ns;uint32_t overruns;uint32_t rate_violations;");
+    ok = w.begin_data() && ok;
     if (!ok || log->step_topic_ < 0 || log->state_topic_ < 0 || log->timing_topic_ < 0) {
       error = "cannot write the definitions of " + path + " (" + std::to_string(w.counters().malformed) + " malformed)";
       std::string ignored;
@@ -81,8 +81,6 @@ class FcUlog {
     execution_sum_ns_ = sum_ns;
     (void)writer_.data(timing_topic_, t.bytes());
   }
-
-  void text(ulog::Level level, std::uint64_t t_us, std::string_view message) { (void)writer_.text(level, t_us, message); }
 
   bool close(std::string& error) { return sink_->close(error); }
   [[nodiscard]] hal::posix::UlogSinkCounters sink_counters() const { return sink_->counters(); }

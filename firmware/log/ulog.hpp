@@ -143,11 +143,15 @@ struct WriterCounters {
   std::uint64_t malformed{0};        // a call the writer refused: too long, unknown topic, wrong size
 };
 
-// Writes a ULog file's messages to a sink. Topics: up to MaxTopics formats, each subscribed once
-// with a msg_id (its index); data() checks the payload's size against the topic's format.
+// Writes a ULog file's messages to a sink, in the specification's order: begin() (header, flag
+// bits), then the definitions (info(), parameter(), add_topic() for up to MaxTopics formats),
+// then begin_data() (one subscription per topic, msg_id its index), then data(), text(), sync().
+// data() checks the payload's size against the topic's format.
 template <ByteSink Sink, std::size_t MaxTopics = 32, std::size_t MaxMessageBytes = 1024>
 class Writer {
  public:
+  static constexpr std::size_t kMaxTopicName = 64;
+
   explicit Writer(Sink& sink) : sink_(sink) {}
 
   // The file header and the flag bits (no compatibility flags, no appended data).
@@ -176,11 +180,15 @@ class Writer {
   bool parameter(std::string_view name, std::int32_t value) { return keyed_number(MessageType::kParameter, "int32_t", name, value); }
   bool parameter(std::string_view name, float value) { return keyed_number(MessageType::kParameter, "float", name, value); }
 
-  // Defines topic `name` with `fields` and subscribes it; returns its msg_id, or -1 when the
-  // fields are malformed (fields_bytes() == 0), the table is full or the message too long.
+  // Defines topic `name` with `fields` (a format message); returns its msg_id, or -1 when the
+  // fields are malformed (fields_bytes() == 0), the name longer than kMaxTopicName, the table
+  // full, the message too long, or the data section already begun. Every format must come before
+  // the first subscription: the specification ends the definitions section there, and readers
+  // (Foxglove's among them) refuse a subscription to a format they have not seen by then.
   int add_topic(std::string_view name, std::string_view fields) {
     const std::size_t bytes = fields_bytes(fields);
-    if (bytes == 0 || topic_count_ == MaxTopics || bytes + 2 + kMessageHeaderBytes > MaxMessageBytes) {
+    if (in_data_ || bytes == 0 || name.size() > kMaxTopicName || topic_count_ == MaxTopics ||
+        bytes + 2 + kMessageHeaderBytes > MaxMessageBytes) {
       ++counters_.malformed;
       return -1;
     }
@@ -189,20 +197,36 @@ class Writer {
     put_byte(':');
     put_text(fields);
     if (!finish()) return -1;
-    const auto id = static_cast<std::uint16_t>(topic_count_);
-    start(MessageType::kAddLogged);
-    put_byte(0);  // multi_id: one instance of each topic
-    put(id);
-    put_text(name);
-    if (!finish()) return -1;
-    topic_bytes_[topic_count_++] = bytes;
-    return id;
+    Topic& t = topics_[topic_count_];
+    std::copy(name.begin(), name.end(), t.name.begin());
+    t.name_length = name.size();
+    t.bytes = bytes;
+    return static_cast<int>(topic_count_++);
+  }
+
+  // Ends the definitions: one subscription per topic (msg_id its index, multi_id 0). data()
+  // takes messages from then on.
+  bool begin_data() {
+    if (in_data_) {
+      ++counters_.malformed;
+      return false;
+    }
+    in_data_ = true;
+    bool ok = true;
+    for (std::size_t id = 0; id < topic_count_; ++id) {
+      start(MessageType::kAddLogged);
+      put_byte(0);
+      put(static_cast<std::uint16_t>(id));
+      put_text({topics_[id].name.data(), topics_[id].name_length});
+      ok = finish() && ok;
+    }
+    return ok;
   }
 
   // One sample of a topic: payload is its fields packed in format order (timestamp first).
   bool data(int msg_id, std::span<const std::uint8_t> payload) {
-    if (msg_id < 0 || static_cast<std::size_t>(msg_id) >= topic_count_ ||
-        payload.size() != topic_bytes_[static_cast<std::size_t>(msg_id)]) {
+    if (!in_data_ || msg_id < 0 || static_cast<std::size_t>(msg_id) >= topic_count_ ||
+        payload.size() != topics_[static_cast<std::size_t>(msg_id)].bytes) {
       ++counters_.malformed;
       return false;
     }
@@ -306,8 +330,14 @@ class Writer {
   std::array<std::uint8_t, MaxMessageBytes> buffer_{};
   std::size_t size_{0};
   bool overflow_{false};
-  std::array<std::size_t, MaxTopics> topic_bytes_{};
+  struct Topic {
+    std::array<char, kMaxTopicName> name{};
+    std::size_t name_length{0};
+    std::size_t bytes{0};  // the packed size of a data message's fields
+  };
+  std::array<Topic, MaxTopics> topics_{};
   std::size_t topic_count_{0};
+  bool in_data_{false};
   WriterCounters counters_{};
 };
 

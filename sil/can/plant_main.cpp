@@ -521,9 +521,9 @@ int main(int argc, char** argv) {
       // must not hold the timeout off: from the first such wake-up on, the clock measures it.
       // Until the controller's first command the two may have started in either order, and a
       // controller that opened its socket after the first state went out never saw it: the plant
-      // sends that same state again every 100 ms (the same sample and sequence, so the controller
-      // takes it once and the flight stays deterministic) and waits up to --arm-timeout-s for it,
-      // as in real time. Measured without this: a controller started 1 to 2 s late inside
+      // sends that same state (and the ESC telemetry before it) again every 100 ms (the same
+      // sample and sequence, so the controller takes it once and the flight stays deterministic)
+      // and waits up to --arm-timeout-s for it, as in real time. Measured without this: a controller started 1 to 2 s late inside
       // user-mode Linux found no state, and the plant gave up after --fc-timeout-s.
       const bool first_command = k == 0;
       const double timeout_s = first_command ? std::max(o.fc_timeout_s, o.arm_timeout_s) : o.fc_timeout_s;
@@ -546,6 +546,10 @@ int main(int argc, char** argv) {
         got = node->service(bus_time_us(k));
         if (!got && first_command && waited_s >= resend_at_s) {
           can.hold();
+          // The first ESC telemetry too: a controller that missed it would fly its first steps
+          // without rotor speeds, a different flight (measured: 4 esc.Status short, yaw RMS 9 %
+          // off). dt 0: the same status again, the ESCs' thermal model not advanced.
+          node->publish_esc_status(vehicle.state().rotor_speed_rad_s, 0.0);
           node->publish_state(first_state, 0);
           can.flush();
           resend_at_s = waited_s + 0.1;

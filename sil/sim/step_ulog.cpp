@@ -17,6 +17,7 @@ std::unique_ptr<StepUlog> StepUlog::open(const std::string& path,
   for (const auto& [key, value] : info) ok = w.info(key, value) && ok;
   ok = ulog::write_parameters(w, params) == 0 && ok;
   log->topic_ = w.add_topic(kTopic, log_ulog_fields());
+  ok = w.begin_data() && ok;
   if (!ok || log->topic_ < 0) {
     error = "cannot write the definitions of " + path + " (" + std::to_string(w.counters().malformed) +
             " malformed messages, " + std::to_string(w.counters().refused_by_sink) + " refused)";

@@ -1,16 +1,20 @@
 // Reads a Windhover .ulg with @foxglove/ulog (Foxglove's reader: no one here wrote it) and checks
 // it against the CSV the same run wrote (docs/ulog.md, "Checked by another reader"):
 //   node check_ulog.mjs ULG TOPIC CSV [--info KEY=VALUE]... [--param NAME=VALUE]... [--min-params N]
-//                       [--time-column NAME|none]
+//                       [--time-column NAME|none] [--digits N]
 // Every data message of TOPIC is one CSV row, in order; its timestamp is the time column's value
 // (seconds; default the CSV's first column, "none": not compared) in microseconds; every other CSV
 // column is a field of the topic with an equal value: float fields read as the float32 the file
-// holds, integer fields exactly. Exits 1 naming the first difference; prints a summary when all
+// holds (or, with --digits N, for a CSV printed with N significant digits, the ULog value rounded
+// to N significant digits), integer fields exactly. Exits 1 naming the first difference; prints a summary when all
 // agree.
 import { readFileSync } from "node:fs";
 import { createRequire } from "node:module";
+import { resolve } from "node:path";
 
-const require = createRequire(process.env.WINDHOVER_NPM_PREFIX ? `${process.env.WINDHOVER_NPM_PREFIX}/` : import.meta.url);
+// WINDHOVER_NPM_PREFIX: the folder whose node_modules holds the reader (install_reader.sh's).
+const prefix = process.env.WINDHOVER_NPM_PREFIX;
+const require = createRequire(prefix ? `${resolve(prefix)}/` : import.meta.url);
 const { ULog } = require("@foxglove/ulog");
 const { FileReader } = require("@foxglove/ulog/node");
 
@@ -25,12 +29,14 @@ const expectInfo = [];
 const expectParams = [];
 let minParams = 0;
 let timeColumn;
+let digits;
 for (let i = 0; i < rest.length; i += 2) {
   const [key, value] = rest[i + 1].split(/=(.*)/s);
   if (rest[i] === "--info") expectInfo.push([key, value]);
   else if (rest[i] === "--param") expectParams.push([key, Number(value)]);
   else if (rest[i] === "--min-params") minParams = Number(rest[i + 1]);
   else if (rest[i] === "--time-column") timeColumn = rest[i + 1];
+  else if (rest[i] === "--digits") digits = Number(rest[i + 1]);
   else fail(`unknown option ${rest[i]}`);
 }
 
@@ -66,8 +72,16 @@ for (let c = 0; c < columns.length; ++c) {
 
 function equal(type, got, text) {
   if (type === "float" || type === "double") {
+    if (Number.isNaN(got) || text === "nan" || text === "-nan") return Number.isNaN(got) && Number.isNaN(Number(text));
+    if (digits !== undefined) {
+      // Within half a unit of the N-th significant digit: the CSV's rounding of this value (C's
+      // printf breaks ties to even, JavaScript's toPrecision up, so compare by distance).
+      if (got === 0) return Number(text) === 0;
+      const half = 0.5 * 10 ** (Math.floor(Math.log10(Math.abs(got))) - (digits - 1));
+      return Math.abs(got - Number(text)) <= half * (1 + 1e-12);
+    }
     const want = type === "float" ? Math.fround(Number(text)) : Number(text);
-    return got === want || (Number.isNaN(got) && Number.isNaN(want));
+    return got === want;
   }
   return BigInt(got) === BigInt(text);  // integers (and bool) exactly, whatever their width
 }

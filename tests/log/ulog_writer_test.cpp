@@ -70,15 +70,32 @@ TEST(UlogWriter, HeaderIsMagicVersionTimestampThenEmptyFlagBits) {
   EXPECT_EQ(sink.messages[1], message('B', std::vector<std::uint8_t>(40, 0)));
 }
 
-TEST(UlogWriter, TopicIsAFormatThenASubscriptionWithConsecutiveIds) {
+TEST(UlogWriter, FormatsComeFirstThenOneSubscriptionPerTopicWithConsecutiveIds) {
   VectorSink sink;
   Writer<VectorSink> w(sink);
   EXPECT_EQ(w.add_topic("estimate", "uint64_t timestamp;float[3] x_m;"), 0);
   EXPECT_EQ(w.add_topic("esc", "uint64_t timestamp;int16_t[4] raw;"), 1);
+  ASSERT_TRUE(w.begin_data());
   ASSERT_EQ(sink.messages.size(), 4U);
   EXPECT_EQ(sink.messages[0], message('F', bytes_of("estimate:uint64_t timestamp;float[3] x_m;")));
-  EXPECT_EQ(sink.messages[1], message('A', cat({{0}, le<std::uint16_t>(0), bytes_of("estimate")})));
+  EXPECT_EQ(sink.messages[1], message('F', bytes_of("esc:uint64_t timestamp;int16_t[4] raw;")));
+  EXPECT_EQ(sink.messages[2], message('A', cat({{0}, le<std::uint16_t>(0), bytes_of("estimate")})));
   EXPECT_EQ(sink.messages[3], message('A', cat({{0}, le<std::uint16_t>(1), bytes_of("esc")})));
+  // The definitions section has ended: no format after a subscription, no second begin_data().
+  EXPECT_EQ(w.add_topic("late", "uint64_t timestamp;"), -1);
+  EXPECT_FALSE(w.begin_data());
+  EXPECT_EQ(sink.messages.size(), 4U);
+}
+
+TEST(UlogWriter, NoDataBeforeTheSubscriptions) {
+  VectorSink sink;
+  Writer<VectorSink> w(sink);
+  const int id = w.add_topic("t", "uint64_t timestamp;");
+  const std::array<std::uint8_t, 8> payload{};
+  EXPECT_FALSE(w.data(id, payload));
+  ASSERT_TRUE(w.begin_data());
+  EXPECT_TRUE(w.data(id, payload));
+  EXPECT_EQ(w.counters().malformed, 1U);
 }
 
 TEST(UlogWriter, DataCarriesTheIdAndThePackedFieldsOfExactlyTheFormatsSize) {
@@ -86,6 +103,7 @@ TEST(UlogWriter, DataCarriesTheIdAndThePackedFieldsOfExactlyTheFormatsSize) {
   Writer<VectorSink> w(sink);
   const int id = w.add_topic("estimate", "uint64_t timestamp;float[3] x_m;uint8_t mode;");
   ASSERT_EQ(id, 0);
+  ASSERT_TRUE(w.begin_data());
   Packer<64> p;
   p.put(std::uint64_t{1234}).put(std::array<float, 3>{1.0F, -2.5F, 3.25F}).put(std::uint8_t{7});
   ASSERT_EQ(p.bytes().size(), 21U);

@@ -19,7 +19,7 @@ host_checks() {  # KEEP_DIR
   local keep=$1 reader="$build/npm-ulog-reader"
   "$root/tests/log/install_reader.sh" "$reader" || { echo "FAIL: cannot install the ULog reader"; return 1; }
   WINDHOVER_NPM_PREFIX=$reader node "$root/tests/log/check_ulog.mjs" "$keep/fc_log.ulg" windhover_fc_step "$keep/fc_log.csv" \
-    --time-column none --info sys_toolchain=windhover-fc --info clock=lockstep --min-params 191 ||
+    --time-column none --digits 7 --info sys_toolchain=windhover-fc --info clock=lockstep --min-params 191 ||
     { echo "FAIL: the controller's fc_log.ulg does not read back as its fc_log.csv (files kept in $keep)"; return 1; }
 }
 
@@ -78,6 +78,13 @@ for axis, floor in (("x_m", 1e-7), ("y_m", 1e-7), ("z_m", 1e-7),
     assert abs(a - b) <= floor + 0.05 * b, f"{axis}: bus {a} vs sim {b}: more than 5 % apart"
 print("lockstep agrees with windhover-sim:", {k: (round(bus["rms_error"][k], 5), round(sim["rms_error"][k], 5)) for k in sim["rms_error"]})
 PY
+    # Every step's ESC telemetry reached the controller, the first one too (the plant sends it
+    # again with the first state until the controller answers, however late it starts): without
+    # it the first steps fly without rotor speeds, a different flight.
+    node_line=$(grep -E "^  node: [0-9]+ states, [0-9]+ esc.Status" "$out/fc.txt") || fail "no node line in fc.txt"
+    [[ "$node_line" =~ node:\ ([0-9]+)\ states,\ ([0-9]+)\ esc.Status ]] || fail "cannot read '$node_line'"
+    states=${BASH_REMATCH[1]} escs=${BASH_REMATCH[2]}
+    [ "$escs" -ge $((4 * states)) ] || fail "the controller got $escs esc.Status for $states states: less than 4 per step"
     ;;
   estimate)
     # The controller flies on its own estimator over the bus (windhover-fc --state-source
