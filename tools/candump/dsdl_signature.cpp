@@ -5,6 +5,7 @@
 #include <charconv>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "firmware/protocol/crc.hpp"
 
@@ -168,6 +169,331 @@ std::uint64_t crc64_of(std::string_view text) {
   return crc.value();
 }
 
+// ---- parsing one definition file
+//
+// A .uavcan file is a list of lines; after the comment ('#' to the end) is cut and the rest
+// trimmed, each non-empty line is one of:
+//   ---                              the service response marker (request fields before it)
+//   @union                           a directive; the only one DSDL v0 has that we accept
+//   [cast] <type> <name> = <value>   a constant (skipped: not part of signature or layout)
+//   [cast] <type> <name>             a field; <type> is <element>[<array suffix>]
+//   voidN                            padding
+// DefinitionParser has one method per grammar element. A field's checks run in a fixed order
+// (cast mode, array suffix, element type, then name), which decides the error reported when a
+// line has several faults; tests/protocol/dsdl_signature_test.cpp and tests/cli/bad_input.tsv
+// pin those messages.
+
+// A field's array suffix, "[N]", "[<=N]" or "[<N]"; size is the maximum ("[<N]" is "[<=N-1]").
+struct ArraySuffix {
+  ArrayMode mode{ArrayMode::kNone};
+  std::size_t size{0};
+};
+
+// A field's element type: its normalised text and sizes (of one element, not of the array).
+struct ElementType {
+  std::string normalized;
+  std::size_t max_bits{0};
+  std::size_t min_bits{0};
+  std::size_t min_wire_bits{0};
+  bool is_void{false};
+  std::optional<std::uint64_t> nested_signature;
+};
+
+class DefinitionParser {
+ public:
+  // file: for error messages; namespace_name: where unqualified nested type names are looked up;
+  // types: resolves nested types (and so parses their files first).
+  DefinitionParser(NamespaceSet& types, const fs::path& file, std::string namespace_name)
+      : types_(types), file_(file), namespace_name_(std::move(namespace_name)) {}
+
+  // Every line of the definition; returns the request (or message) section and, for a service,
+  // the response section.
+  std::vector<Section> parse(std::istream& input) {
+    std::string raw_line;
+    while (std::getline(input, raw_line)) {
+      ++line_number_;
+      const std::string line = trim(std::string_view(raw_line).substr(0, raw_line.find('#')));
+      if (!line.empty()) {
+        parse_line(line);
+      }
+    }
+    return std::move(sections_);
+  }
+
+ private:
+  // Every error names file:line, the line being the one just read.
+  [[noreturn]] void fail(const std::string& message) const {
+    throw DsdlError(file_.string() + ":" + std::to_string(line_number_) + ": " + message);
+  }
+
+  // One non-empty line: which of the grammar's line kinds it is.
+  void parse_line(const std::string& line) {
+    if (line == "---") {
+      parse_response_marker();
+    } else if (line.front() == '@') {
+      parse_directive(line);
+    } else {
+      parse_attribute(line);
+    }
+  }
+
+  // "---": the fields after it are a service's response. A definition has at most two sections.
+  void parse_response_marker() {
+    if (sections_.size() == 2U) {
+      fail("second service response marker");
+    }
+    sections_.emplace_back();
+  }
+
+  // "@union": the section's fields share one tagged slot. It must precede the section's fields
+  // (constants before it are fine: they are not fields).
+  void parse_directive(const std::string& line) {
+    if (line != "@union") {
+      fail("unsupported directive '" + line + "'");
+    }
+    if (!sections_.back().fields.empty()) {
+      fail("@union must come before the fields");
+    }
+    sections_.back().is_union = true;
+  }
+
+  // A constant or a field: an optional cast mode, a type token, then the rest.
+  void parse_attribute(const std::string& line) {
+    std::vector<std::string> tokens = split_whitespace(line);
+    const auto [cast_mode, explicit_cast] = take_cast_mode(tokens);
+    const std::string type_token = tokens[0];
+    // A constant has '=' after the type token (the type token itself may hold "<=").
+    if (line.find('=', line.find(type_token) + type_token.size()) != std::string::npos) {
+      return;  // constants do not take part in the signature or the layout
+    }
+    parse_field(line, tokens, cast_mode, explicit_cast);
+  }
+
+  // The optional leading "saturated" / "truncated", removed from tokens. Primitives without one
+  // are saturated (their normalised line always names the cast mode).
+  std::pair<std::string, bool> take_cast_mode(std::vector<std::string>& tokens) const {
+    if (tokens[0] != "saturated" && tokens[0] != "truncated") {
+      return {"saturated", false};
+    }
+    std::string cast_mode = tokens[0];
+    tokens.erase(tokens.begin());
+    if (tokens.empty()) {
+      fail("cast mode without a type");
+    }
+    return {cast_mode, true};
+  }
+
+  // A field: its type token (tokens[0]) split into element type and array suffix, then its name
+  // (tokens[1]; padding has none), then its sizes. The element type is resolved before the name
+  // is checked, so a missing nested type is reported as such.
+  void parse_field(const std::string& line, const std::vector<std::string>& tokens, const std::string& cast_mode,
+                   bool explicit_cast) {
+    const std::string& type_token = tokens[0];
+    std::string base = type_token;
+    const ArraySuffix array = parse_array_suffix(type_token, base);
+    const ElementType element = parse_element_type(base, line, cast_mode, explicit_cast, array.mode);
+    Field field;
+    field.array = array.mode;
+    field.is_void = element.is_void;
+    field.nested_signature = element.nested_signature;
+    field.normalized = normalized_field(line, tokens, element, array);
+    set_sizes(field, element, array);
+    sections_.back().fields.push_back(std::move(field));
+  }
+
+  // "base[...]": sets base to the part before '[' and returns the suffix; no '[' is not an array.
+  // "[<N]" needs N >= 2 (it holds at most N-1 elements, and an array holds at least one).
+  ArraySuffix parse_array_suffix(const std::string& type_token, std::string& base) const {
+    ArraySuffix array;
+    const std::size_t bracket = type_token.find('[');
+    if (bracket == std::string::npos) {
+      return array;
+    }
+    if (type_token.back() != ']') {
+      fail("bad array syntax '" + type_token + "'");
+    }
+    base = type_token.substr(0, bracket);
+    std::string inside = type_token.substr(bracket + 1U, type_token.size() - bracket - 2U);
+    bool exclusive = false;
+    if (inside.rfind("<=", 0) == 0) {
+      array.mode = ArrayMode::kDynamic;
+      inside = inside.substr(2);
+    } else if (inside.rfind('<', 0) == 0) {
+      array.mode = ArrayMode::kDynamic;
+      exclusive = true;
+      inside = inside.substr(1);
+    } else {
+      array.mode = ArrayMode::kStatic;
+    }
+    const std::optional<std::size_t> size = parse_size(inside);
+    if (!size || *size == 0U || (exclusive && *size < 2U)) {
+      fail("bad array size in '" + type_token + "'");
+    }
+    array.size = exclusive ? *size - 1U : *size;
+    return array;
+  }
+
+  // The element type: a primitive (bool, uintN, intN, floatN), padding (voidN) or, failing
+  // those, a nested type by name. Primitives and padding have a fixed size, so min = max.
+  ElementType parse_element_type(const std::string& base, const std::string& line, const std::string& cast_mode,
+                                 bool explicit_cast, ArrayMode array) {
+    std::optional<ElementType> primitive = parse_primitive(base, line, cast_mode, explicit_cast, array);
+    ElementType element = primitive ? std::move(*primitive) : resolve_nested(base, explicit_cast);
+    if (element.min_bits == 0U && !element.nested_signature) {
+      element.min_bits = element.max_bits;  // primitives and void have a fixed size
+      element.min_wire_bits = element.max_bits;
+    }
+    return element;
+  }
+
+  // bool, uintN (1-64), intN (2-64), floatN (16, 32, 64), voidN (1-64, no array, no cast mode).
+  // A name that merely starts like one ("uintX") is not a primitive: nullopt, tried as nested.
+  std::optional<ElementType> parse_primitive(const std::string& base, const std::string& line,
+                                             const std::string& cast_mode, bool explicit_cast, ArrayMode array) const {
+    const auto primitive_bits = [&](std::string_view prefix) -> std::optional<std::size_t> {
+      if (base.rfind(prefix, 0) != 0) {
+        return std::nullopt;
+      }
+      return parse_size(std::string_view(base).substr(prefix.size()));
+    };
+    ElementType element;
+    if (base == "bool") {
+      element.normalized = cast_mode + " bool";
+      element.max_bits = 1U;
+    } else if (const auto uint_bits = primitive_bits("uint"); uint_bits) {
+      if (*uint_bits < 1U || *uint_bits > 64U) fail("bad bit length in '" + base + "'");
+      element.normalized = cast_mode + " " + base;
+      element.max_bits = *uint_bits;
+    } else if (const auto int_bits = primitive_bits("int"); int_bits) {
+      if (*int_bits < 2U || *int_bits > 64U) fail("bad bit length in '" + base + "'");
+      element.normalized = cast_mode + " " + base;
+      element.max_bits = *int_bits;
+    } else if (const auto float_bits = primitive_bits("float"); float_bits) {
+      if (*float_bits != 16U && *float_bits != 32U && *float_bits != 64U) {
+        fail("bad bit length in '" + base + "'");
+      }
+      element.normalized = cast_mode + " " + base;
+      element.max_bits = *float_bits;
+    } else if (const auto void_bits = primitive_bits("void"); void_bits) {
+      if (*void_bits < 1U || *void_bits > 64U || array != ArrayMode::kNone || explicit_cast) {
+        fail("bad void field '" + line + "'");
+      }
+      element.is_void = true;
+      element.normalized = base;
+      element.max_bits = *void_bits;
+    } else {
+      return std::nullopt;
+    }
+    return element;
+  }
+
+  // A nested type: a full name, or a name in this definition's namespace. It is parsed (and
+  // cached) by the NamespaceSet; its data type signature feeds this type's (dsdl_signature.hpp,
+  // step 3).
+  ElementType resolve_nested(const std::string& base, bool explicit_cast) const {
+    if (explicit_cast) {
+      fail("cast mode on a nested type");
+    }
+    const std::string nested_name = base.find('.') == std::string::npos ? namespace_name_ + "." + base : base;
+    const TypeInfo& nested = types_.type(nested_name);
+    if (nested.service) {
+      fail("a service type cannot be a field: " + nested_name);
+    }
+    ElementType element;
+    element.normalized = nested.full_name;
+    element.max_bits = nested.message_or_request.max_bits;
+    element.min_bits = nested.message_or_request.min_bits;
+    element.min_wire_bits = nested.nested_min_wire_bits;
+    element.nested_signature = nested.data_type_signature;
+    return element;
+  }
+
+  // The field's line of the normalised definition (dsdl_signature.hpp, step 1): padding is
+  // "voidN" alone; any other field needs exactly one identifier after the type, and its line is
+  // "<element>[<array>] <name>" with the array written "[N]" or "[<=N]".
+  std::string normalized_field(const std::string& line, const std::vector<std::string>& tokens,
+                               const ElementType& element, const ArraySuffix& array) const {
+    if (element.is_void) {
+      if (tokens.size() != 1U) fail("void fields have no name");
+      return element.normalized;
+    }
+    if (tokens.size() != 2U || !is_identifier(tokens[1])) {
+      fail("expected '<type> <name>' in '" + line + "'");
+    }
+    std::string normalized = element.normalized;
+    if (array.mode == ArrayMode::kStatic) {
+      normalized += "[" + std::to_string(array.size) + "]";
+    } else if (array.mode == ArrayMode::kDynamic) {
+      normalized += "[<=" + std::to_string(array.size) + "]";
+    }
+    return normalized + " " + tokens[1];
+  }
+
+  // Bit lengths of the field as pydronecan computes them (dsdl_signature.hpp): a dynamic array's max
+  // counts its length prefix, its min is 0 bits, and its shortest wire encoding is the prefix.
+  static void set_sizes(Field& field, const ElementType& element, const ArraySuffix& array) {
+    field.element_min_bits = element.min_bits;
+    switch (array.mode) {
+      case ArrayMode::kNone:
+        field.max_bits = element.max_bits;
+        field.min_bits = element.min_bits;
+        field.min_wire_bits = element.min_wire_bits;
+        break;
+      case ArrayMode::kStatic:
+        field.max_bits = array.size * element.max_bits;
+        field.min_bits = array.size * element.min_bits;
+        field.min_wire_bits = array.size * element.min_wire_bits;
+        break;
+      case ArrayMode::kDynamic:
+        field.max_bits = length_prefix_bits(array.size) + array.size * element.max_bits;
+        field.min_bits = 0U;
+        field.min_wire_bits = length_prefix_bits(array.size);
+        break;
+    }
+  }
+
+  NamespaceSet& types_;
+  const fs::path& file_;
+  std::string namespace_name_;
+  std::vector<Section> sections_ = std::vector<Section>(1);
+  std::size_t line_number_{0};
+};
+
+// The normalised definition (dsdl_signature.hpp, step 1), assembled like pydronecan's
+// get_dsdl_signature_source_definition(): the full name, each section's field lines ("@union"
+// first in a union), "---" between request and response, then blank lines collapsed.
+std::string normalized_definition(const std::string& full_name, const std::vector<Section>& sections) {
+  const auto joined = [](const Section& section) {
+    std::string text = section.is_union ? "\n@union\n" : "";
+    for (std::size_t i = 0; i < section.fields.size(); ++i) {
+      text += (i == 0U ? "" : "\n") + section.fields[i].normalized;
+    }
+    return text + "\n";
+  };
+  std::string text = full_name + "\n" + joined(sections[0]);
+  if (sections.size() == 2U) {
+    text += "\n---\n" + joined(sections[1]);
+  }
+  return replace_all_once(replace_all_once(trim(text), "\n\n\n", "\n"), "\n\n", "\n");
+}
+
+// The data type signature (dsdl_signature.hpp, step 3): the CRC extended from dsdl_signature by
+// each nested field's signature and the CRC value before it, request fields before response
+// fields.
+std::uint64_t data_type_signature(std::uint64_t dsdl_signature, const std::vector<Section>& sections) {
+  dronecan::Crc64We signature = dronecan::Crc64We::extending(dsdl_signature);
+  for (const Section& section : sections) {
+    for (const Field& field : section.fields) {
+      if (field.nested_signature) {
+        const std::uint64_t current = signature.value();
+        signature.add_u64_le(*field.nested_signature);
+        signature.add_u64_le(current);
+      }
+    }
+  }
+  return signature.value();
+}
+
 }  // namespace
 
 NamespaceSet::NamespaceSet(std::vector<std::filesystem::path> root_namespace_dirs) {
@@ -271,211 +597,23 @@ const TypeInfo& NamespaceSet::type_of_file(const std::filesystem::path& file) {
   throw DsdlError(file.string() + " is not inside any root namespace (use --root or --dsdl-dir)");
 }
 
+// Reads the file (DefinitionParser), then derives what TypeInfo holds from its sections.
 TypeInfo NamespaceSet::parse(const Located& located) {
   std::ifstream input(located.file);
   if (!input) {
     throw DsdlError("cannot open " + located.file.string());
   }
   const std::string namespace_name = located.full_name.substr(0, located.full_name.rfind('.'));
-  std::vector<Section> sections(1);
-  std::string raw_line;
-  std::size_t line_number = 0U;
-  const auto fail = [&](const std::string& message) {
-    throw DsdlError(located.file.string() + ":" + std::to_string(line_number) + ": " + message);
-  };
-
-  while (std::getline(input, raw_line)) {
-    ++line_number;
-    const std::string line = trim(std::string_view(raw_line).substr(0, raw_line.find('#')));
-    if (line.empty()) {
-      continue;
-    }
-    if (line == "---") {
-      if (sections.size() == 2U) {
-        fail("second service response marker");
-      }
-      sections.emplace_back();
-      continue;
-    }
-    if (line.front() == '@') {
-      if (line != "@union") {
-        fail("unsupported directive '" + line + "'");
-      }
-      if (!sections.back().fields.empty()) {
-        fail("@union must come before the fields");
-      }
-      sections.back().is_union = true;
-      continue;
-    }
-    std::vector<std::string> tokens = split_whitespace(line);
-    std::string cast_mode = "saturated";
-    bool explicit_cast = false;
-    if (tokens[0] == "saturated" || tokens[0] == "truncated") {
-      cast_mode = tokens[0];
-      explicit_cast = true;
-      tokens.erase(tokens.begin());
-      if (tokens.empty()) {
-        fail("cast mode without a type");
-      }
-    }
-    const std::string type_token = tokens[0];
-    // A constant has '=' after the type token (the type token itself may hold "<=").
-    if (line.find('=', line.find(type_token) + type_token.size()) != std::string::npos) {
-      continue;  // constants do not take part in the signature or the layout
-    }
-
-    // Split "base[...]" into base and array suffix.
-    std::string base = type_token;
-    Field field;
-    std::size_t array_size = 0U;
-    if (const std::size_t bracket = type_token.find('['); bracket != std::string::npos) {
-      if (type_token.back() != ']') {
-        fail("bad array syntax '" + type_token + "'");
-      }
-      base = type_token.substr(0, bracket);
-      std::string inside = type_token.substr(bracket + 1U, type_token.size() - bracket - 2U);
-      bool exclusive = false;
-      if (inside.rfind("<=", 0) == 0) {
-        field.array = ArrayMode::kDynamic;
-        inside = inside.substr(2);
-      } else if (inside.rfind('<', 0) == 0) {
-        field.array = ArrayMode::kDynamic;
-        exclusive = true;
-        inside = inside.substr(1);
-      } else {
-        field.array = ArrayMode::kStatic;
-      }
-      const std::optional<std::size_t> size = parse_size(inside);
-      if (!size || *size == 0U || (exclusive && *size < 2U)) {
-        fail("bad array size in '" + type_token + "'");
-      }
-      array_size = exclusive ? *size - 1U : *size;
-    }
-
-    // The element type.
-    std::string element_normalized;
-    std::size_t element_max_bits = 0U;
-    std::size_t element_min_bits = 0U;
-    std::size_t element_min_wire_bits = 0U;
-    const auto primitive_bits = [&](std::string_view prefix) -> std::optional<std::size_t> {
-      if (base.rfind(prefix, 0) != 0) {
-        return std::nullopt;
-      }
-      return parse_size(std::string_view(base).substr(prefix.size()));
-    };
-    if (base == "bool") {
-      element_normalized = cast_mode + " bool";
-      element_max_bits = 1U;
-    } else if (const auto uint_bits = primitive_bits("uint"); uint_bits) {
-      if (*uint_bits < 1U || *uint_bits > 64U) fail("bad bit length in '" + base + "'");
-      element_normalized = cast_mode + " " + base;
-      element_max_bits = *uint_bits;
-    } else if (const auto int_bits = primitive_bits("int"); int_bits) {
-      if (*int_bits < 2U || *int_bits > 64U) fail("bad bit length in '" + base + "'");
-      element_normalized = cast_mode + " " + base;
-      element_max_bits = *int_bits;
-    } else if (const auto float_bits = primitive_bits("float"); float_bits) {
-      if (*float_bits != 16U && *float_bits != 32U && *float_bits != 64U) {
-        fail("bad bit length in '" + base + "'");
-      }
-      element_normalized = cast_mode + " " + base;
-      element_max_bits = *float_bits;
-    } else if (const auto void_bits = primitive_bits("void"); void_bits) {
-      if (*void_bits < 1U || *void_bits > 64U || field.array != ArrayMode::kNone || explicit_cast) {
-        fail("bad void field '" + line + "'");
-      }
-      field.is_void = true;
-      element_normalized = base;
-      element_max_bits = *void_bits;
-    } else {
-      if (explicit_cast) {
-        fail("cast mode on a nested type");
-      }
-      const std::string nested_name = base.find('.') == std::string::npos ? namespace_name + "." + base : base;
-      const TypeInfo& nested = type(nested_name);
-      if (nested.service) {
-        fail("a service type cannot be a field: " + nested_name);
-      }
-      element_normalized = nested.full_name;
-      element_max_bits = nested.message_or_request.max_bits;
-      element_min_bits = nested.message_or_request.min_bits;
-      element_min_wire_bits = nested.nested_min_wire_bits;
-      field.nested_signature = nested.data_type_signature;
-    }
-    if (element_min_bits == 0U && !field.nested_signature) {
-      element_min_bits = element_max_bits;  // primitives and void have a fixed size
-      element_min_wire_bits = element_max_bits;
-    }
-
-    // The field.
-    if (field.is_void) {
-      if (tokens.size() != 1U) fail("void fields have no name");
-      field.normalized = element_normalized;
-    } else {
-      if (tokens.size() != 2U || !is_identifier(tokens[1])) {
-        fail("expected '<type> <name>' in '" + line + "'");
-      }
-      field.normalized = element_normalized;
-      if (field.array == ArrayMode::kStatic) {
-        field.normalized += "[" + std::to_string(array_size) + "]";
-      } else if (field.array == ArrayMode::kDynamic) {
-        field.normalized += "[<=" + std::to_string(array_size) + "]";
-      }
-      field.normalized += " " + tokens[1];
-    }
-    field.element_min_bits = element_min_bits;
-    switch (field.array) {
-      case ArrayMode::kNone:
-        field.max_bits = element_max_bits;
-        field.min_bits = element_min_bits;
-        field.min_wire_bits = element_min_wire_bits;
-        break;
-      case ArrayMode::kStatic:
-        field.max_bits = array_size * element_max_bits;
-        field.min_bits = array_size * element_min_bits;
-        field.min_wire_bits = array_size * element_min_wire_bits;
-        break;
-      case ArrayMode::kDynamic:
-        field.max_bits = length_prefix_bits(array_size) + array_size * element_max_bits;
-        field.min_bits = 0U;
-        field.min_wire_bits = length_prefix_bits(array_size);
-        break;
-    }
-    sections.back().fields.push_back(std::move(field));
-  }
-
-  // Normalised definition, assembled like pydronecan's get_dsdl_signature_source_definition().
-  const auto joined = [](const Section& section) {
-    std::string text = section.is_union ? "\n@union\n" : "";
-    for (std::size_t i = 0; i < section.fields.size(); ++i) {
-      text += (i == 0U ? "" : "\n") + section.fields[i].normalized;
-    }
-    return text + "\n";
-  };
-  std::string text = located.full_name + "\n" + joined(sections[0]);
-  if (sections.size() == 2U) {
-    text += "\n---\n" + joined(sections[1]);
-  }
-  text = replace_all_once(replace_all_once(trim(text), "\n\n\n", "\n"), "\n\n", "\n");
+  const std::vector<Section> sections = DefinitionParser(*this, located.file, namespace_name).parse(input);
 
   TypeInfo info;
   info.full_name = located.full_name;
   info.default_data_type_id = located.default_data_type_id;
   info.service = sections.size() == 2U;
-  info.normalized_definition = text;
-  info.dsdl_signature = crc64_of(text);
+  info.normalized_definition = normalized_definition(located.full_name, sections);
+  info.dsdl_signature = crc64_of(info.normalized_definition);
   info.source_file = located.file;
-  dronecan::Crc64We signature = dronecan::Crc64We::extending(info.dsdl_signature);
-  for (const Section& section : sections) {
-    for (const Field& field : section.fields) {
-      if (field.nested_signature) {
-        const std::uint64_t current = signature.value();
-        signature.add_u64_le(*field.nested_signature);
-        signature.add_u64_le(current);
-      }
-    }
-  }
-  info.data_type_signature = signature.value();
+  info.data_type_signature = data_type_signature(info.dsdl_signature, sections);
   info.message_or_request = layout_of(sections[0], true);
   if (info.service) {
     info.response = layout_of(sections[1], true);
