@@ -4,6 +4,24 @@
 #include <cmath>
 
 namespace windhover::control {
+namespace {
+
+// Projection (AdaptationConfig::projection): theta_hat to [theta_min_ratio, theta_max_ratio] x the
+// nominal M, eta_hat to [eta_min, eta_max]. Why theta_hat needs it: the pure law
+// dtheta_hat = -rho*q*S with the paper's rho = 20 and theta_hat(0) = 0 drives theta_hat far past M
+// and flips the vehicle within a second, even at 20 kHz; bounding it removes that (README.md, "The
+// controller, and how we read the paper", projection of theta_hat; the test
+// PaperScenario.PureInertiaLawFromZeroDivergesEvenAtTwentyKilohertz shows the divergence). The one
+// place the bounds are applied, so reset() and adapt() cannot disagree on them.
+void project_estimates(const AdaptationConfig& a, float nominal_inertia, float& theta_hat, float& eta_hat) {
+  if (!a.projection) {
+    return;
+  }
+  theta_hat = std::clamp(theta_hat, a.theta_min_ratio * nominal_inertia, a.theta_max_ratio * nominal_inertia);
+  eta_hat = std::clamp(eta_hat, a.eta_min, a.eta_max);
+}
+
+}  // namespace
 
 void SlidingModeChannel::configure(const ChannelGains& gains, float nominal_inertia, float dt_s) {
   gains_ = gains;
@@ -17,11 +35,7 @@ void SlidingModeChannel::reset() {
   integral_ = 0.0F;
   theta_hat_ = theta_initial_;
   eta_hat_ = gains_.eta0;
-  if (gains_.adaptation.projection) {
-    theta_hat_ = std::clamp(theta_hat_, gains_.adaptation.theta_min_ratio * nominal_inertia_,
-                            gains_.adaptation.theta_max_ratio * nominal_inertia_);
-    eta_hat_ = std::clamp(eta_hat_, gains_.adaptation.eta_min, gains_.adaptation.eta_max);
-  }
+  project_estimates(gains_.adaptation, nominal_inertia_, theta_hat_, eta_hat_);  // initial values too
   status_ = ChannelStatus{};
   status_.theta_hat = theta_hat_;
   status_.eta_hat = eta_hat_;
@@ -66,10 +80,7 @@ void SlidingModeChannel::adapt(float s, float q) {
   }
   theta_hat_ += dtheta * dt_s_;
   eta_hat_ = std::max(0.0F, eta_hat_ + deta * dt_s_);  // a switching gain is never negative
-  if (a.projection) {
-    theta_hat_ = std::clamp(theta_hat_, a.theta_min_ratio * nominal_inertia_, a.theta_max_ratio * nominal_inertia_);
-    eta_hat_ = std::clamp(eta_hat_, a.eta_min, a.eta_max);
-  }
+  project_estimates(a, nominal_inertia_, theta_hat_, eta_hat_);
 }
 
 }  // namespace windhover::control
