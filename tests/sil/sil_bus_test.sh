@@ -416,7 +416,12 @@ PY
     "$build/tools/candump/windhover-candump" "$out/candump.log" >"$out/decoded.txt" || fail "windhover-candump"
     n=$(grep -c "src=30 rc.RCInput" "$out/decoded.txt")
     echo "rc.RCInput from node 30: $n transfers decoded"
-    [ "$n" -ge 300 ] || fail "only $n RCInput transfers decoded (50 Hz for 7 s)"
+    # Every RCInput the pilot sent decodes. How many it sends is the pilot's: it paces itself by
+    # the plant states it sees and is not part of the lockstep, so it lags by an unbounded amount
+    # (once 283 for 7 s of script at 50 Hz); the transitions above judge the flight.
+    sent=$(sed -n 's/^windhover-pilot: \([0-9]*\) RCInput sent.*/\1/p' "$out/pilot.txt")
+    [ -n "$sent" ] || fail "windhover-pilot did not say how many RCInput it sent: $(tail -3 "$out/pilot.txt")"
+    [ "$n" -eq "$sent" ] || fail "$n RCInput transfers decoded, windhover-pilot sent $sent"
     ;;
   dna)
     # Dynamic node ID allocation (docs/dna.md), lockstep. 1: windhover-fc --dna-table on a fresh
