@@ -6,7 +6,9 @@ windhover_add_gtest(ulog_writer_test SOURCES ulog_writer_test.cpp LIBS windhover
 windhover_add_gtest(ulog_file_sink_test SOURCES ulog_file_sink_test.cpp LIBS windhover_hal_linux_ulog LABELS ulog)
 #   ulog_reader_install  (set-up) npm ci of @foxglove/ulog into the build tree (package-lock.json)
 #   sim_ulog_foxglove    windhover-sim's log.ulg read by @foxglove/ulog equals its log.csv
-if(WINDHOVER_BUILD_SIL)
+# Scripts that run the programs themselves: host builds only (a cross build's programs need the
+# emulator, which ctest adds to gtest executables, not to what a script starts).
+if(WINDHOVER_BUILD_SIL AND NOT CMAKE_CROSSCOMPILING)
   set(WINDHOVER_ULOG_READER_DIR ${CMAKE_BINARY_DIR}/npm-ulog-reader)
   add_test(NAME ulog_reader_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_reader.sh ${WINDHOVER_ULOG_READER_DIR})
   set_tests_properties(ulog_reader_install PROPERTIES FIXTURES_SETUP ulog_reader LABELS ulog TIMEOUT 300)
