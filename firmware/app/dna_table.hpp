@@ -20,6 +20,7 @@
 #include <span>
 
 #include "firmware/app/node_unique_id.hpp"
+#include "firmware/app/record_bytes.hpp"
 #include "firmware/protocol/crc.hpp"
 #include "hal/param_storage.hpp"
 
@@ -125,25 +126,6 @@ enum class DnaRecordStatus : std::uint8_t {
   return "?";
 }
 
-namespace dna_detail {
-inline void put_le(std::span<std::uint8_t> out, std::size_t at, std::uint64_t v, std::size_t bytes) {
-  for (std::size_t i = 0; i < bytes; ++i) {
-    out[at + i] = static_cast<std::uint8_t>(v >> (8U * i));
-  }
-}
-[[nodiscard]] inline std::uint64_t get_le(std::span<const std::uint8_t> in, std::size_t at, std::size_t bytes) {
-  std::uint64_t v = 0;
-  for (std::size_t i = 0; i < bytes; ++i) {
-    v |= static_cast<std::uint64_t>(in[at + i]) << (8U * i);
-  }
-  return v;
-}
-[[nodiscard]] inline std::uint64_t record_crc(std::span<const std::uint8_t> bytes) {
-  dronecan::Crc64We crc;
-  crc.add(bytes);
-  return crc.value();
-}
-}  // namespace dna_detail
 
 // Serialises `table` into `out`; returns the record's size, 0 if `out` is too small.
 [[nodiscard]] inline std::size_t encode_dna_record(const DnaTable& table, std::span<std::uint8_t> out) {
@@ -153,8 +135,8 @@ inline void put_le(std::span<std::uint8_t> out, std::size_t at, std::uint64_t v,
     return 0;
   }
   std::copy(kDnaRecordMagic.begin(), kDnaRecordMagic.end(), out.begin());
-  dna_detail::put_le(out, 4, kDnaRecordVersion, 2);
-  dna_detail::put_le(out, 6, n, 2);
+  detail::put_le(out, 4, kDnaRecordVersion, 2);
+  detail::put_le(out, 6, n, 2);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t at = kDnaRecordHeaderBytes + kDnaRecordEntryBytes * i;
     std::copy(table.entry(i).unique_id.begin(), table.entry(i).unique_id.end(),
@@ -162,7 +144,7 @@ inline void put_le(std::span<std::uint8_t> out, std::size_t at, std::uint64_t v,
     out[at + kUniqueIdBytes] = table.entry(i).node_id;
   }
   const std::size_t body = size - kDnaRecordCrcBytes;
-  dna_detail::put_le(out, body, dna_detail::record_crc(out.first(body)), 8);
+  detail::put_le(out, body, detail::record_crc(out.first(body)), 8);
   return size;
 }
 
@@ -175,10 +157,10 @@ inline void put_le(std::span<std::uint8_t> out, std::size_t at, std::uint64_t v,
   if (!magic) {
     return DnaRecordStatus::kNotADnaRecord;
   }
-  if (dna_detail::get_le(in, 4, 2) != kDnaRecordVersion) {
+  if (detail::get_le(in, 4, 2) != kDnaRecordVersion) {
     return DnaRecordStatus::kUnsupportedVersion;
   }
-  const auto count = static_cast<std::size_t>(dna_detail::get_le(in, 6, 2));
+  const auto count = static_cast<std::size_t>(detail::get_le(in, 6, 2));
   const std::size_t size = dna_record_bytes(count);
   if (in.size() < size) {
     return DnaRecordStatus::kTruncated;
@@ -187,7 +169,7 @@ inline void put_le(std::span<std::uint8_t> out, std::size_t at, std::uint64_t v,
     return DnaRecordStatus::kOversized;
   }
   const std::size_t body = size - kDnaRecordCrcBytes;
-  if (dna_detail::get_le(in, body, 8) != dna_detail::record_crc(in.first(body))) {
+  if (detail::get_le(in, body, 8) != detail::record_crc(in.first(body))) {
     return DnaRecordStatus::kCrcMismatch;
   }
   if (count > kDnaTableCapacity) {

@@ -21,6 +21,7 @@
 #include <span>
 
 #include "firmware/app/params.hpp"
+#include "firmware/app/record_bytes.hpp"
 #include "firmware/protocol/crc.hpp"
 #include "hal/param_storage.hpp"
 
@@ -72,25 +73,6 @@ struct ParamRecordCounters {
   [[nodiscard]] std::uint32_t count(ParamRecordStatus s) const { return by_status[static_cast<std::size_t>(s)]; }
 };
 
-namespace detail {
-inline void put_le(std::span<std::uint8_t> out, std::size_t at, std::uint64_t v, std::size_t bytes) {
-  for (std::size_t i = 0; i < bytes; ++i) {
-    out[at + i] = static_cast<std::uint8_t>(v >> (8U * i));
-  }
-}
-[[nodiscard]] inline std::uint64_t get_le(std::span<const std::uint8_t> in, std::size_t at, std::size_t bytes) {
-  std::uint64_t v = 0;
-  for (std::size_t i = 0; i < bytes; ++i) {
-    v |= static_cast<std::uint64_t>(in[at + i]) << (8U * i);
-  }
-  return v;
-}
-[[nodiscard]] inline std::uint64_t record_crc(std::span<const std::uint8_t> bytes) {
-  dronecan::Crc64We crc;
-  crc.add(bytes);
-  return crc.value();
-}
-}  // namespace detail
 
 // Serialises `set` (normally the table's staged set: what a get shows) into `out`; returns the
 // record's size, 0 if `out` is too small.

@@ -43,7 +43,7 @@ std::vector<std::uint8_t> record_of(const DnaTable& t) {
 // Rewrites the CRC after an edit, so that only the edit is wrong.
 void fix_crc(std::vector<std::uint8_t>& r) {
   const std::size_t body = r.size() - kDnaRecordCrcBytes;
-  dna_detail::put_le(r, body, dna_detail::record_crc(std::span<const std::uint8_t>(r.data(), body)), 8);
+  detail::put_le(r, body, detail::record_crc(std::span<const std::uint8_t>(r.data(), body)), 8);
 }
 
 TEST(DnaTable, RefusesDuplicatesInvalidEntriesAndAFullTable) {
