@@ -5,11 +5,10 @@
 # 1. tools/vcan-run --providers: which provider the tests get here (native vcan0, user-mode Linux,
 #    a qemu guest) and why the others are not used; printed, and kept in BUILD_DIR/bus-providers.txt.
 # 2. Every vcan test once, one at a time (they share vcan0 natively).
-# 3. Retries: only a test labelled realtime (its outcome depends on the wall-clock scheduling of an
-#    emulated kernel) that failed inside one (uml or qemu) gets one more try; lockstep and bus-logic
-#    tests never do, and natively nothing does. The tests that needed it are printed and written
-#    to BUILD_DIR/bus-retries.txt. The stage fails if a retried test fails again, if any other
-#    test failed, or if more than one test needed a second try.
+# 3. No second tries: a failed test fails the stage. The real-time tests (label realtime) judge
+#    what the firmware decides against the time the environment gave it (a stall of the emulated
+#    kernel is measured, not guessed: tests/faults/faults_test.sh, bus_latency.py), so that a
+#    pass or a fail is the code's.
 # 4. The fault cases keep their figures in BUILD_DIR/faults-figures (WINDHOVER_FAULTS_KEEP), and
 #    tools/faults-table --check-complete makes the README's fault table from them into
 #    BUILD_DIR/faults-table.md: it fails if a flight has no row, so the table's reader and the
@@ -46,32 +45,11 @@ if ((first_status != 0 && ${#failed[@]} == 0)); then
   exit 1
 fi
 
-mapfile -t realtime < <("${ctest[@]}" -N -L '^realtime$' | sed -n 's/^ *Test *#[0-9]*: //p')
-is_realtime() { local t; for t in "${realtime[@]}"; do [ "$t" = "$1" ] && return 0; done; return 1; }
-
-retried=() refused=() status=0
+status=0
 for t in "${failed[@]}"; do
-  if [ "$auto" != native ] && is_realtime "$t"; then retried+=("$t"); else refused+=("$t"); fi
-done
-: >"$build/bus-retries.txt"
-for t in "${retried[@]}"; do
-  echo "== bus tests: second try of the real-time test $t (inside $auto)"
-  rm -f "$failed_log"
-  if "${ctest[@]}" -R "^${t//./\\.}\$"; then
-    echo "$t passed on its second try ($auto)" >>"$build/bus-retries.txt"
-  else
-    echo "$t failed twice ($auto)" >>"$build/bus-retries.txt"
-    status=1
-  fi
-done
-echo "== bus tests: ${#failed[@]} failed on the first try; ${#retried[@]} real-time test(s) got a second try" \
-  "(at most one may need it); kept in $build/bus-retries.txt"
-[ -s "$build/bus-retries.txt" ] && sed 's/^/   /' "$build/bus-retries.txt"
-for t in "${refused[@]}"; do
-  echo "   $t failed, and gets no second try ($([ "$auto" = native ] && echo "native vcan0" || echo "not a real-time test"))"
+  echo "   $t failed"
   status=1
 done
-((${#retried[@]} <= 1)) || { echo "   more than one real-time test needed a second try"; status=1; }
 if ((status == 0)); then
   echo "== bus tests: the fault table from the cases' figures (tools/faults-table --check-complete)"
   tools/faults-table --from "$WINDHOVER_FAULTS_KEEP" --check-complete >"$build/faults-table.md" ||

@@ -4,8 +4,7 @@
 #      command-line errors, the boards' host-side driver tests
 #   2. the bus tests on real SocketCAN (vcan0/vcan1: natively, or inside user-mode Linux or a qemu
 #      guest through tools/vcan-run), one at a time, then each other provider that works here
-#      forced for its self-test and a lockstep flight (tools/run-bus-tests.sh: which tests may get
-#      a second try, and where)
+#      forced for its self-test and a lockstep flight (tools/run-bus-tests.sh); one try each
 #   3. the three boards: stm32h743 image, the Cortex-M7 run in qemu-system-arm, the aarch64 build
 #      and its tests under qemu-aarch64-static (boards/run-board-tests.sh)
 #   4. the sanitizer build (clang, ASan + UBSan; build/host-sanitize): the suite of 1 under the

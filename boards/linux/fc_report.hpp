@@ -30,6 +30,12 @@ void print_exit_report(const Loop& loop, const Node& node, const SocketCanPort& 
                  static_cast<unsigned long long>(safety.counters().by_check[i]));
   }
   std::fprintf(stderr, "\n");
+  std::fprintf(stderr, "  arm refusals by reason:");
+  for (std::size_t i = 1; i < app::kArmRefusalCount; ++i) {  // 0 is kNone, never counted
+    std::fprintf(stderr, "%s %s %llu", i == 1 ? "" : ",", app::to_string(static_cast<app::ArmRefusal>(i)),
+                 static_cast<unsigned long long>(safety.counters().count(static_cast<app::ArmRefusal>(i))));
+  }
+  std::fprintf(stderr, "\n");
   std::fprintf(stderr,
                "  loop: execution us min/mean/p99/max %.1f/%.1f/%.1f/%.1f; period error us min/mean/p99/max "
                "%.1f/%.1f/%.1f/%.1f; %llu overruns; rate windows %llu (%llu off by more than 1%%); dt guard %llu\n",

@@ -81,6 +81,7 @@ struct SafetyConfig {
 };
 
 inline constexpr std::size_t kSampleCheckCount = static_cast<std::size_t>(SampleCheck::kOutOfRange) + 1U;
+inline constexpr std::size_t kArmRefusalCount = static_cast<std::size_t>(ArmRefusal::kThrottleNotLow) + 1U;
 
 struct SafetyCounters {
   std::uint64_t rejected_samples{0};  // stale, none, flagged invalid, not finite or out of range
@@ -88,8 +89,12 @@ struct SafetyCounters {
   std::uint64_t arm_refusals{0};
   std::uint64_t failsafes{0};
   std::array<std::uint64_t, kSampleCheckCount> by_check{};  // steps per outcome of check_sample
+  // Arm requests refused, per reason: a request held for many steps is refused at each, and the
+  // last reason alone hides the others (a held sample refuses one step, a thrust check the next).
+  std::array<std::uint64_t, kArmRefusalCount> refusals_by_reason{};
 
   [[nodiscard]] std::uint64_t count(SampleCheck c) const { return by_check[static_cast<std::size_t>(c)]; }
+  [[nodiscard]] std::uint64_t count(ArmRefusal r) const { return refusals_by_reason[static_cast<std::size_t>(r)]; }
 };
 
 // What the loop tells the safety logic each step.
@@ -180,6 +185,7 @@ class SafetyMonitor {
       last_refusal_ = arm_refusal(in);
       if (last_refusal_ != ArmRefusal::kNone) {
         ++counters_.arm_refusals;
+        ++counters_.refusals_by_reason[static_cast<std::size_t>(last_refusal_)];
       } else if (mode_ == FlightMode::kDisarmed) {
         mode_ = FlightMode::kArmed;
         d.just_armed = true;

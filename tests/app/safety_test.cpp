@@ -61,6 +61,24 @@ TEST_F(LoopTest, ArmingRefusedWithHighThrustDemand) {
   EXPECT_TRUE(motors_stopped(board_.esc.last()));
 }
 
+TEST_F(LoopTest, EveryRefusalIsCountedUnderItsOwnReason) {
+  // A request repeated over steps: refused for the thrust on a fresh state, then for no fresh
+  // state when the next step sees the same sample again. The last reason is the second; the
+  // counts keep both, and only the refused requests are counted.
+  arm_with_fresh_state(-28.5F);
+  board_.arming.request(hal::ArmRequest::kArm);
+  step();  // the same sample: a repeat
+  arm_with_fresh_state(-28.5F);
+  step();  // no request
+  const SafetyCounters& c = loop_.safety().counters();
+  EXPECT_EQ(loop_.safety().last_refusal(), ArmRefusal::kThrustTooHigh);
+  EXPECT_EQ(c.arm_refusals, 3U);
+  EXPECT_EQ(c.count(ArmRefusal::kThrustTooHigh), 2U);
+  EXPECT_EQ(c.count(ArmRefusal::kNoFreshState), 1U);
+  EXPECT_EQ(c.count(ArmRefusal::kNone), 0U);
+  EXPECT_EQ(c.count(ArmRefusal::kStateRejected) + c.count(ArmRefusal::kInFailsafe) + c.count(ArmRefusal::kThrottleNotLow), 0U);
+}
+
 TEST_F(LoopTest, ArmsWithFreshStateAndLowThrustAndCommandsTheMotors) {
   arm_with_fresh_state();
   ASSERT_EQ(loop_.safety().mode(), FlightMode::kArmed);

@@ -108,8 +108,24 @@ def main():
             sq = [sum((float(r[f"{a}_m"]) - float(r[f"{a}_ref_m"])) ** 2 for a in "xyz") for r in window]
             out["tracking"] = {"position_rms_m": (sum(sq) / len(sq)) ** 0.5, "max_error_m": max(sq) ** 0.5,
                                "window_s": float(window[-1]["t_s"]) - float(window[0]["t_s"])}
+        out["longest_hold_ms"] = longest_hold_ms(rows)
     json.dump(out, sys.stdout, indent=1)
     print()
+
+
+def longest_hold_ms(rows):
+    """The longest time, in plant time, that the plant flew one rotor command: how long the
+    vehicle was left without a new command, whoever was late (a lost or delayed state, a stalled
+    controller, a command lost on the way)."""
+    cmd = [f"omega{i}_cmd_rad_s" for i in range(1, 5)]
+    longest, start, held = 0.0, None, None
+    for r in rows:
+        t, c = float(r["t_s"]), tuple(r[k] for k in cmd)
+        if c != held:
+            start, held = t, c
+        longest = max(longest, t - start)
+    return round(longest * 1e3, 3)
+
 
 
 if __name__ == "__main__":

@@ -1,8 +1,8 @@
 # SIL over a real vcan0 (label vcan): tools/vcan-run gives each case a bus, natively or inside an
 # emulated kernel (user-mode Linux, qemu); under CI=true a case that cannot get one fails instead
 # of skipping. Label realtime: both nodes on the wall clock, so inside an emulated kernel the
-# outcome depends on its scheduling, and tools/run-bus-tests.sh allows such a test one more try
-# there (lockstep cases never get one).
+# scheduling is part of the experiment: such a test judges the firmware against the time it was
+# given (measured in the run), and like every other test it gets one try.
 foreach(case lockstep estimate estimate-outdoor raw-rate esc-stop realtime params plant-params pilot dna)
   set(labels "sil;vcan")
   if(NOT case MATCHES "^(lockstep|estimate|estimate-outdoor|params|plant-params|pilot|dna)$")

@@ -155,10 +155,26 @@ PY
     # candump captures decodable RawCommand frames at the configured rate (real time, 400 Hz).
     "$root/tools/sil-flight" --build "$build" --realtime --scenario hover --rate-hz 400 --duration-s 4 --out "$out" --no-plots \
       >"$out/sil-flight.txt" 2>&1 || { cat "$out/sil-flight.txt"; fail "sil-flight"; }
+    # The rate is the controller's, counted by the transfer ids (each RawCommand is one frame, its
+    # tail byte's low 5 bits count mod 32): inside an emulated kernel candump now and then loses
+    # frames (tests/faults/bus_latency.py), which a count of lines would take for a slow sender.
     n=$(count_raw "$out/candump.log")
-    span=$(grep " 0704060A#" "$out/candump.log" | awk '{gsub(/[()]/,"",$1); if (NR==1) a=$1; b=$1} END {print b-a}')
-    rate=$(awk -v n="$n" -v s="$span" 'BEGIN {printf "%.1f", (n-1)/s}')
-    echo "RawCommand: $n frames over $span s = $rate Hz"
+    counted=$($py - "$out/candump.log" <<'PY'
+import sys
+times, sent, last = [], 0, None
+for line in open(sys.argv[1]):
+    parts = line.split()
+    if len(parts) == 3 and parts[2].startswith("0704060A#"):
+        tid = int(parts[2][-2:], 16) & 0x1F
+        sent += 1 if last is None else (tid - last) % 32
+        last = tid
+        times.append(float(parts[0].strip("()")))
+print(sent, times[-1] - times[0] if times else 0)
+PY
+)
+    sent=${counted% *} span=${counted#* }
+    rate=$(awk -v n="$sent" -v s="$span" 'BEGIN {printf "%.1f", (n-1)/s}')
+    echo "RawCommand: $sent sent over $span s = $rate Hz ($n frames in candump's log)"
     awk -v r="$rate" 'BEGIN {exit !(r > 380 && r < 420)}' || fail "RawCommand rate $rate Hz, expected 400 +- 5%"
     decoded=$("$build/tools/candump/windhover-candump" "$out/candump.log" | grep -cE "RawCommand (tid=[0-9]+ )?cmd=\[")
     [ "$decoded" -ge "$n" ] || fail "only $decoded of $n RawCommand frames decoded"
