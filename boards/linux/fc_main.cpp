@@ -11,6 +11,7 @@
 // and RestartNode re-executes this binary with the same arguments once the loop has stopped.
 // Dynamic node ID allocation (docs/dna.md): with --dna-table the node serves Allocation requests
 // from that table, which is saved between two steps after every new entry (DnaService).
+#include <numbers>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -503,7 +504,7 @@ int main(int argc, char** argv) {
   defaults.loop.telemetry_every_steps = o.telemetry_every_steps;
   defaults.loop.stale_limit_periods = static_cast<float>(o.stale_limit_periods);
   defaults.estimator.gravity_m_s2 = airframe.gravity_m_s2;
-  defaults.estimator.mag_declination_rad = static_cast<float>(o.mag_declination_deg * 3.14159265358979323846 / 180.0);
+  defaults.estimator.mag_declination_rad = static_cast<float>(o.mag_declination_deg * std::numbers::pi / 180.0);
   if (const control::ConfigIssue bad = app::validate(defaults); !bad.ok()) {
     std::fprintf(stderr, "windhover-fc: configuration rejected: key '%s' = %g outside [%g, %g]%s%s\n", bad.key,
                  bad.value, bad.min, bad.max, bad.reason ? ": " : "", bad.reason ? bad.reason : "");

@@ -29,7 +29,7 @@ namespace windhover::app {
 inline constexpr std::size_t kMaxFramesPerService = 256;
 
 // Transfer priorities (0 highest .. 31 lowest). RawCommand at 7 as ArduPilot sends it
-// (CANARD_TRANSFER_PRIORITY_HIGH - 1, FACTS.md); state just after it; status traffic medium;
+// (CANARD_TRANSFER_PRIORITY_HIGH - 1, docs/dronecan.md); state just after it; status traffic medium;
 // NodeStatus low (CANARD_TRANSFER_PRIORITY_LOW).
 inline constexpr std::uint8_t kPriorityEscCommand = 7;
 inline constexpr std::uint8_t kPriorityState = 8;

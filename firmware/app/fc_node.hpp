@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <string_view>
 #include <cstdint>
@@ -317,7 +318,7 @@ class FcNode {
         ++counters_.bad_esc_index;
         return;
       }
-      constexpr float kRpmToRadS = 6.28318530717959F / 60.0F;
+      constexpr float kRpmToRadS = 2.0F * std::numbers::pi_v<float> / 60.0F;
       rotor_speed_rad_s_[m.esc_index] = std::fabs(static_cast<float>(m.rpm)) * kRpmToRadS;
       esc_time_us_[m.esc_index] = time_us;
       esc_seen_[m.esc_index] = true;

@@ -16,6 +16,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 namespace windhover::app {
 
@@ -34,7 +35,7 @@ class LocalTangentPlane {
     constexpr double kA_m = 6378137.0;
     constexpr double kF = 1.0 / 298.257223563;
     constexpr double kE2 = kF * (2.0 - kF);
-    constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+    constexpr double kDegToRad = std::numbers::pi / 180.0;
     origin_ = origin;
     const double lat = origin.latitude_deg * kDegToRad;
     const double s = std::sin(lat);

@@ -1,4 +1,4 @@
-// Attitude references from the horizontal virtual controls (equations.md section 5).
+// Attitude references from the horizontal virtual controls (docs/equations.md section 5).
 //
 // Ux and Uy are the wanted values of B5 and B6 (eq. 7), the world x and y components of the
 // body z axis: B5 = c(phi)s(theta)c(psi) + s(phi)s(psi), B6 = c(phi)s(theta)s(psi) - s(phi)c(psi).

@@ -128,7 +128,7 @@ const CascadeOutput& Cascade::step(const VehicleState& state, const Setpoint& sp
                                                                : output_.mixer.rotor_speed_rad_s);
   const KnownForces now = known_forces(att, euler_rate, vel, net_rotor_speed);
 
-  // 2. Altitude, eq. 29 with the erratum of equations.md 2: U4 = (w - F_hat4)/B4, q4 has +g.
+  // 2. Altitude, eq. 29 with the erratum of docs/equations.md 2: U4 = (w - F_hat4)/B4, q4 has +g.
   //    n[kZ] holds drag - m*g; gravity enters through theta_hat*q4 instead, so pass drag only.
   const float drag_z = now.n[kZ] + p.mass_kg * p.gravity_m_s2;
   const float w_z = channel_[kZ].update(pos(2) - sp.z.pos, vel(2) - sp.z.vel, sp.z.acc, drag_z, p.gravity_m_s2,
@@ -136,7 +136,7 @@ const CascadeOutput& Cascade::step(const VehicleState& state, const Setpoint& sp
   const float b4_min = std::cos(std::max(cfg.tilt_max_rad, 1.2F));  // B4 floor: 1.2 rad of tilt
   const float thrust_N = (w_z - f_hat[kZ]) / std::max(now.b4, b4_min);
 
-  // 3. Horizontal, eq. 33 with the erratum of equations.md 5: Ux = (w - F_hat5)/U4.
+  // 3. Horizontal, eq. 33 with the erratum of docs/equations.md 5: Ux = (w - F_hat5)/U4.
   const float thrust_divisor = std::max(thrust_N, cfg.thrust_floor_ratio * p.mass_kg * p.gravity_m_s2);
   const float w_x = channel_[kX].update(pos(0) - sp.x.pos, vel(0) - sp.x.vel, sp.x.acc, now.n[kX], 0.0F,
                                         previous_tilt_limited_);

@@ -1,5 +1,5 @@
 // The whole control step: observer -> adaptive sliding-mode channels -> attitude references ->
-// mixer -> ESC map, in the order of equations.md section 5:
+// mixer -> ESC map, in the order of docs/equations.md section 5:
 //   1. disturbance observers (eq. 22-23), fed with the input applied over the last period;
 //   2. altitude (eq. 24-31) gives U4;
 //   3. horizontal (eq. 32-34) gives Ux, Uy using U4;
@@ -69,7 +69,7 @@ class Cascade {
   [[nodiscard]] float dt_s() const { return dt_s_; }
 
  private:
-  // Forces of the nominal model other than the control (equations.md section 1), at a state.
+  // Forces of the nominal model other than the control (docs/equations.md section 1), at a state.
   struct KnownForces {
     std::array<float, kAxisCount> n{};  // N_roll, N_pitch, N_yaw, drag_z - m*g, drag_x, drag_y
     float b4{1.0F};

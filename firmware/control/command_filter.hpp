@@ -1,4 +1,4 @@
-// Second-order command filter (equations.md section 5): turns a raw attitude reference r into a
+// Second-order command filter (docs/equations.md section 5): turns a raw attitude reference r into a
 // smooth reference x_d with its rate and acceleration, which the attitude laws need (eq. 14, 19)
 // and which numerical differentiation of r would make noisy.
 //

@@ -4,7 +4,7 @@
 // Defaults are the paper's published values (section "Simulation results"): b = 15,
 // gamma_i = 20, lambda_1 = 20, lambda_x = lambda_y = 15, c_i = 15, rho_i = 20, eta_i = 5.0,
 // epsilon = 0.01, h_i = 20, estimates starting at 0; with eta_i read as eta_hat(0) and epsilon as
-// a saturation boundary layer (equations.md section 6). Flyable sets override them from files.
+// a saturation boundary layer (docs/equations.md section 6). Flyable sets override them from files.
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// Disturbance observer of one channel (paper eq. 22-23, corrected in equations.md section 2).
+// Disturbance observer of one channel (paper eq. 22-23, corrected in docs/equations.md section 2).
 //
 // Channel model: M*dv/dt = f_known(X, U) + F, with v the channel's rate or velocity, M its inertia
 // (J) or mass (m), f_known the nominal forces (coupling, drag, gravity, the applied control) and F
@@ -6,7 +6,7 @@
 //     F_hat = Z + b*v,   dZ/dt = -(b/M)*F_hat - (b/M)*f_known,
 // gives dF_hat/dt = (b/M)*(F - F_hat): a first-order lag of bandwidth w_d = b/M on F.
 //
-// Discretization (equations.md section 2): forward Euler of dZ diverges once w_d*dt > 2, which
+// Discretization (docs/equations.md section 2): forward Euler of dZ diverges once w_d*dt > 2, which
 // the paper's b = 15 reaches for J ~ 1e-2 at 1 kHz. Instead the lag is discretized exactly on the
 // step-average disturbance recovered from the model,
 //     F_raw[k] = M*(v[k] - v[k-1])/dt - f_known over [k-1, k],

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <numbers>
 
 #include "firmware/control/types.hpp"
 
@@ -39,8 +40,8 @@ namespace windhover::control {
 
 // Wraps an angle to [-pi, pi).
 [[nodiscard]] inline float wrap_pi(float angle_rad) {
-  constexpr float kPi = 3.14159265358979F;
-  constexpr float kTwoPi = 6.28318530717959F;
+  constexpr float kPi = std::numbers::pi_v<float>;
+  constexpr float kTwoPi = 2.0F * kPi;
   float a = std::fmod(angle_rad + kPi, kTwoPi);
   if (a < 0.0F) {
     a += kTwoPi;

@@ -12,7 +12,7 @@
 //      scales the whole torque part down instead.
 // Every axis whose achieved value differs from the demand is reported saturated, and the
 // achieved wrench is B*w of the clamped speeds: the input that will actually be applied.
-// With ideal actuators (the paper's own setting, equations.md section 1: U applied directly) the
+// With ideal actuators (the paper's own setting, docs/equations.md section 1: U applied directly) the
 // mixer clamps nothing, reports nothing and achieves the demand; rotor speeds are then only
 // indicative (sqrt of max(0, w)).
 #pragma once
@@ -72,7 +72,7 @@ struct RotorGeometry {
 
 [[nodiscard]] RotorGeometry rotor_geometry(const VehicleParams<float>& params);
 
-// Omega_r = Omega1 - Omega2 + Omega3 - Omega4 (equations.md section 1), for the gyroscopic term.
+// Omega_r = Omega1 - Omega2 + Omega3 - Omega4 (docs/equations.md section 1), for the gyroscopic term.
 [[nodiscard]] inline float net_rotor_speed_rad_s(const std::array<float, kRotorCount>& rotor_speed_rad_s) {
   return rotor_speed_rad_s[0] - rotor_speed_rad_s[1] + rotor_speed_rad_s[2] - rotor_speed_rad_s[3];
 }

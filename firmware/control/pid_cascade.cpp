@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "firmware/control/vehicle_params_check.hpp"
 
 namespace windhover::control {
 namespace {
 
-constexpr float kTwoPi = 6.28318530717959F;
+constexpr float kTwoPi = 2.0F * std::numbers::pi_v<float>;
 // PX4 RateControl: the integration gain fades with the rate error, (1 - (e/400 deg/s)^2).
 constexpr float kIntegralFadeRate_rad_s = 6.98131700797732F;  // 400 deg/s
 

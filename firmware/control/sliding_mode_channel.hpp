@@ -1,5 +1,5 @@
 // One adaptive sliding-mode channel (paper eq. 10-16 for roll; 19-21 pitch and yaw; 24-30
-// altitude; 32-34 horizontal), written once for all six with the errata of equations.md 3-5.
+// altitude; 32-34 horizontal), written once for all six with the errata of docs/equations.md 3-5.
 //
 // Channel model: M*dv/dt = N(X) + u + F, with e = x - x_d, de = v - v_d and
 //   z2 = de + c1*e,  S = c2*Int(e) + z2                  (eq. 10, 11; the paper's k1 is c2)
@@ -8,7 +8,7 @@
 //   dtheta_hat = -rho*q*S,   deta_hat = gamma*|S|        (eq. 16, 21, 30, 34)
 // Then M*dS = (theta_hat - M)*q - h*S - eta_hat*sw(S) + F_tilde, and
 // V = M*S^2/2 + (theta_hat - M)^2/(2*rho) + (eta_hat - eta*)^2/(2*gamma) gives dV <= -h*S^2 for
-// sw = sgn and |F_tilde| <= eta* (equations.md section 3). theta_hat estimates M.
+// sw = sgn and |F_tilde| <= eta* (docs/equations.md section 3). theta_hat estimates M.
 //
 // The cascade turns w into the physical input: attitude U = w - F_hat; altitude
 // U4 = (w - F_hat4)/B4 with q_offset = g; horizontal Ux = (w - F_hat5)/U4.
@@ -22,7 +22,7 @@ namespace windhover::control {
 struct AdaptationConfig {
   float dead_zone{0.0F};         // |S| <= dead_zone adapts nothing (unit of S); 0 = off
   bool projection{false};        // clamp theta_hat and eta_hat to the bounds below
-  float theta_min_ratio{0.5F};   // theta_hat bounds as multiples of the nominal M (equations.md 7)
+  float theta_min_ratio{0.5F};   // theta_hat bounds as multiples of the nominal M (docs/equations.md 7)
   float theta_max_ratio{2.0F};
   float eta_min{0.0F};           // eta_hat bounds (unit of force)
   float eta_max{1000.0F};

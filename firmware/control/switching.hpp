@@ -1,5 +1,5 @@
 // The switching term sw(S) of the sliding-mode laws (eq. 15, 20, 29, 33).
-// The paper writes sgn(S) and lists epsilon = 0.01 among its gains: equations.md section 3 reads
+// The paper writes sgn(S) and lists epsilon = 0.01 among its gains: docs/equations.md section 3 reads
 // that epsilon as a boundary layer, sw(S) = sat(S/epsilon). All three are selectable.
 #pragma once
 

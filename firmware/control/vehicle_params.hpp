@@ -10,7 +10,7 @@
 
 namespace windhover::control {
 
-// Rotor layout. Rotors 1 and 3 spin one way, 2 and 4 the other (equations.md section 1).
+// Rotor layout. Rotors 1 and 3 spin one way, 2 and 4 the other (docs/equations.md section 1).
 // Body axes: x forward, y left, z up (the paper's z is up: m*ddz = -m*g + cos(phi)cos(theta)*U4).
 //   Plus: rotor 1 on +y, 2 on -x, 3 on -y, 4 on +x at arm_length_m (exactly the paper's eq. 2).
 //   X:    the plus layout turned by -45 degrees about z: rotor 1 front-left (+a, +a), 2 back-left
@@ -28,7 +28,7 @@ struct VehicleParams {
   FrameType frame{FrameType::kPlus};
   Scalar thrust_coeff_N_s2{};     // C_tau of eq. 2: thrust of one rotor = C_tau * Omega^2
   Scalar torque_coeff_Nm_s2{};    // c_o of eq. 2: reaction torque of one rotor = c_o * Omega^2
-  Scalar drag_x_N_s2_m2{};        // quadratic body drag, force = -k*|v|*v (equations.md section 1)
+  Scalar drag_x_N_s2_m2{};        // quadratic body drag, force = -k*|v|*v (docs/equations.md section 1)
   Scalar drag_y_N_s2_m2{};
   Scalar drag_z_N_s2_m2{};
   Scalar rotor_speed_min_rad_s{}; // idle speed while armed

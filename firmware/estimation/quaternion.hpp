@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 
 namespace windhover::estimation {
 
@@ -64,7 +65,7 @@ using Quatf = Eigen::Quaternion<float>;
 
 // An angle wrapped to [-pi, pi].
 [[nodiscard]] inline float wrap_pi(float angle_rad) {
-  constexpr float kPi = 3.14159265358979F;
+  constexpr float kPi = std::numbers::pi_v<float>;
   constexpr float kTwoPi = 2.0F * kPi;
   angle_rad = std::fmod(angle_rad + kPi, kTwoPi);
   if (angle_rad < 0.0F) {

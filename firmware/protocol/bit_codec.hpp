@@ -1,10 +1,10 @@
 // Bit-level serialisation of DSDL fields over a caller-provided fixed buffer (UAVCAN v0 spec
-// section 3.5 "Data serialization"; FACTS.md "Bit order").
+// section 3.5 "Data serialization"; docs/dronecan.md "Bit order").
 //
 // Fields are packed back to back with no alignment, MSB-first in each byte. An N-bit value is cut
 // into little-endian pieces (the low 8 bits first, the top N mod 8 bits last) and each piece is
 // written MSB-first, so byte-aligned integers come out as plain little-endian.
-// Example (FACTS.md): int14 [8191, -8192, 4096, -1] -> FF 7C 02 00 04 3F FF.
+// Example (docs/dronecan.md): int14 [8191, -8192, 4096, -1] -> FF 7C 02 00 04 3F FF.
 //
 // Errors are sticky: after the first failure (writing past the buffer, reading past the payload,
 // a bit length outside 1..64) nothing more is written or read, reads return 0, and `error()`
@@ -53,7 +53,7 @@ enum class CastMode : std::uint8_t {
 };
 
 /// Width of the length prefix of a dynamic array `T[<=max_length]`: ceil(log2(max_length + 1))
-/// bits (FACTS.md "TAO": 4 bits for [<=9], 5 for [<=20], 7 for [<=80], 8 for [<=255]).
+/// bits (docs/dronecan.md "TAO": 4 bits for [<=9], 5 for [<=20], 7 for [<=80], 8 for [<=255]).
 [[nodiscard]] constexpr unsigned array_length_prefix_bits(std::size_t max_length) noexcept {
   unsigned bits = 0U;
   while ((std::size_t{1} << bits) <= max_length) {

@@ -1,4 +1,4 @@
-// The 29-bit CAN identifier of DroneCAN (UAVCAN v0 spec section 4.2.1 "CAN ID"; FACTS.md "CAN ID"):
+// The 29-bit CAN identifier of DroneCAN (UAVCAN v0 spec section 4.2.1 "CAN ID"; docs/dronecan.md "CAN ID"):
 //   message   : prio<<24 | dtid<<8 | src                                  (bit 7 = 0)
 //   anonymous : prio<<24 | discriminator<<10 | (dtid & 3)<<8 | 0          (src 0, bit 7 = 0)
 //   service   : prio<<24 | dtid<<16 | request<<15 | dst<<8 | 1<<7 | src   (bit 7 = 1)

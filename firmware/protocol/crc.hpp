@@ -9,7 +9,7 @@
 
 namespace windhover::dronecan {
 
-// ---- CRC-16-CCITT-FALSE: poly 0x1021, init 0xFFFF, no reflection, no final xor (FACTS.md,
+// ---- CRC-16-CCITT-FALSE: poly 0x1021, init 0xFFFF, no reflection, no final xor (docs/dronecan.md,
 // "CRC seed"; UAVCAN v0 spec section 4.2.4 "Transfer CRC").
 
 inline constexpr std::uint16_t kCrc16Initial = 0xFFFFU;
@@ -37,7 +37,7 @@ inline constexpr std::uint16_t kCrc16Initial = 0xFFFFU;
 
 /// The CRC seed of a data type: CRC-16-CCITT-FALSE over the 8 little-endian bytes of its data type
 /// signature. The transfer CRC of a multi-frame transfer carries on from it over the payload
-/// (FACTS.md "CRC seed").
+/// (docs/dronecan.md "CRC seed").
 [[nodiscard]] constexpr std::uint16_t transfer_crc_seed(std::uint64_t signature) noexcept {
   std::uint16_t crc = kCrc16Initial;
   for (unsigned byte_index = 0; byte_index < 8U; ++byte_index) {

@@ -1,4 +1,4 @@
-// IEEE 754 binary16 conversions as DroneCAN does them (FACTS.md "float16").
+// IEEE 754 binary16 conversions as DroneCAN does them (docs/dronecan.md "float16").
 //
 // Encoding rounds half away from zero, like libcanard's canardConvertNativeFloatToFloat16 (and
 // pydronecan's f16_from_f32), not IEEE round-half-even: 1 + 2^-11 -> 0x3C01, 2049 -> 2050.

@@ -1,5 +1,5 @@
 // DroneCAN transfer layer, receive side (UAVCAN v0 spec section 4.2 "Transfer layer";
-// FACTS.md "Tail byte", "Transfer CRC", "Receivers differ").
+// docs/dronecan.md "Tail byte", "Transfer CRC", "Receivers differ").
 //
 // A Receiver turns CAN frames into transfers. It owns a compile-time number of session slots,
 // each with a compile-time payload buffer; a session is keyed by (data type id, transfer kind,

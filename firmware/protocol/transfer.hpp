@@ -1,5 +1,5 @@
 // DroneCAN transfer layer, transmit side (UAVCAN v0 spec section 4.2 "Transfer layer";
-// FACTS.md "Tail byte", "Transfer CRC").
+// docs/dronecan.md "Tail byte", "Transfer CRC").
 //
 //  * Every frame ends with a tail byte: bit 7 start of transfer, bit 6 end of transfer, bit 5
 //    toggle (0 in the first frame, then alternating), bits 4..0 the transfer id.
@@ -47,7 +47,7 @@ struct TailByte {
   return static_cast<std::uint8_t>((transfer_id + 1U) & kTransferIdMask);
 }
 
-/// Number of classic CAN frames a payload of `payload_bytes` takes (FACTS.md "Frame counts").
+/// Number of classic CAN frames a payload of `payload_bytes` takes (docs/dronecan.md "Frame counts").
 [[nodiscard]] constexpr std::size_t frame_count_for_payload(std::size_t payload_bytes) noexcept {
   if (payload_bytes <= kFramePayloadBytes) {
     return 1U;

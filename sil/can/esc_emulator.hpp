@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <span>
 
 #include "firmware/control/vehicle_params.hpp"
@@ -127,7 +128,7 @@ class EscEmulator {
     s.voltage = static_cast<float>(motor_.battery_voltage_V);
     s.current = static_cast<float>(current_A);
     s.temperature = static_cast<float>(temperature_K_[i]);
-    s.rpm = static_cast<std::int32_t>(std::lround(omega_rad_s * 60.0 / 6.283185307179586));
+    s.rpm = static_cast<std::int32_t>(std::lround(omega_rad_s * 60.0 / (2.0 * std::numbers::pi)));
     s.power_rating_pct = static_cast<std::uint8_t>(std::lround(std::clamp(last_throttle_[i], 0.0, 1.0) * 100.0));
     s.esc_index = static_cast<std::uint8_t>(i);
     return s;

@@ -43,7 +43,7 @@ inline constexpr std::array<const char*, 5> kControllerNames{"asmc-dob", "asmc",
 // The fixed switching gains of smc, per channel (roll, pitch, yaw in N m; z, x, y in N): an upper
 // bound of the generalized disturbance |F_i| (eq. 6) that channel meets in the campaign, so that
 // the sliding condition S*dS < 0 holds outside the boundary layer without adaptation
-// (equations.md section 3, with eta* = eta). paper: eq. 35's bound; else from the airframe, see the
+// (docs/equations.md section 3, with eta* = eta). paper: eq. 35's bound; else from the airframe, see the
 // definition for the arithmetic.
 [[nodiscard]] std::array<float, 6> smc_switching_gains(const control::VehicleParams<double>& airframe,
                                                        bool paper_scenario);

@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include "firmware/control/types.hpp"
 
@@ -60,7 +61,7 @@ inline float step_at(float t_s, float at_s, float height) { return t_s >= at_s ?
       sp.yaw.pos = detail::step_at(t_s, 14.0F, 0.5F);
       break;
     case Mission::kFigure8: {
-      constexpr float kTwoPi = 6.28318530717959F;
+      constexpr float kTwoPi = 2.0F * std::numbers::pi_v<float>;
       sp.x = detail::sine_axis(2.0F, kTwoPi / 10.0F, t_s, 0.0F);
       sp.y = detail::sine_axis(1.0F, 2.0F * kTwoPi / 10.0F, t_s, 0.0F);
       sp.z = {1.5F, 0.0F, 0.0F};

@@ -65,7 +65,7 @@ class ConstantDisturbance final : public DisturbanceModel {
   GeneralizedForces forces_;
 };
 
-// The paper's eq. 35 (equations.md section 6), t in seconds, x1 = phi, x2 = dphi, x3 = theta, x5 = psi:
+// The paper's eq. 35 (docs/equations.md section 6), t in seconds, x1 = phi, x2 = dphi, x3 = theta, x5 = psi:
 //   F1 = 0.2 sin(t) sin(dphi^2) cos(phi) + 5 (sin(pi t) + sin(0.1 pi t))
 //   F2 = 0.3 exp(-t) cos(theta) sin(theta) + 5 (...)
 //   F3 = 0.2 cos(t) sin(psi) + 5 (...)

@@ -4,7 +4,7 @@
 // (zero-order hold) while `substeps` classical RK4 steps of dt/substeps integrate the model.
 // step() does not allocate and makes one virtual call (the disturbance) per step.
 //
-// Fidelity kNominal: exactly the controller's model, equations.md section 1 (paper eq. 5, 7):
+// Fidelity kNominal: exactly the controller's model, docs/equations.md section 1 (paper eq. 5, 7):
 //   Jx*ddphi   = a1*dtheta*dpsi + l_g*dtheta + U1 + F1      a1 = Jy - Jz
 //   Jy*ddtheta = a2*dphi*dpsi   - l_g*dphi   + U2 + F2      a2 = Jz - Jx
 //   Jz*ddpsi   = a3*dphi*dtheta              + U3 + F3      a3 = Jx - Jy

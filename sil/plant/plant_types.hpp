@@ -14,7 +14,7 @@ namespace windhover::sil {
 inline constexpr int kRotors = 4;
 
 // How much of the vehicle the plant simulates.
-//   kNominal: exactly the controller's nominal model (equations.md section 1, paper eq. 5 and 7) in
+//   kNominal: exactly the controller's nominal model (docs/equations.md section 1, paper eq. 5 and 7) in
 //             Euler-rate form with the wrench U applied directly: ideal actuators, no saturation.
 //   kFull:    body-rate rigid body with Euler kinematics (eq. 1), DC-motor rotor dynamics driven by
 //             throttle, forces and torques from the rotor speeds (eq. 2 or the X geometry),

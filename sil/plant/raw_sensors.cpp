@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace windhover::sil {
@@ -199,7 +200,7 @@ void RawSensorModel::reset() {
     accel_bias_(i) = accel_max * (2.0 * bias.uniform() - 1.0);
   }
   for (double& phase : rotor_phase_rad_) {
-    phase = 2.0 * 3.141592653589793 * bias.uniform();
+    phase = 2.0 * std::numbers::pi * bias.uniform();
   }
   imu_rng_.reseed(seed_, kStreamImu);
   baro_rng_.reseed(seed_, kStreamBaro);
@@ -288,7 +289,7 @@ void RawSensorModel::sample_imu(const TruthInterval& in) {
     const double s = sense * mean_sin(a, b);
     accel += scale * p.vibration_accel_m_s2_at_1000_rad_s * Eigen::Vector3d(c, s, 0.5 * c);
     gyro += scale * p.vibration_gyro_rad_s_at_1000_rad_s * Eigen::Vector3d(s, c, 0.0);
-    rotor_phase_rad_[i] = std::fmod(b, 2.0 * 3.141592653589793);
+    rotor_phase_rad_[i] = std::fmod(b, 2.0 * std::numbers::pi);
   }
 
   // Bias instability as a random walk; white noise on top.
@@ -393,7 +394,7 @@ void RawSensorModel::sample_ext(const PlantState& x, std::uint64_t t_us) {
   s.position_std_m = {static_cast<float>(p.position_sigma_m), static_cast<float>(p.position_sigma_m),
                       static_cast<float>(p.position_sigma_m)};
   // Yaw of the attitude as Z-Y-X Euler angles, wrapped to [-pi, pi] as a tracker reports it.
-  const double yaw = std::remainder(x.attitude_rad.z() + p.yaw_sigma_rad * ext_rng_.normal(), 2.0 * 3.141592653589793);
+  const double yaw = std::remainder(x.attitude_rad.z() + p.yaw_sigma_rad * ext_rng_.normal(), 2.0 * std::numbers::pi);
   s.yaw_rad = static_cast<float>(yaw);
   s.yaw_std_rad = static_cast<float>(p.yaw_sigma_rad);
   s.yaw_valid = true;

@@ -38,12 +38,12 @@ struct RotorPositions {
 [[nodiscard]] std::array<double, kRotors> wrench_from_rotor_speeds(
     const Eigen::Matrix4d& allocation, const std::array<double, kRotors>& rotor_speed_rad_s);
 
-// W_i = sqrt(max(0, (A^-1 U)_i)): the speeds that produce U (equations.md section 1's mixer
+// W_i = sqrt(max(0, (A^-1 U)_i)): the speeds that produce U (docs/equations.md section 1's mixer
 // inversion, without the rotor-range clamp; a negative square, i.e. an infeasible U, gives 0).
 [[nodiscard]] std::array<double, kRotors> rotor_speeds_for_wrench(const Eigen::Matrix4d& allocation_inverse,
                                                                   const std::array<double, kRotors>& wrench);
 
-// Omega_r = W1 - W2 + W3 - W4 (equations.md section 1); the rotors' total angular momentum is
+// Omega_r = W1 - W2 + W3 - W4 (docs/equations.md section 1); the rotors' total angular momentum is
 // -Jr*Omega_r along body z.
 [[nodiscard]] inline double gyro_speed_rad_s(const std::array<double, kRotors>& w) { return w[0] - w[1] + w[2] - w[3]; }
 

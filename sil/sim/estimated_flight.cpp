@@ -3,12 +3,13 @@
 #include "sil/config/json_fields.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace windhover::sil {
 namespace {
 
-double wrap_pi(double a) { return std::remainder(a, 2.0 * 3.141592653589793); }
+double wrap_pi(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 estimation::EskfConfig estimator_config(const RawSensorParams& sensors, double gravity_m_s2) {
   estimation::EskfConfig c;

@@ -1,6 +1,6 @@
 // Scenarios of the in-process closed loop: what is flown, on which plant, against what.
 //
-//   paper    eq. 35 on the nominal plant (equations.md section 6) with the paper's gains, on the
+//   paper    eq. 35 on the nominal plant (docs/equations.md section 6) with the paper's gains, on the
 //            Iris (eq. 35's 10 N upward exceeds the OS4's 6.4 N weight), at the lowest control rate
 //            that meets the README's criterion (tests/sim checks it and the rate below)
 //   hover    hold a point, full fidelity, wind gusts and turbulence, 20% mass and inertia mismatch

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "sil/sim/closed_loop.hpp"
 
@@ -12,7 +13,7 @@ namespace {
 
 constexpr double kDivergedPositionError_m = 20.0;
 constexpr double kDivergedTilt_rad = 1.4;  // 80 deg
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 double wrap_pi(double a) {
   a = std::fmod(a + kPi, 2.0 * kPi);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 namespace windhover::sil {
 namespace {
@@ -167,7 +168,7 @@ std::string summary_table(const Summary& s) {
                     s.eta_hat_final[5], 100.0 * s.saturated_fraction));
   if (s.estimation) {
     const EstimationSummary& e = *s.estimation;
-    constexpr double kDeg = 57.29577951308232;
+    constexpr double kDeg = 180.0 / std::numbers::pi;
     add(std::snprintf(line, sizeof line,
                       "estimate (%s sensors) vs truth, RMS: roll %.3f, pitch %.3f, yaw %.3f deg; velocity %.3f m/s; "
                       "position %.3f m horizontal, %.3f m vertical\n",

@@ -28,6 +28,10 @@ set_tests_properties(app.build_revision PROPERTIES LABELS app TIMEOUT 60)
 add_test(NAME app.no_sil_in_flight_code
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/no_sil_in_flight_code.cmake)
 set_tests_properties(app.no_sil_in_flight_code PROPERTIES LABELS app TIMEOUT 60)
+# Every layer includes only what docs/architecture.md ("Layers") allows it.
+add_test(NAME app.layering
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering.cmake)
+set_tests_properties(app.layering PROPERTIES LABELS app TIMEOUT 60)
 
 # Every sequence of safety inputs up to a depth (the test prints the depth, sequences and time).
 # Depth 5 takes 4.9 s in Release and 10.9 s under gcc's ASan+UBSan here; sanitizer builds run

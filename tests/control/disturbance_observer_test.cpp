@@ -43,7 +43,7 @@ TEST(DisturbanceObserver, TimeConstantHoldsForTranslationalChannel) {
 }
 
 // The paper's observer, dZ = -(b/J)*(Z + b*v) - (b/J)*f, by forward Euler: the discretization
-// equations.md section 2 warns about.
+// docs/equations.md section 2 warns about.
 struct ForwardEulerObserver {
   float b;
   float j;

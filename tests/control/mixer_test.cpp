@@ -34,7 +34,7 @@ TEST_F(MixerTest, PlusFrameEffectivenessIsEq2) {
       co, -co, co, -co,    //
       ct, ct, ct, ct;
   EXPECT_TRUE(mixer_.effectiveness().isApprox(eq2, 1e-6F)) << mixer_.effectiveness();
-  // The closed-form inverse of equations.md section 1.
+  // The closed-form inverse of docs/equations.md section 1.
   EXPECT_NEAR(mixer_.allocation()(0, 0), 1.0F / (2.0F * lct), 1e-2F);
   EXPECT_NEAR(mixer_.allocation()(0, 2), 1.0F / (4.0F * co), 1.0F);
   EXPECT_NEAR(mixer_.allocation()(0, 3), 1.0F / (4.0F * ct), 1e-1F);

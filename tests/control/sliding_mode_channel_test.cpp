@@ -24,7 +24,7 @@ struct LoopRun {
   std::vector<double> time_s;
   std::vector<double> error;
   std::vector<double> surface;
-  std::vector<double> lyapunov;  // V of equations.md section 3 for a given eta*
+  std::vector<double> lyapunov;  // V of docs/equations.md section 3 for a given eta*
   double control_total_variation_per_s{0.0};
   double final_theta_hat{0.0};
   double final_eta_hat{0.0};
@@ -254,7 +254,7 @@ TEST(SlidingModeChannel, ProjectionKeepsEstimatesInsideTheirBounds) {
 }
 
 TEST(SlidingModeChannel, PureLawSwitchingGainDriftsUnderNoiseAndDeadZoneStopsIt) {
-  // equations.md section 3: with a boundary layer |S| never reaches 0, so deta = gamma*|S| grows
+  // docs/equations.md section 3: with a boundary layer |S| never reaches 0, so deta = gamma*|S| grows
   // without bound under measurement noise; the dead zone stops the drift.
   auto noisy_hover = [](float dead_zone) {
     SlidingModeChannel channel;
@@ -275,7 +275,7 @@ TEST(SlidingModeChannel, PureLawSwitchingGainDriftsUnderNoiseAndDeadZoneStopsIt)
   EXPECT_FLOAT_EQ(noisy_hover(0.02F), eta0);
 }
 
-// equations.md section 7: inside the boundary layer the fast pole of J*dS = -(h + eta/eps)*S is at
+// docs/equations.md section 7: inside the boundary layer the fast pole of J*dS = -(h + eta/eps)*S is at
 // (h + eta/eps)/J; a zero-order-hold loop needs (h + eta/eps)*dt/J < 2. Below that rate it chatters.
 TEST(SlidingModeChannel, BoundaryLayerStabilityLimitIsWhereEquationsPredictIt) {
   LoopSetup setup;

@@ -281,7 +281,7 @@ case "$case" in
     fly corrupt lockstep 3.5 "--seed 7 --corrupt 1" ""
     check corrupt "$completed and t['position_rms_m'] < 0.10 and fc['undecodable'] == 0 and all(fc['rx_rejected'].get(k, 0) > 0 for k in ('bad_crc', 'bad_toggle', 'wrong_transfer_id'))" \
       "1 % corrupted frames of every kind: caught as bad_crc, bad_toggle and wrong_transfer_id"
-    # The commands are single-frame transfers, which have no transfer CRC (FACTS.md): a truncated
+    # The commands are single-frame transfers, which have no transfer CRC (docs/dronecan.md): a truncated
     # one reaches the ESCs with fewer channels (counted short), a flipped payload bit as a wrong
     # value, each for one period. Classic CAN's own frame CRC catches both on a real bus.
     fly corrupt_commands lockstep 3.5 "--seed 8 --dir a2b --dtid 1030 --corrupt 5 --corrupt-kinds truncate,payload" ""

@@ -20,7 +20,7 @@ import struct
 import sys
 import time
 
-SIGNATURES = {  # FACTS.md; VehicleState: windhover-dsdl-signature
+SIGNATURES = {  # docs/dronecan.md; VehicleState: windhover-dsdl-signature
     1030: 0x217F5C87D7EC951D,
     1100: 0x8700F375556A8003,
     20917: 0xEA1BC4ED7EFAB876,
@@ -42,7 +42,7 @@ def seed(signature):
 
 
 class BitWriter:
-    """DSDL bit packing (FACTS.md "Bit order"): little-endian pieces, each MSB-first."""
+    """DSDL bit packing (docs/dronecan.md "Bit order"): little-endian pieces, each MSB-first."""
 
     def __init__(self):
         self.bits = []

@@ -13,7 +13,7 @@ namespace {
 
 struct Eq35Case {
   double t_s, phi, dphi, theta, psi;
-  double f1, f2, f3, common;  // computed by hand (Python, math module) from equations.md section 6
+  double f1, f2, f3, common;  // computed by hand (Python, math module) from docs/equations.md section 6
 };
 
 void PrintTo(const Eq35Case& c, std::ostream* os) { *os << "t=" << c.t_s; }

@@ -417,7 +417,7 @@ TEST(PlantNominal, AccelerationsEqualEq5EvaluatedByHand) {
   const double co = p.torque_coeff_Nm_s2;
   const double l = p.arm_length_m;
   const auto& u = in.wrench;
-  // Mixer inversion of equations.md section 1, then Omega_r and l_g = Jr*Omega_r.
+  // Mixer inversion of docs/equations.md section 1, then Omega_r and l_g = Jr*Omega_r.
   const double w1 = std::sqrt(u[3] / (4 * ct) + u[0] / (2 * l * ct) + u[2] / (4 * co));
   const double w2 = std::sqrt(u[3] / (4 * ct) + u[1] / (2 * l * ct) - u[2] / (4 * co));
   const double w3 = std::sqrt(u[3] / (4 * ct) - u[0] / (2 * l * ct) + u[2] / (4 * co));

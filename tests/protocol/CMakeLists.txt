@@ -1,5 +1,5 @@
 # Tests of firmware/protocol (windhover_dronecan) and of the host tools in tools/candump.
-# Vectors come from shared/dronecan-dsdl/FACTS.md, the UAVCAN v0 specification and independent
+# Vectors come from docs/dronecan.md, the UAVCAN v0 specification and independent
 # computations noted next to each vector.
 
 windhover_add_gtest(protocol_codec_test

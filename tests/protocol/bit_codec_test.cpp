@@ -1,5 +1,5 @@
 // BitWriter / BitReader: bit order, saturation, truncation and error handling
-// (FACTS.md "Bit order", "Integer saturation"; UAVCAN v0 spec 3.5).
+// (docs/dronecan.md "Bit order", "Integer saturation"; UAVCAN v0 spec 3.5).
 #include "firmware/protocol/bit_codec.hpp"
 
 #include <gtest/gtest.h>
@@ -20,7 +20,7 @@ Bytes written(const BitWriter& writer, const std::array<std::uint8_t, 16>& buffe
 }
 
 TEST(BitWriter, PacksInt14ExampleFromFacts) {
-  // FACTS.md: RawCommand [8191, -8192, 4096, -1] -> FF 7C 02 00 04 3F FF.
+  // docs/dronecan.md: RawCommand [8191, -8192, 4096, -1] -> FF 7C 02 00 04 3F FF.
   std::array<std::uint8_t, 16> buffer{};
   BitWriter writer(buffer);
   for (const std::int64_t command : {8191, -8192, 4096, -1}) {
@@ -70,7 +70,7 @@ TEST(BitWriter, OverwritesDirtyBufferAndZeroPadsTheLastByte) {
 }
 
 TEST(BitWriter, SaturatesOutOfRangeValuesByDefault) {
-  // FACTS.md: RawCommand 10000 -> 8191 (pydronecan clamps); unsigned 300 into uint8 -> 255.
+  // docs/dronecan.md: RawCommand 10000 -> 8191 (pydronecan clamps); unsigned 300 into uint8 -> 255.
   std::array<std::uint8_t, 16> buffer{};
   BitWriter writer(buffer);
   writer.write_signed(10000, 14);
@@ -83,7 +83,7 @@ TEST(BitWriter, SaturatesOutOfRangeValuesByDefault) {
 }
 
 TEST(BitWriter, TruncatedModeKeepsTheLowBits) {
-  // FACTS.md: dronecan_dsdlc sends 10000 as int14 -6384 (10000 - 16384).
+  // docs/dronecan.md: dronecan_dsdlc sends 10000 as int14 -6384 (10000 - 16384).
   std::array<std::uint8_t, 16> buffer{};
   BitWriter writer(buffer);
   writer.write_signed(10000, 14, CastMode::kTruncated);
@@ -203,7 +203,7 @@ TEST(BitCodec, RandomFieldSequencesRoundTrip) {
 }
 
 TEST(ArrayLengthPrefix, IsCeilLog2OfMaxPlusOne) {
-  // FACTS.md "TAO": 4 bits for [<=9], 5 for [<=20]; the DSDL files: 7 for [<=80], 8 for [<=255].
+  // docs/dronecan.md "TAO": 4 bits for [<=9], 5 for [<=20]; the DSDL files: 7 for [<=80], 8 for [<=255].
   EXPECT_EQ(array_length_prefix_bits(1), 1U);
   EXPECT_EQ(array_length_prefix_bits(9), 4U);
   EXPECT_EQ(array_length_prefix_bits(15), 4U);

@@ -1,4 +1,4 @@
-// CAN identifier composition and parsing (FACTS.md "CAN ID"; UAVCAN v0 spec 4.2.1).
+// CAN identifier composition and parsing (docs/dronecan.md "CAN ID"; UAVCAN v0 spec 4.2.1).
 #include "firmware/protocol/can_id.hpp"
 
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 namespace windhover::dronecan {
 namespace {
 
-// Expected identifiers written out from the bit formulas of FACTS.md:
+// Expected identifiers written out from the bit formulas of docs/dronecan.md:
 //   message  7<<24 | 1034<<8 | 42                               = 0x07040A2A
 //   request  30<<24 | 1<<16 | 1<<15 | 101<<8 | 1<<7 | 10         = 0x1E01E58A
 //   response 30<<24 | 1<<16 | 0<<15 | 10<<8 | 1<<7 | 101         = 0x1E010AE5

@@ -272,7 +272,7 @@ TEST(CandumpDecoder, PrintsTheOtherOperatorServices) {
 }
 
 TEST(CandumpDecoder, PrintsRcInputAndAnonymousAllocation) {
-  // RCInput with 8 channels (16 bytes, 3 frames, FACTS.md) from node 50; a first-stage Allocation
+  // RCInput with 8 channels (16 bytes, 3 frames, docs/dronecan.md) from node 50; a first-stage Allocation
   // request sent anonymously (discriminator 0x2AAA, dtid & 3 = 1) and the allocator's reply.
   CandumpDecoder decoder;
   const Lines out = run(decoder, {

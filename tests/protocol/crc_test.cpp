@@ -39,7 +39,7 @@ struct SeedCase {
   std::uint16_t seed;
 };
 
-// Every (signature, CRC seed) pair of the first table of FACTS.md.
+// Every (signature, CRC seed) pair of the first table of docs/dronecan.md.
 constexpr std::array kFactsSeeds{
     SeedCase{"uavcan.protocol.NodeStatus", 0x0F0868D0C1A7C6F1ULL, 0xBE5FU},
     SeedCase{"uavcan.protocol.GetNodeInfo", 0xEE468A8121C46A9EULL, 0xD9A7U},

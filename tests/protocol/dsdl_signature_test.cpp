@@ -1,4 +1,4 @@
-// windhover-dsdl-signature's library: reproduces every signature and bit length of FACTS.md from
+// windhover-dsdl-signature's library: reproduces every signature and bit length of docs/dronecan.md from
 // the DSDL text, and pins the constants of the C++ message types to the DSDL they implement.
 #include "tools/candump/dsdl_signature.hpp"
 
@@ -28,7 +28,7 @@ struct FactsRow {
   std::size_t request_min_bits;
 };
 
-// Both tables of FACTS.md, verbatim, for the types whose .uavcan file is in firmware/protocol/dsdl/.
+// Both tables of docs/dronecan.md, verbatim, for the types whose .uavcan file is in firmware/protocol/dsdl/.
 const std::array kFacts{
     FactsRow{"uavcan.protocol.NodeStatus", 341, 0x0F0868D0C1A7C6F1ULL, 56, 56, 0, 0},
     FactsRow{"uavcan.protocol.GetNodeInfo", 1, 0xEE468A8121C46A9EULL, 3015, 320, 0, 0},

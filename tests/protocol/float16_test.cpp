@@ -1,4 +1,4 @@
-// float16 conversions (FACTS.md "float16"; see firmware/protocol/float16.hpp for the rules).
+// float16 conversions (docs/dronecan.md "float16"; see firmware/protocol/float16.hpp for the rules).
 #include "firmware/protocol/float16.hpp"
 
 #include <gtest/gtest.h>
@@ -35,7 +35,7 @@ std::uint16_t reference_libcanard_float16(float value) {
 }
 
 TEST(Float16, RoundsHalfAwayFromZeroLikeLibcanard) {
-  // FACTS.md: 1 + 2^-11 -> 0x3C01 (IEEE half-even would give 0x3C00); 2049 -> 2050 (0x6801).
+  // docs/dronecan.md: 1 + 2^-11 -> 0x3C01 (IEEE half-even would give 0x3C00); 2049 -> 2050 (0x6801).
   EXPECT_EQ(float16_bits_from_float(1.0F + 0x1p-11F), 0x3C01U);
   EXPECT_EQ(float16_bits_from_float(2049.0F), 0x6801U);
   EXPECT_EQ(float_from_float16_bits(0x6801U), 2050.0F);
@@ -45,7 +45,7 @@ TEST(Float16, RoundsHalfAwayFromZeroLikeLibcanard) {
 }
 
 TEST(Float16, MatchesFactsExamples) {
-  // FACTS.md: 16.8 -> 16.796875, 313.15 K -> 313.25 (half 0x4C33 / 0x5CE5, checked with
+  // docs/dronecan.md: 16.8 -> 16.796875, 313.15 K -> 313.25 (half 0x4C33 / 0x5CE5, checked with
   // python3 struct.pack('<e', x), for which these values are not ties).
   EXPECT_EQ(float16_bits_from_float(16.8F), 0x4C33U);
   EXPECT_EQ(float_from_float16_bits(0x4C33U), 16.796875F);
@@ -64,7 +64,7 @@ TEST(Float16, EncodesNanAs7FFFKeepingTheSign) {
 }
 
 TEST(Float16, SaturatedModeClampsToPlusMinus65504) {
-  // FACTS.md: pydronecan saturates |x| > 65504, +-inf included, to +-65504 (0x7BFF).
+  // docs/dronecan.md: pydronecan saturates |x| > 65504, +-inf included, to +-65504 (0x7BFF).
   constexpr float kInf = std::numeric_limits<float>::infinity();
   EXPECT_EQ(float16_bits_from_float(65504.0F), 0x7BFFU);
   EXPECT_EQ(float16_bits_from_float(65519.0F), 0x7BFFU);
@@ -76,7 +76,7 @@ TEST(Float16, SaturatedModeClampsToPlusMinus65504) {
 }
 
 TEST(Float16, TruncatedModeOverflowsToInfinityLikeLibcanard) {
-  // FACTS.md: libcanard/dronecan_dsdlc: inf or >= 65520 -> 0x7C00.
+  // docs/dronecan.md: libcanard/dronecan_dsdlc: inf or >= 65520 -> 0x7C00.
   constexpr float kInf = std::numeric_limits<float>::infinity();
   EXPECT_EQ(float16_bits_from_float_truncated(65519.0F), 0x7BFFU);
   EXPECT_EQ(float16_bits_from_float_truncated(65520.0F), 0x7C00U);

@@ -1,5 +1,5 @@
 // Message codecs: exact bit layouts, TAO, truncation, constants.
-// Layouts from FACTS.md "Fixed layouts" and the .uavcan files in firmware/protocol/dsdl/.
+// Layouts from docs/dronecan.md "Fixed layouts" and the .uavcan files in firmware/protocol/dsdl/.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -21,7 +21,7 @@ using test::encoded;
 // ---------------------------------------------------------------- constants
 
 TEST(MessageConstants, MatchFacts) {
-  // Payload bytes = ceil(FACTS.md max bits / 8) (dronecan_dsdlc *_MAX_SIZE); minimum = shortest
+  // Payload bytes = ceil(docs/dronecan.md max bits / 8) (dronecan_dsdlc *_MAX_SIZE); minimum = shortest
   // valid encoding (for fixed-size types: ceil(bits / 8)). The signature test
   // (dsdl_signature_test.cpp) recomputes all of these from the DSDL text.
   EXPECT_EQ(NodeStatus::kDataTypeId, 341);
@@ -100,7 +100,7 @@ TEST(NodeStatusCodec, IgnoresSurplusBytes) {
 // ---------------------------------------------------------------- esc.RawCommand
 
 TEST(EscRawCommandCodec, EncodesFactsExample) {
-  // FACTS.md: [8191, -8192, 4096, -1] -> FF 7C 02 00 04 3F FF.
+  // docs/dronecan.md: [8191, -8192, 4096, -1] -> FF 7C 02 00 04 3F FF.
   EscRawCommand command;
   for (const std::int16_t c : std::initializer_list<std::int16_t>{8191, -8192, 4096, -1}) {
     ASSERT_TRUE(command.cmd.push_back(c));
@@ -109,7 +109,7 @@ TEST(EscRawCommandCodec, EncodesFactsExample) {
 }
 
 TEST(EscRawCommandCodec, TailArrayLengthComesFromThePayloadLength) {
-  // FACTS.md: count = payload_bits // 14; 4 ESCs 7 B, 5 ESCs 9 B, 8 ESCs 14 B.
+  // docs/dronecan.md: count = payload_bits // 14; 4 ESCs 7 B, 5 ESCs 9 B, 8 ESCs 14 B.
   EscRawCommand four;
   ASSERT_EQ(decoded(Bytes{0xFF, 0x7C, 0x02, 0x00, 0x04, 0x3F, 0xFF}, four), CodecError::kNone);
   ASSERT_EQ(four.cmd.size(), 4U);
@@ -132,7 +132,7 @@ TEST(EscRawCommandCodec, TailArrayLengthComesFromThePayloadLength) {
 }
 
 TEST(EscRawCommandCodec, SaturatesCommandsToInt14) {
-  // FACTS.md: 10000 -> 8191 (a C++ sender must clamp; this encoder does).
+  // docs/dronecan.md: 10000 -> 8191 (a C++ sender must clamp; this encoder does).
   EscRawCommand command;
   ASSERT_TRUE(command.cmd.push_back(10000));
   ASSERT_TRUE(command.cmd.push_back(-10000));
@@ -153,7 +153,7 @@ TEST(EscRawCommandCodec, RejectsMoreThanTwentyCommands) {
 
 // error_count 0x04030201, voltage 16.8 V (half 0x4C33), current 1 A (0x3C00),
 // temperature 313.15 K (0x5CE5), rpm -2, power_rating_pct 0x55, esc_index 3. Bytes from the
-// FACTS.md offsets; cross-checked with an independent python3 packer of the bit-order rule.
+// docs/dronecan.md offsets; cross-checked with an independent python3 packer of the bit-order rule.
 const Bytes kEscStatusPayload{0x01, 0x02, 0x03, 0x04, 0x33, 0x4C, 0x00, 0x3C, 0xE5, 0x5C, 0xFE, 0xFF, 0xEA, 0x8C};
 
 TEST(EscStatusCodec, EncodesFieldsAtTheFactsOffsets) {
@@ -196,9 +196,9 @@ TEST(EscStatusCodec, DecodesFloat16FieldsToTheirHalfPrecisionValues) {
   EscStatus status;
   ASSERT_EQ(decoded(kEscStatusPayload, status), CodecError::kNone);
   EXPECT_EQ(status.error_count, 0x04030201U);
-  EXPECT_EQ(status.voltage, 16.796875F);  // FACTS.md
+  EXPECT_EQ(status.voltage, 16.796875F);  // docs/dronecan.md
   EXPECT_EQ(status.current, 1.0F);
-  EXPECT_EQ(status.temperature, 313.25F);  // FACTS.md
+  EXPECT_EQ(status.temperature, 313.25F);  // docs/dronecan.md
   EXPECT_EQ(status.rpm, -2);
   EXPECT_EQ(status.power_rating_pct, 0x55);
   EXPECT_EQ(status.esc_index, 3);
@@ -249,7 +249,7 @@ TEST(GetNodeInfoCodec, RequestIsEmpty) {
 }
 
 TEST(GetNodeInfoCodec, ResponseLayoutIsByteAlignedWithTailOptimisedName) {
-  // FACTS.md: an 18-character name gives 59 bytes. NodeStatus @0 (7 B), SoftwareVersion @7
+  // docs/dronecan.md: an 18-character name gives 59 bytes. NodeStatus @0 (7 B), SoftwareVersion @7
   // (15 B), HardwareVersion @22: major, minor, unique_id[16], certificate length byte @40 (not
   // tail-optimised), name @41 without a length prefix.
   const GetNodeInfoResponse info = sample_node_info("org.windhover.fc01");
@@ -311,7 +311,7 @@ TEST(GetNodeInfoCodec, EncoderReportsSmallBuffer) {
 // ---------------------------------------------------------------- ahrs.Solution
 
 TEST(AhrsSolutionCodec, WithoutCovarianceIs29Bytes) {
-  // FACTS.md: 29 B (no covariance). 56 + 64 + 4 + 4 + 48 + 4 + 4 + 48 = 232 bits.
+  // docs/dronecan.md: 29 B (no covariance). 56 + 64 + 4 + 4 + 48 + 4 + 4 + 48 = 232 bits.
   AhrsSolution solution;
   solution.timestamp_usec = (1ULL << 56U) + 5U;  // truncated uint56: wraps to 5
   const Bytes payload = encoded(solution);
@@ -369,7 +369,7 @@ TEST(VehicleStateCodec, LaysOutFloat32FieldsLittleEndianAndRatesAsFloat16) {
   const EncodeResult r = encode(m, payload);
   ASSERT_EQ(r.error, CodecError::kNone);
   ASSERT_EQ(r.payload_bytes, 47U);
-  // Byte-aligned integers and float32 are plain little-endian (FACTS.md bit order).
+  // Byte-aligned integers and float32 are plain little-endian (docs/dronecan.md bit order).
   EXPECT_EQ((std::array<std::uint8_t, 4>{payload[0], payload[1], payload[2], payload[3]}),
             (std::array<std::uint8_t, 4>{0x04, 0x03, 0x02, 0x01}));
   EXPECT_EQ((std::array<std::uint8_t, 4>{payload[4], payload[5], payload[6], payload[7]}),

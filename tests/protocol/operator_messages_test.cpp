@@ -47,7 +47,7 @@ void expect_round_trip(const Message& message) {
 // ---------------------------------------------------------------- constants
 
 TEST(OperatorMessageConstants, MatchFacts) {
-  // kMaxPayloadBytes = ceil(FACTS.md max bits / 8); kMinPayloadBytes = shortest valid encoding.
+  // kMaxPayloadBytes = ceil(docs/dronecan.md max bits / 8); kMinPayloadBytes = shortest valid encoding.
   // dsdl_signature_test.cpp recomputes both, and the signatures, from the .uavcan files.
   EXPECT_EQ(ParamGetSetRequest::kDataTypeId, 11);
   EXPECT_EQ(ParamGetSetRequest::kKind, TransferKind::kServiceRequest);
@@ -97,7 +97,7 @@ TEST(OperatorMessageConstants, MatchFacts) {
 }
 
 TEST(OperatorMessageConstants, FrameCountsMatchFacts) {
-  // FACTS.md: GetSet by index 2 B, 1 frame; by a 12-character name 14 B, 3 frames; GetTransportStats
+  // docs/dronecan.md: GetSet by index 2 B, 1 frame; by a 12-character name 14 B, 3 frames; GetTransportStats
   // with one interface 36 B, 6 frames; RCInput with 8 channels 16 B, 3 frames; Allocation first
   // stage (6 id bytes) 7 B, one frame; ExecuteOpcode and RestartNode single frames.
   EXPECT_EQ(encoded(ParamGetSetRequest::get_by_index(3)).size(), 2U);
@@ -520,7 +520,7 @@ TEST(RcInputCodec, OneChannelStraddlesTheIdNibble) {
 
 TEST(RcInputCodec, EightChannelsAreSixteenBytes) {
   // status 2 (FAILSAFE, quality type RSSI), quality 50, id 15, rcin 100..800: 28 + 96 = 124 bits,
-  // 16 B, 3 frames (FACTS.md). Bytes cross-checked with pack() of make_example_candump.py.
+  // 16 B, 3 frames (docs/dronecan.md). Bytes cross-checked with pack() of make_example_candump.py.
   RcInput m;
   m.status = RcInput::kStatusFailsafe;
   m.quality = 50;

@@ -1,5 +1,5 @@
 // Receive side of the transfer layer: reassembly, every rejection kind and its counter, and
-// recovery afterwards (rules in firmware/protocol/receiver.hpp; FACTS.md "Receivers differ").
+// recovery afterwards (rules in firmware/protocol/receiver.hpp; docs/dronecan.md "Receivers differ").
 #include "firmware/protocol/receiver.hpp"
 
 #include <gtest/gtest.h>
@@ -73,7 +73,7 @@ TEST(Receiver, DeliversSingleFrameTransferWithAllHeaderFields) {
   EXPECT_EQ(result.transfer.transfer_id, 5);
   EXPECT_EQ(result.transfer.timestamp_us, 123456U);
   EXPECT_EQ(Bytes(result.transfer.payload.begin(), result.transfer.payload.end()),
-            (Bytes{0xFF, 0x7C, 0x02, 0x00, 0x04, 0x3F, 0xFF}));  // FACTS.md example
+            (Bytes{0xFF, 0x7C, 0x02, 0x00, 0x04, 0x3F, 0xFF}));  // docs/dronecan.md example
   EXPECT_EQ(receiver.counters().delivered(), 1U);
   EXPECT_EQ(receiver.counters().total_rejections(), 0U);
 }
@@ -104,7 +104,7 @@ TEST(Receiver, ReassemblesNineFrameGetNodeInfoResponse) {
   info.hardware_version.unique_id[15] = 0x5A;
   ASSERT_TRUE(info.name.assign("org.windhover.fc01"));
   const Frames frames = message_frames(info, 101, 3, 10, 30);
-  ASSERT_EQ(frames.size(), 9U);  // FACTS.md
+  ASSERT_EQ(frames.size(), 9U);  // docs/dronecan.md
   const auto delivered = feed(receiver, frames);
   ASSERT_EQ(delivered.size(), 1U);
   EXPECT_EQ(delivered[0].transfer.kind, TransferKind::kServiceResponse);
@@ -195,7 +195,7 @@ TEST(ReceiverRejects, SingleFrameTransferAlsoAbandonsAnUnfinishedOne) {
   EscRawCommand eight;
   for (int i = 0; i < 8; ++i) ASSERT_TRUE(eight.cmd.push_back(100));
   const Frames multi = message_frames(eight, 101, 1);
-  ASSERT_EQ(multi.size(), 3U);  // FACTS.md: 8 ESCs, 14 B, 3 frames
+  ASSERT_EQ(multi.size(), 3U);  // docs/dronecan.md: 8 ESCs, 14 B, 3 frames
   EXPECT_TRUE(feed(receiver, Frames{multi[0]}).empty());
   EXPECT_EQ(feed(receiver, message_frames(four_commands(), 101, 2), 1000).size(), 1U);
   EXPECT_EQ(count(receiver, RxError::kMissingFrame), 1U);
@@ -426,7 +426,7 @@ TEST(Receiver, KeysServiceSessionsByDestination) {
 }
 
 TEST(Receiver, DeliversAnonymousSingleFrameTransfers) {
-  // dynamic_node_id.Allocation (DTID 1, FACTS.md) sent anonymously: only dtid & 3 on the wire.
+  // dynamic_node_id.Allocation (DTID 1, docs/dronecan.md) sent anonymously: only dtid & 3 on the wire.
   static constexpr std::array<AcceptedType, 1> kAllocation{
       AcceptedType{1, TransferKind::kMessage, 0x0B2A812620A11D40ULL, 1, 18}};
   ReceiverConfig config;

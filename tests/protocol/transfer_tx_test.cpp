@@ -1,4 +1,4 @@
-// Transmit side of the transfer layer (FACTS.md "Tail byte", "Transfer CRC", frame counts).
+// Transmit side of the transfer layer (docs/dronecan.md "Tail byte", "Transfer CRC", frame counts).
 #include "firmware/protocol/transfer.hpp"
 
 #include <gtest/gtest.h>
@@ -29,7 +29,7 @@ TEST(TransferId, WrapsFrom31To0) {
 }
 
 TEST(FrameCount, MatchesFacts) {
-  // FACTS.md: <= 7 B -> 1 frame, else ceil((payload + 2) / 7).
+  // docs/dronecan.md: <= 7 B -> 1 frame, else ceil((payload + 2) / 7).
   EXPECT_EQ(frame_count_for_payload(0), 1U);
   EXPECT_EQ(frame_count_for_payload(7), 1U);   // RawCommand, 4 ESCs
   EXPECT_EQ(frame_count_for_payload(9), 2U);   // RawCommand, 5 ESCs
@@ -88,7 +88,7 @@ TEST(MakeFrames, EscStatusGoesOutAsThreeFramesWithCrcFirst) {
 
 TEST(MakeFrames, NineFrameGetNodeInfoResponseTogglesAndEnds) {
   GetNodeInfoResponse info;
-  ASSERT_TRUE(info.name.assign("org.windhover.fc01"));  // 18 chars -> 59 B (FACTS.md)
+  ASSERT_TRUE(info.name.assign("org.windhover.fc01"));  // 18 chars -> 59 B (docs/dronecan.md)
   TxHeader header;
   header.priority = 30;
   header.source_node_id = 101;

@@ -1,5 +1,5 @@
 # Closed-loop tests: the whole cascade on the simulated plant (paper scenario, tuned flights,
-# the discrete-time limits of equations.md section 7), and the command-line and gain-file errors.
+# the discrete-time limits of docs/equations.md section 7), and the command-line and gain-file errors.
 windhover_add_gtest(sim_closed_loop_test
   SOURCES closed_loop_test.cpp
   LIBS windhover_sim

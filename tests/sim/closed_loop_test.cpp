@@ -1,5 +1,5 @@
 // Closed-loop behaviour of the whole cascade on the simulated plant: the bounds the README
-// documents, and the discrete-time limits of equations.md section 7 found where they are predicted.
+// documents, and the discrete-time limits of docs/equations.md section 7 found where they are predicted.
 // Bounds are physical (the README's criterion, the requirements, the predicted limits) or, where a
 // comment says so, 1.5x a measured value; drifts inside them are what baselines.check catches
 // (tests/baselines, the same flights within 20%).
@@ -46,7 +46,7 @@ TEST(PaperScenario, ObserversMissTheDisturbanceAtTwoKilohertz) {
   EXPECT_GT(std::max(s.dob_rms_error[0], s.dob_rms_error[1]), kPaperDobRms_Nm);
 }
 
-// equations.md section 7: inside the boundary layer the yaw channel's pole is (h + eta/eps)/Jz,
+// docs/equations.md section 7: inside the boundary layer the yaw channel's pole is (h + eta/eps)/Jz,
 // which a zero-order-hold loop follows only while it times dt stays below 2: with the paper's
 // h = 20, eta = 5, eps = 0.01 and the Iris' Jz = 0.055225 that needs 4.7 kHz. Below it the yaw
 // torque chatters at the sample rate; above it it does not.
@@ -66,7 +66,7 @@ TEST(PaperScenario, YawChattersBelowThePredictedRateAndNotAboveIt) {
 }
 
 TEST(PaperScenario, PureInertiaLawFromZeroDivergesEvenAtTwentyKilohertz) {
-  // equations.md section 7: dtheta_hat = -rho*q*S with rho = 20 and theta_hat(0) = 0, unbounded.
+  // docs/equations.md section 7: dtheta_hat = -rho*q*S with rho = 20 and theta_hat(0) = 0, unbounded.
   RunConfig cfg = make_config("paper", "iris", 20000.0);
   cfg.duration_s = 2.0;
   for (auto& g : cfg.gains.channel) {
@@ -224,7 +224,7 @@ TEST(TunedFlight, SameSeedRepeatsExactlyAndAnotherSeedDiffers) {
   EXPECT_NE(a.rms_error, c.rms_error);
 }
 
-// equations.md section 7: with the same c = 15 and h = 20 on the position loops as on the attitude
+// docs/equations.md section 7: with the same c = 15 and h = 20 on the position loops as on the attitude
 // loops there is no time-scale separation; the horizontal loop then fails to track.
 TEST(TunedFlight, PaperPositionGainsOnTheTunedAttitudeLoopsLoseTheFigureEight) {
   RunConfig cfg = make_config("figure8", "iris", 1000.0);

@@ -1,7 +1,7 @@
 // DSDL (UAVCAN v0) data type signatures and bit lengths, computed from .uavcan files. Host only.
 //
 // The signature algorithm (UAVCAN v0 spec section 3.4 "Signature"; what pydronecan's
-// dsdl.parser computes, FACTS.md):
+// dsdl.parser computes, docs/dronecan.md):
 //  1. Normalised definition: the full type name, then one line per field (constants, comments
 //     and blank lines dropped): `<cast> <type> <name>` for primitives (`saturated` unless declared
 //     `truncated`), `<elem>[N]` / `<elem>[<=N]` for arrays (`[<N]` becomes `[<=N-1]`), the full
@@ -15,7 +15,7 @@
 // Bit lengths follow pydronecan: max counts every length prefix (also of a tail-optimised last
 // array), min counts dynamic arrays as 0 bits. `min_payload_bytes` is the shortest valid encoding
 // on classic CAN: non-final dynamic arrays keep their length prefix, the final one is
-// tail-optimised away if its elements take >= 8 bits (FACTS.md "TAO").
+// tail-optimised away if its elements take >= 8 bits (docs/dronecan.md "TAO").
 #pragma once
 
 #include <cstddef>

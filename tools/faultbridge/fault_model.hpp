@@ -17,7 +17,7 @@
 //   corrupt    the frame is altered, one of `corrupt_kinds` chosen by the next draw:
 //                payload   one bit flipped in a data byte before the tail byte (a multi-frame
 //                          transfer then fails its transfer CRC; a single-frame one has no CRC,
-//                          FACTS.md, and arrives wrong: classic CAN's own CRC is not modelled)
+//                          docs/dronecan.md, and arrives wrong: classic CAN's own CRC is not modelled)
 //                toggle    the tail byte's toggle bit flipped
 //                truncate  1..dlc-1 data bytes cut from the end, the tail byte kept last
 //                tid       the tail byte's transfer id changed

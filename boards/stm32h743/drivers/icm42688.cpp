@@ -1,12 +1,13 @@
 #include "boards/stm32h743/drivers/icm42688.hpp"
 
 #include <cstdlib>
+#include <numbers>
 
 namespace windhover::boards::stm32h743 {
 
 namespace {
 
-constexpr float kPi = 3.14159265358979F;
+constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kStandardGravity = 9.80665F;  // m/s^2 per g
 constexpr float kRadPerSPerLsb = kPi / (180.0F * icm42688::kGyroLsbPerDps);
 constexpr float kMPerS2PerLsb = kStandardGravity / icm42688::kAccelLsbPerG;

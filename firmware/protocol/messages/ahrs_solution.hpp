@@ -9,7 +9,7 @@
 //   float16[<=9] angular_velocity_covariance     4-bit length prefix
 //   float16[3] linear_acceleration               m/s^2
 //   float16[<=9] linear_acceleration_covariance  tail-optimised (last field)
-// Without covariances: 232 bits = 29 bytes, 5 frames (FACTS.md).
+// Without covariances: 232 bits = 29 bytes, 5 frames (docs/dronecan.md).
 #pragma once
 
 #include <array>
@@ -27,8 +27,8 @@ namespace windhover::dronecan {
 struct AhrsSolution {
   static constexpr std::uint16_t kDataTypeId = 1000U;
   static constexpr TransferKind kKind = TransferKind::kMessage;
-  static constexpr std::uint64_t kSignature = 0x72A63A3C6F41FA9BULL;  // FACTS.md
-  static constexpr std::size_t kMaxPayloadBytes = 84U;                // ceil(668 / 8), FACTS.md max bits
+  static constexpr std::uint64_t kSignature = 0x72A63A3C6F41FA9BULL;  // docs/dronecan.md
+  static constexpr std::size_t kMaxPayloadBytes = 84U;                // ceil(668 / 8), docs/dronecan.md max bits
   static constexpr std::size_t kMinPayloadBytes = 29U;                // no covariances (both 4-bit prefixes)
   static constexpr std::string_view kName = "uavcan.equipment.ahrs.Solution";
   static constexpr std::size_t kMaxCovarianceLength = 9U;

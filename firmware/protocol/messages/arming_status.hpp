@@ -14,7 +14,7 @@ namespace windhover::dronecan {
 struct ArmingStatus {
   static constexpr std::uint16_t kDataTypeId = 1100U;
   static constexpr TransferKind kKind = TransferKind::kMessage;
-  static constexpr std::uint64_t kSignature = 0x8700F375556A8003ULL;  // FACTS.md
+  static constexpr std::uint64_t kSignature = 0x8700F375556A8003ULL;  // docs/dronecan.md
   static constexpr std::size_t kMaxPayloadBytes = 1U;
   static constexpr std::size_t kMinPayloadBytes = 1U;
   static constexpr std::string_view kName = "uavcan.equipment.safety.ArmingStatus";

@@ -1,12 +1,12 @@
 // uavcan.protocol.dynamic_node_id.Allocation (message DTID 1): dynamic node ID allocation, sent
 // anonymously by a node without an ID (the allocatee) and by the allocator
-// (firmware/protocol/dsdl/uavcan/protocol/dynamic_node_id/1.Allocation.uavcan; FACTS.md).
+// (firmware/protocol/dsdl/uavcan/protocol/dynamic_node_id/1.Allocation.uavcan; docs/dronecan.md).
 //   uint7 node_id                   @0  preferred ID (anonymous) / allocated ID (from the allocator)
 //   bool first_part_of_unique_id    @7  first-stage request (anonymous only)
 //   uint8[<=16] unique_id           @8  tail-optimised (last field): no prefix, count = bytes left
-// Sizes (FACTS.md): 1 + n bytes; a request stage carries at most 6 unique-ID bytes (7 B, one frame:
+// Sizes (docs/dronecan.md): 1 + n bytes; a request stage carries at most 6 unique-ID bytes (7 B, one frame:
 // anonymous transfers must be single-frame); the allocator's full 16-byte reply is 17 B, 3 frames.
-// FACTS.md's max bits (141) count the 5-bit prefix TAO leaves out: kMaxPayloadBytes = ceil(141/8).
+// docs/dronecan.md's max bits (141) count the 5-bit prefix TAO leaves out: kMaxPayloadBytes = ceil(141/8).
 // On the wire an anonymous frame carries only dtid & 3 (= 1) and a random discriminator
 // (can_id.hpp make_anonymous_can_id).
 #pragma once
@@ -25,7 +25,7 @@ namespace windhover::dronecan {
 struct DynamicNodeIdAllocation {
   static constexpr std::uint16_t kDataTypeId = 1U;
   static constexpr TransferKind kKind = TransferKind::kMessage;
-  static constexpr std::uint64_t kSignature = 0x0B2A812620A11D40ULL;  // FACTS.md
+  static constexpr std::uint64_t kSignature = 0x0B2A812620A11D40ULL;  // docs/dronecan.md
   static constexpr std::size_t kMaxPayloadBytes = 18U;                // ceil(141 / 8)
   static constexpr std::size_t kMinPayloadBytes = 1U;                 // node_id + flag, no id bytes
   static constexpr std::string_view kName = "uavcan.protocol.dynamic_node_id.Allocation";

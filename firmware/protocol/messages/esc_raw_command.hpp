@@ -1,6 +1,6 @@
 // uavcan.equipment.esc.RawCommand (DTID 1030): `int14[<=20] cmd`, tail-optimised, so the payload
-// is ceil(14 * n / 8) bytes and a receiver takes n = payload_bits / 14 (FACTS.md "TAO").
-// Example (FACTS.md): [8191, -8192, 4096, -1] -> FF 7C 02 00 04 3F FF (one frame).
+// is ceil(14 * n / 8) bytes and a receiver takes n = payload_bits / 14 (docs/dronecan.md "TAO").
+// Example (docs/dronecan.md): [8191, -8192, 4096, -1] -> FF 7C 02 00 04 3F FF (one frame).
 // Commands outside [-8192, 8191] are saturated on encode (DSDL default cast mode, as pydronecan;
 // dronecan_dsdlc would send the low 14 bits: 10000 -> -6384).
 #pragma once
@@ -19,8 +19,8 @@ namespace windhover::dronecan {
 struct EscRawCommand {
   static constexpr std::uint16_t kDataTypeId = 1030U;
   static constexpr TransferKind kKind = TransferKind::kMessage;
-  static constexpr std::uint64_t kSignature = 0x217F5C87D7EC951DULL;  // FACTS.md
-  static constexpr std::size_t kMaxPayloadBytes = 36U;                // ceil(285 / 8), FACTS.md max bits
+  static constexpr std::uint64_t kSignature = 0x217F5C87D7EC951DULL;  // docs/dronecan.md
+  static constexpr std::size_t kMaxPayloadBytes = 36U;                // ceil(285 / 8), docs/dronecan.md max bits
   static constexpr std::size_t kMinPayloadBytes = 0U;                 // empty array
   static constexpr std::string_view kName = "uavcan.equipment.esc.RawCommand";
   static constexpr std::size_t kMaxEscCount = 20U;

@@ -1,4 +1,4 @@
-// uavcan.equipment.esc.Status (DTID 1034), 110 bits = 14 bytes, always 3 frames (FACTS.md):
+// uavcan.equipment.esc.Status (DTID 1034), 110 bits = 14 bytes, always 3 frames (docs/dronecan.md):
 //   uint32 error_count @0, float16 voltage @32, float16 current @48, float16 temperature @64,
 //   int18 rpm @80, uint7 power_rating_pct @98, uint5 esc_index @105, 2 zero padding bits.
 // Unknown float fields should be NaN (DSDL comment).
@@ -17,7 +17,7 @@ namespace windhover::dronecan {
 struct EscStatus {
   static constexpr std::uint16_t kDataTypeId = 1034U;
   static constexpr TransferKind kKind = TransferKind::kMessage;
-  static constexpr std::uint64_t kSignature = 0xA9AF28AEA2FBB254ULL;  // FACTS.md
+  static constexpr std::uint64_t kSignature = 0xA9AF28AEA2FBB254ULL;  // docs/dronecan.md
   static constexpr std::size_t kMaxPayloadBytes = 14U;                // ceil(110 / 8)
   static constexpr std::size_t kMinPayloadBytes = 14U;
   static constexpr std::string_view kName = "uavcan.equipment.esc.Status";

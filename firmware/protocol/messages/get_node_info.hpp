@@ -1,5 +1,5 @@
 // uavcan.protocol.GetNodeInfo (service DTID 1) and its nested types SoftwareVersion and
-// HardwareVersion (FACTS.md; .uavcan files in firmware/protocol/dsdl/uavcan/protocol/).
+// HardwareVersion (docs/dronecan.md; .uavcan files in firmware/protocol/dsdl/uavcan/protocol/).
 //
 // Request: empty. Response (all byte-aligned):
 //   NodeStatus status                         56 bits
@@ -10,7 +10,7 @@
 //                                             uint8[<=255] certificate_of_authenticity
 //                                             (8-bit length prefix: not the last field)
 //   uint8[<=80] name                          tail-optimised: no prefix, length = bytes left
-// A response with an 18-character name and no certificate is 59 bytes, 9 frames (FACTS.md).
+// A response with an 18-character name and no certificate is 59 bytes, 9 frames (docs/dronecan.md).
 #pragma once
 
 #include <array>
@@ -27,7 +27,7 @@
 namespace windhover::dronecan {
 
 struct SoftwareVersion {
-  static constexpr std::uint64_t kSignature = 0xDD46FD376527FEA1ULL;  // FACTS.md, nested type
+  static constexpr std::uint64_t kSignature = 0xDD46FD376527FEA1ULL;  // docs/dronecan.md, nested type
   static constexpr std::string_view kName = "uavcan.protocol.SoftwareVersion";
   static constexpr std::uint8_t kOptionalFieldFlagVcsCommit = 1U;
   static constexpr std::uint8_t kOptionalFieldFlagImageCrc = 2U;
@@ -42,7 +42,7 @@ struct SoftwareVersion {
 };
 
 struct HardwareVersion {
-  static constexpr std::uint64_t kSignature = 0x0AD5C4C933F4A0C4ULL;  // FACTS.md, nested type
+  static constexpr std::uint64_t kSignature = 0x0AD5C4C933F4A0C4ULL;  // docs/dronecan.md, nested type
   static constexpr std::string_view kName = "uavcan.protocol.HardwareVersion";
   static constexpr std::size_t kUniqueIdBytes = 16U;
   static constexpr std::size_t kMaxCertificateBytes = 255U;
@@ -58,7 +58,7 @@ struct HardwareVersion {
 struct GetNodeInfoRequest {
   static constexpr std::uint16_t kDataTypeId = 1U;
   static constexpr TransferKind kKind = TransferKind::kServiceRequest;
-  static constexpr std::uint64_t kSignature = 0xEE468A8121C46A9EULL;  // FACTS.md
+  static constexpr std::uint64_t kSignature = 0xEE468A8121C46A9EULL;  // docs/dronecan.md
   static constexpr std::size_t kMaxPayloadBytes = 0U;
   static constexpr std::size_t kMinPayloadBytes = 0U;
   static constexpr std::string_view kName = "uavcan.protocol.GetNodeInfo.Request";
@@ -70,11 +70,11 @@ struct GetNodeInfoResponse {
   static constexpr std::uint16_t kDataTypeId = 1U;
   static constexpr TransferKind kKind = TransferKind::kServiceResponse;
   static constexpr std::uint64_t kSignature = GetNodeInfoRequest::kSignature;
-  // ceil(3015 / 8): FACTS.md max bits (which count the 7-bit name prefix that TAO leaves out),
+  // ceil(3015 / 8): docs/dronecan.md max bits (which count the 7-bit name prefix that TAO leaves out),
   // equal to dronecan_dsdlc's UAVCAN_PROTOCOL_GETNODEINFO_RESPONSE_MAX_SIZE.
   static constexpr std::size_t kMaxPayloadBytes = 377U;
   // Shortest valid encoding: 7 + 15 + (2 + 16 + 1 length byte) bytes, empty certificate and name.
-  // (FACTS.md's 320 min bits leave the certificate's length prefix out.)
+  // (docs/dronecan.md's 320 min bits leave the certificate's length prefix out.)
   static constexpr std::size_t kMinPayloadBytes = 41U;
   static constexpr std::string_view kName = "uavcan.protocol.GetNodeInfo.Response";
   static constexpr std::size_t kMaxNameLength = 80U;

@@ -5,8 +5,8 @@
 //     uint48 transfers_tx @0, uint48 transfers_rx @48, uint48 transfer_errors @96
 //     CANIfaceStats[<=3] can_iface_stats @144: tail-optimised (last field), no length prefix; each
 //       element is 144 bits (18 B): uint48 frames_tx, uint48 frames_rx, uint48 errors
-// Sizes (FACTS.md): no interface 18 B (3 frames), 1 interface 36 B (6 frames), 3 interfaces 72 B
-// (11 frames). FACTS.md's max bits (578) count the 2-bit prefix TAO leaves out: kMaxPayloadBytes =
+// Sizes (docs/dronecan.md): no interface 18 B (3 frames), 1 interface 36 B (6 frames), 3 interfaces 72 B
+// (11 frames). docs/dronecan.md's max bits (578) count the 2-bit prefix TAO leaves out: kMaxPayloadBytes =
 // ceil(578 / 8) = 73.
 // Decoding the tail array follows the composite rule of message_codec.hpp (elements are read while
 // 8 or more bits are left): bytes after the last whole element are a partial element, kTruncated.
@@ -24,7 +24,7 @@
 namespace windhover::dronecan {
 
 struct CanIfaceStats {
-  static constexpr std::uint64_t kSignature = 0x13B106F0C44CA350ULL;  // FACTS.md, nested type
+  static constexpr std::uint64_t kSignature = 0x13B106F0C44CA350ULL;  // docs/dronecan.md, nested type
   static constexpr std::string_view kName = "uavcan.protocol.CANIfaceStats";
   static constexpr unsigned kBits = 144U;
 
@@ -38,7 +38,7 @@ struct CanIfaceStats {
 struct GetTransportStatsRequest {
   static constexpr std::uint16_t kDataTypeId = 4U;
   static constexpr TransferKind kKind = TransferKind::kServiceRequest;
-  static constexpr std::uint64_t kSignature = 0xBE6F76A7EC312B04ULL;  // FACTS.md
+  static constexpr std::uint64_t kSignature = 0xBE6F76A7EC312B04ULL;  // docs/dronecan.md
   static constexpr std::size_t kMaxPayloadBytes = 0U;
   static constexpr std::size_t kMinPayloadBytes = 0U;
   static constexpr std::string_view kName = "uavcan.protocol.GetTransportStats.Request";

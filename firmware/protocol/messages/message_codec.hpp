@@ -1,6 +1,6 @@
 // Helpers shared by the message codecs: whole-payload encode/decode and DSDL dynamic arrays with
 // and without tail array optimisation (UAVCAN v0 spec section 3.5 "Data serialization";
-// FACTS.md "Tail array optimisation").
+// docs/dronecan.md "Tail array optimisation").
 #pragma once
 
 #include <cstddef>
@@ -54,7 +54,7 @@ void write_dynamic_array(BitWriter& writer, const BoundedArray<T, N>& array, Arr
 }
 
 /// Reads a DSDL dynamic array `T[<=N]` of `element_bits`-bit elements. Tail optimised: the count
-/// is remaining_bits / element_bits (FACTS.md: RawCommand count = payload_bits // 14); surplus
+/// is remaining_bits / element_bits (docs/dronecan.md: RawCommand count = payload_bits // 14); surplus
 /// bits below one element are padding. A count above N fails with kArrayTooLong.
 template <typename T, std::size_t N, typename ReadElement>
 void read_dynamic_array(BitReader& reader, BoundedArray<T, N>& array, ArrayLayout layout, unsigned element_bits,

@@ -1,5 +1,5 @@
 // uavcan.protocol.NodeStatus (DTID 341): uptime, health and mode, published by every node at
-// 2..1000 ms. Layout (FACTS.md, 56 bits): uint32 uptime_sec @0, uint2 health @32, uint3 mode @34,
+// 2..1000 ms. Layout (docs/dronecan.md, 56 bits): uint32 uptime_sec @0, uint2 health @32, uint3 mode @34,
 // uint3 sub_mode @37, uint16 vendor_specific_status_code @40.
 #pragma once
 
@@ -16,7 +16,7 @@ namespace windhover::dronecan {
 struct NodeStatus {
   static constexpr std::uint16_t kDataTypeId = 341U;
   static constexpr TransferKind kKind = TransferKind::kMessage;
-  static constexpr std::uint64_t kSignature = 0x0F0868D0C1A7C6F1ULL;  // FACTS.md
+  static constexpr std::uint64_t kSignature = 0x0F0868D0C1A7C6F1ULL;  // docs/dronecan.md
   static constexpr std::size_t kMaxPayloadBytes = 7U;
   static constexpr std::size_t kMinPayloadBytes = 7U;
   static constexpr std::string_view kName = "uavcan.protocol.NodeStatus";

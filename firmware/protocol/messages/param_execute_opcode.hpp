@@ -18,7 +18,7 @@ namespace windhover::dronecan {
 struct ParamExecuteOpcodeRequest {
   static constexpr std::uint16_t kDataTypeId = 10U;
   static constexpr TransferKind kKind = TransferKind::kServiceRequest;
-  static constexpr std::uint64_t kSignature = 0x3B131AC5EB69D2CDULL;  // FACTS.md
+  static constexpr std::uint64_t kSignature = 0x3B131AC5EB69D2CDULL;  // docs/dronecan.md
   static constexpr std::size_t kMaxPayloadBytes = 7U;                 // 56 bits
   static constexpr std::size_t kMinPayloadBytes = 7U;
   static constexpr std::string_view kName = "uavcan.protocol.param.ExecuteOpcode.Request";

@@ -1,5 +1,5 @@
 // uavcan.protocol.param.GetSet (service DTID 11): read or write one parameter of a node, by name or
-// by index (firmware/protocol/dsdl/uavcan/protocol/param/11.GetSet.uavcan; FACTS.md). The unions
+// by index (firmware/protocol/dsdl/uavcan/protocol/param/11.GetSet.uavcan; docs/dronecan.md). The unions
 // Value and NumericValue are in param_value.hpp.
 //
 // Request (byte-aligned throughout: 13 + 3 tag bits are 2 bytes):
@@ -12,12 +12,12 @@
 //   void6, NumericValue max_value optional, not for bool/string
 //   void6, NumericValue min_value optional
 //   uint8[<=92] name              tail-optimised (last field)
-// Sizes (FACTS.md; classic CAN, 7 payload bytes per frame, a 2-byte CRC when multi-frame):
+// Sizes (docs/dronecan.md; classic CAN, 7 payload bytes per frame, a 2-byte CRC when multi-frame):
 //   request by index: 2 B (index + empty tag), 1 frame; by 12-char name: 14 B, 3 frames; set of a
 //   float by 12-char name: 18 B, 3 frames; largest (128-byte string, 92-byte name) 223 B, 33 frames.
 //   response, empty unions and no name: 4 B (1 frame); float value/default/max/min + 12-char name:
 //   5+5+5+5 + 12 = 32 B, 5 frames; largest (two 128-byte strings, two int64, 92-byte name) 370 B,
-//   54 frames. FACTS.md's max bits (1791 / 2967) count the 7-bit name prefix TAO leaves out:
+//   54 frames. docs/dronecan.md's max bits (1791 / 2967) count the 7-bit name prefix TAO leaves out:
 //   kMaxPayloadBytes = ceil(max bits / 8) (dronecan_dsdlc's *_MAX_SIZE).
 #pragma once
 
@@ -37,7 +37,7 @@ namespace windhover::dronecan {
 struct ParamGetSetRequest {
   static constexpr std::uint16_t kDataTypeId = 11U;
   static constexpr TransferKind kKind = TransferKind::kServiceRequest;
-  static constexpr std::uint64_t kSignature = 0xA7B622F939D1A4D5ULL;  // FACTS.md
+  static constexpr std::uint64_t kSignature = 0xA7B622F939D1A4D5ULL;  // docs/dronecan.md
   static constexpr std::size_t kMaxPayloadBytes = 224U;               // ceil(1791 / 8)
   static constexpr std::size_t kMinPayloadBytes = 2U;                 // index + empty tag, no name
   static constexpr std::string_view kName = "uavcan.protocol.param.GetSet.Request";

@@ -1,6 +1,6 @@
 // uavcan.protocol.param.Value and uavcan.protocol.param.NumericValue: the unions that GetSet
 // carries (firmware/protocol/dsdl/uavcan/protocol/param/Value.uavcan, NumericValue.uavcan;
-// nested types, FACTS.md: Value 3..1035 bits, NumericValue 2..66 bits).
+// nested types, docs/dronecan.md: Value 3..1035 bits, NumericValue 2..66 bits).
 //
 // A DSDL union (UAVCAN v0 spec 3.3 "Unions") is a tag of ceil(log2(field count)) bits naming the
 // one field that follows; the other fields are not on the wire.
@@ -31,7 +31,7 @@
 namespace windhover::dronecan {
 
 struct ParamValue {
-  static constexpr std::uint64_t kSignature = 0x29F14BF484727267ULL;  // FACTS.md, nested type
+  static constexpr std::uint64_t kSignature = 0x29F14BF484727267ULL;  // docs/dronecan.md, nested type
   static constexpr std::string_view kName = "uavcan.protocol.param.Value";
   static constexpr unsigned kTagBits = 3U;
   static constexpr std::size_t kMaxStringLength = 128U;
@@ -97,7 +97,7 @@ struct ParamValue {
 };
 
 struct ParamNumericValue {
-  static constexpr std::uint64_t kSignature = 0x0DA6D6FEA22E3587ULL;  // FACTS.md, nested type
+  static constexpr std::uint64_t kSignature = 0x0DA6D6FEA22E3587ULL;  // docs/dronecan.md, nested type
   static constexpr std::string_view kName = "uavcan.protocol.param.NumericValue";
   static constexpr unsigned kTagBits = 2U;
 

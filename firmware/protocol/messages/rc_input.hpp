@@ -1,13 +1,13 @@
 // dronecan.sensors.rc.RCInput (DTID 1140): RC channels and link statistics from a receiver node
-// (firmware/protocol/dsdl/dronecan/sensors/rc/1140.RCInput.uavcan; FACTS.md).
+// (firmware/protocol/dsdl/dronecan/sensors/rc/1140.RCInput.uavcan; docs/dronecan.md).
 //   uint16 status         @0   bits: STATUS_QUALITY_VALID 1, STATUS_FAILSAFE 2, and the 3-bit
 //                              STATUS_QUALITY_TYPE field (mask 28) saying what `quality` holds
 //   uint8 quality         @16
 //   uint4 id              @24  which RC input device
 //   uint12[<=32] rcin     @28  channel values 0..4095 (PWM microseconds, 1500 = centre),
 //                              tail-optimised (last field): no prefix, count = (payload bits - 28) / 12
-// Sizes (FACTS.md): 28 + 12 n bits; 8 channels 16 B (3 frames), 16 channels 28 B (5 frames),
-// 32 channels 52 B (8 frames). FACTS.md's max bits (418) count the 6-bit prefix TAO leaves out:
+// Sizes (docs/dronecan.md): 28 + 12 n bits; 8 channels 16 B (3 frames), 16 channels 28 B (5 frames),
+// 32 channels 52 B (8 frames). docs/dronecan.md's max bits (418) count the 6-bit prefix TAO leaves out:
 // kMaxPayloadBytes = ceil(418 / 8) = 53, which would hold a 33rd channel: kArrayTooLong.
 #pragma once
 
@@ -25,7 +25,7 @@ namespace windhover::dronecan {
 struct RcInput {
   static constexpr std::uint16_t kDataTypeId = 1140U;
   static constexpr TransferKind kKind = TransferKind::kMessage;
-  static constexpr std::uint64_t kSignature = 0x771555E596AAB4CFULL;  // FACTS.md
+  static constexpr std::uint64_t kSignature = 0x771555E596AAB4CFULL;  // docs/dronecan.md
   static constexpr std::size_t kMaxPayloadBytes = 53U;                // ceil(418 / 8)
   static constexpr std::size_t kMinPayloadBytes = 4U;                 // 28 bits, no channel
   static constexpr std::string_view kName = "dronecan.sensors.rc.RCInput";

@@ -18,7 +18,7 @@ namespace windhover::dronecan {
 struct RestartNodeRequest {
   static constexpr std::uint16_t kDataTypeId = 5U;
   static constexpr TransferKind kKind = TransferKind::kServiceRequest;
-  static constexpr std::uint64_t kSignature = 0x569E05394A3017F0ULL;  // FACTS.md
+  static constexpr std::uint64_t kSignature = 0x569E05394A3017F0ULL;  // docs/dronecan.md
   static constexpr std::size_t kMaxPayloadBytes = 5U;                 // 40 bits
   static constexpr std::size_t kMinPayloadBytes = 5U;
   static constexpr std::string_view kName = "uavcan.protocol.RestartNode.Request";

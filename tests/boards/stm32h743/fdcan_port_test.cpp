@@ -204,7 +204,7 @@ TEST(Stm32FdcanPort, DroneCanRawCommandGoesOutAndComesBackUnchanged) {
   EXPECT_EQ(back.id, frames[0].id);
   EXPECT_EQ(back.dlc, frames[0].dlc);
   EXPECT_EQ(back.data, frames[0].data);
-  // FACTS.md: [8191, -8192, 4096, -1] -> FF 7C 02 00 04 3F FF, then the tail byte.
+  // docs/dronecan.md: [8191, -8192, 4096, -1] -> FF 7C 02 00 04 3F FF, then the tail byte.
   EXPECT_EQ(back.data[0], 0xFFU);
   EXPECT_EQ(back.data[6], 0xFFU);
   EXPECT_EQ(back.data[7], 0xC5U);  // start, end, toggle 0, transfer id 5

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes example.candump: a short `candump -L` log of a DroneCAN bus for windhover-candump.
 
-This is an independent implementation of the wire rules of shared/dronecan-dsdl/FACTS.md
+This is an independent implementation of the wire rules of docs/dronecan.md
 (python3 standard library only: binascii.crc_hqx is CRC-16-CCITT with a chosen initial value),
 so the C++ decoder is checked against frames it did not produce itself.
 Run: python3 make_example_candump.py > example.candump
@@ -9,7 +9,7 @@ Run: python3 make_example_candump.py > example.candump
 import binascii
 import struct
 
-SIGNATURES = {  # FACTS.md
+SIGNATURES = {  # docs/dronecan.md
     "NodeStatus": 0x0F0868D0C1A7C6F1,
     "GetNodeInfo": 0xEE468A8121C46A9E,
     "RawCommand": 0x217F5C87D7EC951D,
@@ -48,7 +48,7 @@ def service_id(prio, dtid, request, dst, src):
 
 
 def frames(can_id, payload, signature, tid):
-    """Transfer -> list of (can_id, data bytes) per FACTS.md tail byte / CRC rules."""
+    """Transfer -> list of (can_id, data bytes) per docs/dronecan.md tail byte / CRC rules."""
     if len(payload) <= 7:
         return [(can_id, payload + bytes([0xC0 | tid]))]
     crc = binascii.crc_hqx(struct.pack("<Q", signature) + payload, 0xFFFF)
@@ -103,7 +103,7 @@ def main():
     emit_transfer(service_id(30, 1, True, 101, 10), b"", SIGNATURES["GetNodeInfo"], 0)
     emit_transfer(service_id(30, 1, False, 10, 101), node_info(12, "org.windhover.esc4"),
                   SIGNATURES["GetNodeInfo"], 0)
-    # Arming, then RawCommand (FACTS.md example first), 7 = ArduPilot's RawCommand priority.
+    # Arming, then RawCommand (docs/dronecan.md example first), 7 = ArduPilot's RawCommand priority.
     emit_transfer(message_id(16, 1100, 10), bytes([255]), SIGNATURES["ArmingStatus"], 0)
     emit_transfer(message_id(7, 1030, 10), raw_command([8191, -8192, 4096, -1]),
                   SIGNATURES["RawCommand"], 5)
