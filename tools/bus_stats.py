@@ -9,7 +9,7 @@ a classic CAN bus of the given bit rate would carry (frame bits counted as canbu
 without bit stuffing, and with the worst-case stuffing bound); the RawCommand rate; and the
 latency from each state estimate (the last frame of a windhover.sil.VehicleState transfer) to the
 next RawCommand on the bus: the state -> command round trip of the flight controller.
-canbusload itself measures live interfaces: replay the log with canplayer while it runs (README).
+canbusload itself measures live interfaces: replay the log with canplayer while it runs (docs/sil.md).
 --sim-seconds S: rates per second of simulated flight (a lockstep log runs slower or faster than
 real time; S is the flight's simulated length). It also prints the load of the traffic that would
 cross a real board's bus: everything but the SIL's ground truth (windhover.sil.VehicleState) and

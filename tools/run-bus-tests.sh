@@ -10,7 +10,7 @@
 #    kernel is measured, not guessed: tests/faults/faults_test.sh, bus_latency.py), so that a
 #    pass or a fail is the code's.
 # 4. The fault cases keep their figures in BUILD_DIR/faults-figures (WINDHOVER_FAULTS_KEEP), and
-#    tools/faults-table --check-complete makes the README's fault table from them into
+#    tools/faults-table --check-complete makes docs/faults.md's fault table from them into
 #    BUILD_DIR/faults-table.md: it fails if a flight has no row, so the table's reader and the
 #    cases cannot drift apart.
 # 5. Each other provider that works here (not the one auto picked) runs the vcan-run self-test and

@@ -20,7 +20,7 @@ set(WINDHOVER_CPU_FLAGS "-mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard
 # FMA contraction. GCC contracts a*b+c into VFMA.F32 in C++ by default (-ffp-contract=fast); the
 # x86-64 host build has no FMA instruction (baseline SSE2) and never does. "off" makes the M7 do
 # exactly the host's roundings, so the qemu equivalence test (tests/boards/equivalence) compares
-# like with like; "fast" is measured there too (README "Boards"). Flight images use the same
+# like with like; "fast" is measured there too (docs/boards.md). Flight images use the same
 # setting as the test image, so the test covers the code that flies.
 set(WINDHOVER_FP_CONTRACT "off" CACHE STRING "-ffp-contract= for the Cortex-M7 boards (off or fast)")
 

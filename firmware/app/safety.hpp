@@ -16,7 +16,7 @@
 // (repeats, rejected samples, nothing), once no fresh valid state has come for longer than the
 // stale limit the vehicle fails safe. A count of steps would depend on how many loop steps fall
 // between two states; a loop faster than its state stream sees every bad sample followed by a
-// repeat of it (README, "The flight loop").
+// repeat of it (docs/flight-loop.md).
 #pragma once
 
 #include <array>

@@ -9,7 +9,7 @@ namespace {
 // Projection (AdaptationConfig::projection): theta_hat to [theta_min_ratio, theta_max_ratio] x the
 // nominal M, eta_hat to [eta_min, eta_max]. Why theta_hat needs it: the pure law
 // dtheta_hat = -rho*q*S with the paper's rho = 20 and theta_hat(0) = 0 drives theta_hat far past M
-// and flips the vehicle within a second, even at 20 kHz; bounding it removes that (README.md, "The
+// and flips the vehicle within a second, even at 20 kHz; bounding it removes that (docs/paper.md, "The
 // controller, and how we read the paper", projection of theta_hat; the test
 // PaperScenario.PureInertiaLawFromZeroDivergesEvenAtTwentyKilohertz shows the divergence). The one
 // place the bounds are applied, so reset() and adapt() cannot disagree on them.

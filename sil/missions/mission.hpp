@@ -10,7 +10,7 @@
 //   kFigure8  x = 2 sin(2 pi t/10), y = sin(4 pi t/10), z = 1.5 m, yaw 0
 //   kPaper    circle of radius 1 m at 0.5 rad/s through the start, altitude 1 m -> 2 m -> 1 m
 //             (1 + 0.5 (1 - cos 0.5t)), yaw 0.3 sin(0.5 t): the references of the paper scenario
-//             (the paper gives none; README "Readings of the paper")
+//             (the paper gives none; docs/paper.md)
 #pragma once
 
 #include <cmath>

@@ -2,7 +2,7 @@
 //
 //   paper    eq. 35 on the nominal plant (docs/equations.md section 6) with the paper's gains, on the
 //            Iris (eq. 35's 10 N upward exceeds the OS4's 6.4 N weight), at the lowest control rate
-//            that meets the README's criterion (tests/sim checks it and the rate below)
+//            that meets docs/paper.md's criterion (tests/sim checks it and the rate below)
 //   hover    hold a point, full fidelity, wind gusts and turbulence, 20% mass and inertia mismatch
 //   step     steps in x, y, z and yaw, full fidelity, no disturbance
 //   figure8  x = 2 sin(2 pi t/10), y = sin(4 pi t/10), z = 1.5 m, yaw held; full fidelity, wind

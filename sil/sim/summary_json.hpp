@@ -1,4 +1,4 @@
-// summary.json: the machine-readable result of one run (keys documented in the README).
+// summary.json: the machine-readable result of one run (keys documented in docs/flying.md, "windhover-sim").
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -2,7 +2,7 @@
 // a 1 kHz loop (stale limit 3 periods = 3 ms) fed states at 1, 0.5, 0.4 and 0.34 times its rate,
 // good until the last good state at t_g = 50 ms after arming, then all bad, alternating or a
 // burst. Each case names its outcome and, when it fails safe, the time from t_g to the failsafe.
-// (firmware/app/safety.hpp; README, "The flight loop".)
+// (firmware/app/safety.hpp; docs/flight-loop.md.)
 #include <gtest/gtest.h>
 
 #include <cstdint>

@@ -2,7 +2,7 @@
 #   baselines.check   flies every run of tools/baselines again (windhover-sim, tools/rate-sweep, the whole
 #                     default windhover-compare campaign) and compares each metric with its baseline
 #                     within its band; about 35 s on one core here
-#   baselines.readme  the README blocks those runs fill are what tools/baselines readme writes
+#   baselines.readme  the generated blocks those runs fill (README.md, docs/*.md) are what tools/baselines readme writes
 # The baselines are of an optimised native build: a cross build would need the emulator for every
 # run, and under ASan + UBSan the campaign takes many minutes and tests nothing the release check
 # does not (the sanitizers run the closed-loop suites instead).

@@ -4,7 +4,7 @@
 #   compare_campaign_test   jobs, draws, bit-exact reproduction, sharding and merging, CSV, options
 #   compare_flight_test     every controller flies hover on both airframes within its bound
 #   compare_estimate_test   the campaign on the estimate: bit-exact, shards merge, no failsafe in
-#                           hover, and the README's finding "On the estimate" within its bounds
+#                           hover, and docs/comparison.md's finding "On the estimate" within its bounds
 #   compare_cli             windhover-compare itself: exit status 2 and messages, shard + merge
 windhover_add_gtest(compare_pid_test
   SOURCES pid_cascade_test.cpp

@@ -8,7 +8,7 @@
 //   * it repeats bit for bit (another thread count, shards merged), and says what it flew on;
 //   * no flight ends on an unflyable estimate, and the four controllers that fly hover on the truth
 //     fly it to the end on the estimate too (smc, as on the truth, chatters or falls);
-//   * the README's finding ("On the estimate", tools/compare/estimate-table), with bounds that the
+//   * docs/comparison.md's finding ("On the estimate", tools/compare/estimate-table), with bounds that the
 //     measured figures clear by a wide margin:
 //       indoor, true position error: asmc-dob < 0.5 x asmc        (measured about 0.29 x)
 //       outdoor, the error the controller sees (against the estimate): asmc-dob < 0.95 x asmc

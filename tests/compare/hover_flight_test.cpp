@@ -1,7 +1,7 @@
 // Every controller of the comparison flies the comparison's hover (full fidelity at 1 kHz, gusts
 // and light turbulence, 20 % heavier than nominal; run 0 of campaign seed 1) on both airframes.
 //
-// Documented bounds (README, "Comparison"), on the 3-D position error RMS after 5 s:
+// Documented bounds (docs/comparison.md), on the 3-D position error RMS after 5 s:
 //   asmc-dob                 0.05 m   (measured 0.025 m Iris, 0.010 m OS4)
 //   asmc, smc-bl, pid        0.20 m   (measured 0.09-0.12 m Iris, 0.04-0.05 m OS4)
 // and for each of them: no divergence, mixer saturated in under 1 % of the steps.

@@ -13,7 +13,7 @@
 # 100 periods (250 ms) of state age (its stalls, below).
 # Each flight's figures (tests/faults/flight_figures.py) are printed; with WINDHOVER_FAULTS_KEEP=DIR
 # they are kept there with what the case measured on the bus (keep, below): tools/faults-table
-# makes the README's table from them.
+# makes docs/faults.md's table from them.
 set -u -o pipefail
 build=$(cd "$1" && pwd)
 case=$2
@@ -52,7 +52,7 @@ fi
 
 out=$(mktemp -d "${TMPDIR:-/tmp}/windhover-faults-$case.XXXXXX")
 # WINDHOVER_FAULTS_FULL=1: also the flights that only add figures (5 % and 30 % state loss,
-# duplicates and reordering apart); the README's table comes from a full run.
+# duplicates and reordering apart); docs/faults.md's table comes from a full run.
 full=${WINDHOVER_FAULTS_FULL:-}
 # Debian's own interpreter: a version manager's shim (pyenv) costs seconds per start in a guest.
 py=/usr/bin/python3

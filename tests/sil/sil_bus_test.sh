@@ -56,7 +56,7 @@ count_raw() {  # RawCommand frames from node 10 (CAN id 0x0704060A = prio 7, DTI
 case "$case" in
   lockstep)
     # A closed-loop lockstep flight meets the core issue's hover bound, and agrees with the
-    # in-process simulator flying the same scenario (tolerance in the README).
+    # in-process simulator flying the same scenario (tolerance in docs/sil.md).
     "$root/tools/sil-flight" --build "$build" --scenario hover --rate-hz 400 --duration-s 12 --out "$out" --no-plots \
       >"$out/sil-flight.txt" 2>&1 || { cat "$out/sil-flight.txt"; fail "sil-flight"; }
     "$build/sil/sim/windhover-sim" --scenario hover --rate-hz 400 --duration-s 12 --out "$out/sim" --log-rate-hz 0 >/dev/null \
@@ -69,7 +69,7 @@ assert bus["position_rms_error_m"] < 0.10, f"position RMS {bus['position_rms_err
 assert bus["sil"]["joined_steps"] >= 4790, bus["sil"]
 # Tolerance: the bus carries body rates as float16 and rotor speeds as integer rpm (esc.Status);
 # everything else is bit for bit what the simulator's controller reads. Measured differences of
-# the RMS errors: at most 0.04 % on position and 1.2 % on attitude (README, SIL on vcan0), so 5 %
+# the RMS errors: at most 0.04 % on position and 1.2 % on attitude (docs/sil.md), so 5 %
 # of each axis' own value catches a change in what crosses the bus. The floors (1e-7 m, 1e-8 rad)
 # are a hundredth of the smallest RMS compared (yaw, 1.1e-6 rad), there for an axis that is zero.
 for axis, floor in (("x_m", 1e-7), ("y_m", 1e-7), ("z_m", 1e-7),

@@ -1,6 +1,6 @@
-// Closed-loop behaviour of the whole cascade on the simulated plant: the bounds the README
+// Closed-loop behaviour of the whole cascade on the simulated plant: the bounds docs/paper.md and docs/flying.md
 // documents, and the discrete-time limits of docs/equations.md section 7 found where they are predicted.
-// Bounds are physical (the README's criterion, the requirements, the predicted limits) or, where a
+// Bounds are physical (docs/paper.md's criterion, the requirements, the predicted limits) or, where a
 // comment says so, 1.5x a measured value; drifts inside them are what baselines.check catches
 // (tests/baselines, the same flights within 20%).
 #include <gtest/gtest.h>
@@ -20,7 +20,7 @@ using testing::make_config;
 
 // ---- the paper scenario: eq. 35, nominal plant, the paper's gains (sil/config/gains/paper.json)
 
-// The README's criterion for "works": not diverged, position RMS <= 1 cm, attitude RMS <= 0.01 rad,
+// docs/paper.md's criterion for "works": not diverged, position RMS <= 1 cm, attitude RMS <= 0.01 rad,
 // and the attitude observers reproduce eq. 35 (figures 2-4) to an RMS error of 0.5 N m, 5% of its
 // 10 N m amplitude. A physical bound, kept as it is although the 5 kHz flight is well inside it
 // (1.75 mm, 0.0026 rad, 0.35 N m): a regression inside it is what baselines.check catches

@@ -1,5 +1,5 @@
 // Comparison of a replayed control step's outputs with the recorded host outputs, and the
-// tolerance the cross-target test accepts (README "Boards", "Equivalence tolerance").
+// tolerance the cross-target test accepts (docs/boards.md, "Equivalence tolerance").
 //
 // A value passes when |target - host| <= abs_floor + rel * |host|, per output group:
 //   forces, torques, rotor speeds, throttle   rel = kRelTolerance, abs_floor = the group's floor
@@ -12,7 +12,7 @@
 // Those differences enter the controller's integrators and adaptive estimates and are carried
 // from step to step, but through stable filters (observers, command filters, bounded adaptation)
 // that do not amplify them beyond the gain of the loop: 1e-4 relative leaves two orders of
-// magnitude over what was measured (README) while a real miscompilation or a wrong ABI setting
+// magnitude over what was measured (docs/boards.md) while a real miscompilation or a wrong ABI setting
 // (double vs float, flush-to-zero, a dropped term) is off by far more. esc_raw is rounded to
 // integers, so a difference far below one count can still flip one rounding: 1 count allowed.
 #pragma once

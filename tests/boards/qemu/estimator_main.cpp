@@ -25,7 +25,7 @@
 // Budgets in instructions. The M7 runs at 480 MHz (STM32H743): one 1 ms period is 480,000 cycles,
 // at about one instruction per cycle (the M7 dual-issues; flash wait states and cache misses cost
 // cycles back) 480,000 instructions. The flight loop around the controller takes ~3,800 per step,
-// 9,000 at most (README "Boards"). The estimator's mean per step must stay under a tenth of the
+// 9,000 at most (docs/boards.md). The estimator's mean per step must stay under a tenth of the
 // period, so that estimator + controller use well under a fifth of the CPU on average; its worst
 // step (IMU, baro, magnetometer and GNSS fused in the same millisecond) under half the period, so
 // that even that step leaves the loop, the controller and the drivers the other half.
