@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "firmware/app/dronecan_node.hpp"
@@ -364,38 +366,302 @@ void write_log_row(std::FILE* f, std::uint32_t seq, const PlantHarness& h, const
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  PlantOptions o;
-  RunConfig cfg;
+// The command line and the run configuration it names; std::nullopt with the exit status when
+// the program is done (--help, or an error it printed).
+std::optional<std::pair<PlantOptions, RunConfig>> parse_command_line(int argc, char** argv, int& status) {
   try {
     const std::vector<std::string> args(argv + 1, argv + argc);
     for (const std::string& a : args) {
       if (a == "--help" || a == "-h") {
         std::fputs(plant_usage().c_str(), stdout);
-        return 0;
+        status = 0;
+        return std::nullopt;
       }
     }
-    o = parse_plant_options(args);
-    cfg = make_run_config(o.sim);
+    PlantOptions o = parse_plant_options(args);
+    RunConfig cfg = make_run_config(o.sim);
+    if (cfg.scenario.fidelity != Fidelity::kFull) {
+      std::fprintf(stderr,
+                   "windhover-plant: scenario '%s' uses the nominal plant (U applied directly), which cannot be driven "
+                   "through ESC commands; fly it with windhover-sim, or add --fidelity full\n",
+                   cfg.scenario.name.c_str());
+      status = 2;
+      return std::nullopt;
+    }
+    return std::make_pair(std::move(o), std::move(cfg));
   } catch (const UsageError& e) {
     std::fprintf(stderr, "windhover-plant: %s\n", e.what());
-    return 2;
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "windhover-plant: %s\n", e.what());
-    return 2;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "windhover-plant: %s\n", e.what());
-    return 2;
   }
-  if (cfg.scenario.fidelity != Fidelity::kFull) {
-    std::fprintf(stderr,
-                 "windhover-plant: scenario '%s' uses the nominal plant (U applied directly), which cannot be driven "
-                 "through ESC commands; fly it with windhover-sim, or add --fidelity full\n",
-                 cfg.scenario.name.c_str());
-    return 2;
+  status = 2;
+  return std::nullopt;
+}
+
+// --log FILE, opened with its header; nullptr without --log. Only once the bus is open, so that
+// a bad interface leaves no file behind. Sets `failed` (and says why) when it cannot be created.
+std::FILE* open_log(const std::string& path, bool& failed) {
+  failed = false;
+  if (path.empty()) {
+    return nullptr;
   }
+  std::FILE* log = std::fopen(path.c_str(), "w");
+  if (log == nullptr) {
+    std::fprintf(stderr, "windhover-plant: cannot create the log %s: %s; check that its folder exists and is writable\n",
+                 path.c_str(), std::strerror(errno));
+    failed = true;
+    return nullptr;
+  }
+  std::setvbuf(log, nullptr, _IOFBF, 1 << 20);
+  write_log_header(log);
+  return log;
+}
+
+// One flight: the plant stepped by the controller's commands, lockstep or on the wall clock.
+class Flight {
+ public:
+  Flight(const PlantOptions& o, const RunConfig& cfg, Can& can, PlantNode& node, PlantHarness& vehicle,
+         const PlantParamTable& params, PlantParamServer& param_server, std::FILE* log)
+      : o_(o),
+        cfg_(cfg),
+        can_(can),
+        node_(node),
+        vehicle_(vehicle),
+        params_(params),
+        param_server_(param_server),
+        log_(log),
+        dt_s_(1.0 / cfg.rate_hz),
+        period_ns_(static_cast<std::uint64_t>(1e9 / cfg.rate_hz)),
+        steps_(static_cast<std::uint64_t>(std::llround(cfg.duration_s * cfg.rate_hz))),
+        hold_limit_(static_cast<std::uint64_t>(o.arm_timeout_s * cfg.rate_hz)),
+        plane_(o.gnss_origin) {
+    // --state-source estimate: the raw sensors, on the plant's own time base (one period per loop
+    // turn, held or flying), their fixes placed about the world origin's geodetic position.
+    if (cfg.state_source == StateSource::kEstimate) {
+      sensors_ = std::make_unique<RawSensorModel>(cfg.sensors, vehicle.truth().gravity_m_s2, cfg.seed);
+    }
+  }
+
+  // Flies until the scenario's end, a stop signal or RestartNode, or until the controller is lost
+  // or never arms.
+  void run() {
+    deadline_ns_ = wall_.now_ns();
+    if (log_ != nullptr) {
+      write_log_row(log_, 0, vehicle_, throttle_);
+    }
+    can_.hold();
+    node_.publish_esc_status(vehicle_.state().rotor_speed_rad_s, dt_s_);
+    first_state_ = vehicle_.measure();
+    ground_z_m_ = vehicle_.state().position_m(2);
+    node_.publish_state(first_state_, 0);
+    can_.flush();
+    // The scenario's clock starts when the controller arms the ESCs: until then the vehicle is
+    // held at its start point (a vehicle on a stand) and its state keeps going out, so that the
+    // controller has a fresh state to arm on. In lockstep the controller arms on its first step.
+    while (k_ < steps_ && !g_stop) {
+      if (o_.lockstep) {
+        if (!wait_for_command()) {
+          fc_lost_ = !g_stop;
+          break;
+        }
+      } else {
+        deadline_ns_ += period_ns_;
+        wall_.sleep_until_ns(deadline_ns_);
+        (void)node_.service(bus_time_us(k_));
+      }
+      node_.between_steps(sensors_.get());  // the step boundary: accepted parameters, SAVE/ERASE
+      g_stop = g_stop || param_server_.restart_requested();  // RestartNode: this step, then re-execute
+      started_ = started_ || node_.escs().armed();
+      if (!started_) {
+        if (++held_steps_ > hold_limit_) {
+          never_armed_ = true;
+          break;
+        }
+        hold_step();
+        continue;
+      }
+      fly_step();
+    }
+  }
+
+  [[nodiscard]] std::uint64_t steps_flown() const { return k_; }
+  [[nodiscard]] double dt_s() const { return dt_s_; }
+  [[nodiscard]] bool fc_lost() const { return fc_lost_; }
+  [[nodiscard]] bool never_armed() const { return never_armed_; }
+
+ private:
+  // Time on the bus side: sim time in lockstep (deterministic), the wall clock in real time.
+  [[nodiscard]] std::uint64_t bus_time_us(std::uint64_t k) {
+    return o_.lockstep ? static_cast<std::uint64_t>(static_cast<double>(k) * dt_s_ * 1e6) + 1'000'000U
+                       : wall_.now_ns() / 1000U;
+  }
+
+  [[nodiscard]] std::uint64_t esc_every() const {  // esc.status_rate_hz is a live parameter
+    const double hz = params_.active().esc.status_rate_hz;
+    return o_.lockstep ? 1ULL : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(cfg_.rate_hz / hz));
+  }
+
+  [[nodiscard]] std::uint64_t sensor_time_us(std::uint64_t tick) const {
+    return static_cast<std::uint64_t>(std::llround(static_cast<double>(tick) * 1e6 / cfg_.rate_hz));
+  }
+
+  void sample_sensors(const PlantState& before, const PlantState& after) {
+    if (sensors_) {
+      sensors_->sample(TruthInterval{before, after, sensor_time_us(sensor_ticks_), sensor_time_us(sensor_ticks_ + 1)});
+      ++sensor_ticks_;
+      node_.publish_sensors(*sensors_, plane_);
+    }
+  }
+
+  // Lockstep: waits for the controller's command for this step; false when it did not come.
+  // The timeout counts idle 10 ms waits: no clock reads, which cost a system call each inside
+  // user-mode Linux. Frames that wake the wait but are not a command (other nodes' traffic, a
+  // babbling node) must not hold the timeout off: from the first such wake-up on, the clock
+  // measures it. Until the controller's first command the two may have started in either order,
+  // and a controller that opened its socket after the first state went out never saw it: the
+  // plant sends that same state (and the ESC telemetry before it) again every 100 ms (the same
+  // sample and sequence, so the controller takes it once and the flight stays deterministic) and
+  // waits up to --arm-timeout-s for it, as in real time. Measured without this: a controller
+  // started 1 to 2 s late inside user-mode Linux found no state, and the plant gave up after
+  // --fc-timeout-s.
+  bool wait_for_command() {
+    const bool first_command = k_ == 0;
+    const double timeout_s = first_command ? std::max(o_.fc_timeout_s, o_.arm_timeout_s) : o_.fc_timeout_s;
+    bool got = node_.service(bus_time_us(k_));
+    std::uint64_t busy_since_ns = 0;
+    double resend_at_s = 0.1;
+    double waited_s = 0.0;  // idle waits, plus the wall clock once frames keep waking the wait
+    for (double idle_s = 0.0; !got && !g_stop && idle_s < timeout_s;) {
+      if (!can_.wait_readable(10'000)) {
+        idle_s += 0.01;
+        waited_s += 0.01;
+      } else {
+        const std::uint64_t now_ns = wall_.now_ns();
+        busy_since_ns = busy_since_ns == 0 ? now_ns : busy_since_ns;
+        waited_s = idle_s + static_cast<double>(now_ns - busy_since_ns) * 1e-9;
+        if (waited_s >= timeout_s) {
+          break;
+        }
+      }
+      got = node_.service(bus_time_us(k_));
+      if (!got && first_command && waited_s >= resend_at_s) {
+        can_.hold();
+        // The first ESC telemetry too: a controller that missed it would fly its first steps
+        // without rotor speeds, a different flight (measured: 4 esc.Status short, yaw RMS 9 %
+        // off). dt 0: the same status again, the ESCs' thermal model not advanced.
+        node_.publish_esc_status(vehicle_.state().rotor_speed_rad_s, 0.0);
+        node_.publish_state(first_state_, 0);
+        can_.flush();
+        resend_at_s = waited_s + 0.1;
+      }
+    }
+    return got;
+  }
+
+  // Not armed yet: the vehicle stands still and its state goes out again.
+  void hold_step() {
+    ++seq_;
+    if (log_ != nullptr) {
+      write_log_row(log_, seq_, vehicle_, throttle_);
+    }
+    can_.hold();
+    sample_sensors(vehicle_.state(), vehicle_.state());
+    node_.publish_state(vehicle_.measure(), seq_);
+    can_.flush();
+  }
+
+  // One plant step on the ESCs' throttle, then this step's telemetry, sensors and state.
+  void fly_step() {
+    throttle_ = node_.escs().throttle(bus_time_us(k_));
+    const PlantState before = vehicle_.state();
+    vehicle_.step_throttle(throttle_, dt_s_);
+    if (o_.ground) {
+      (void)vehicle_.rest_on_ground(ground_z_m_);
+    }
+    ++k_;
+    ++seq_;
+    if (log_ != nullptr) {
+      write_log_row(log_, seq_, vehicle_, throttle_);
+    }
+    can_.hold();  // this step's ESC telemetry, sensor messages and state leave in one system call
+    if (k_ % esc_every() == 0) {
+      node_.publish_esc_status(vehicle_.state().rotor_speed_rad_s, dt_s_ * static_cast<double>(esc_every()));
+    }
+    sample_sensors(before, vehicle_.state());
+    node_.publish_state(vehicle_.measure(), seq_);  // last: in lockstep it tells the controller the step is complete
+    can_.flush();
+  }
+
+  const PlantOptions& o_;
+  const RunConfig& cfg_;
+  Can& can_;
+  PlantNode& node_;
+  PlantHarness& vehicle_;
+  const PlantParamTable& params_;
+  PlantParamServer& param_server_;
+  std::FILE* log_;
+  const double dt_s_;
+  const std::uint64_t period_ns_;
+  const std::uint64_t steps_;
+  const std::uint64_t hold_limit_;
+  const app::LocalTangentPlane plane_;
+  std::unique_ptr<RawSensorModel> sensors_;
+  hal::posix::MonotonicClock wall_;
+  std::uint64_t deadline_ns_{0};
+  std::uint64_t k_{0};
+  std::uint32_t seq_{0};
+  std::uint64_t sensor_ticks_{0};
+  std::uint64_t held_steps_{0};
+  std::array<double, 4> throttle_{};
+  control::VehicleState first_state_{};
+  double ground_z_m_{0.0};
+  bool started_{false};
+  bool fc_lost_{false};
+  bool never_armed_{false};
+};
+
+void print_exit_line(const Flight& flight, PlantNode& node) {
+  const EscCounters& e = node.escs().counters();
+  std::fprintf(stderr,
+               "windhover-plant: %llu steps (%.2f s)%s; RawCommand %llu (%llu short, %llu negative), command timeouts %llu, "
+               "untrusted %llu, undecodable %llu; frames sent %llu, dropped %llu; dronecan rx delivered %u, rejected %u\n",
+               static_cast<unsigned long long>(flight.steps_flown()),
+               static_cast<double>(flight.steps_flown()) * flight.dt_s(),
+               flight.fc_lost()       ? ", stopped: no RawCommand from the controller"
+               : flight.never_armed() ? ", stopped: the controller never armed the ESCs"
+                                      : "",
+               static_cast<unsigned long long>(e.commands),
+               static_cast<unsigned long long>(e.short_commands), static_cast<unsigned long long>(e.negative_commands),
+               static_cast<unsigned long long>(e.timeouts), static_cast<unsigned long long>(node.untrusted()),
+               static_cast<unsigned long long>(node.undecodable()),
+               static_cast<unsigned long long>(node.tx_counters().frames),
+               static_cast<unsigned long long>(node.tx_counters().dropped_frames), node.rx_counters().delivered(),
+               node.rx_counters().total_rejections());
+}
+
+// RestartNode (docs/parameters.md): the log is closed and the exit line printed; the same binary
+// starts again with the same arguments, and so with the saved parameters. The CAN socket is
+// close-on-exec. Returns only if the exec failed.
+int restart(char** argv) {
+  std::fprintf(stderr, "windhover-plant: restarting (uavcan.protocol.RestartNode)\n");
+  std::fflush(nullptr);
+  ::execv("/proc/self/exe", argv);
+  std::fprintf(stderr, "windhover-plant: restart failed: execv(/proc/self/exe): %s\n", std::strerror(errno));
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int status = 0;
+  auto parsed = parse_command_line(argc, argv, status);
+  if (!parsed) {
+    return status;
+  }
+  PlantOptions& o = parsed->first;
+  RunConfig& cfg = parsed->second;
   // The parameters' defaults: the command line and the models' own; a stored set overrides them
   // (before the bus opens, so that a bad --param-file is reported on any machine).
   PlantParamSet defaults{cfg.sensors, cfg.noise, EscEmulatorConfig{}, cfg.mismatch};
@@ -419,17 +685,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "windhover-plant: %s\n", hal::posix::describe(opened, o.iface).c_str());
     return 2;
   }
-  // The log only once the bus is open, so that a bad interface leaves no file behind.
-  std::FILE* log = nullptr;
-  if (!o.log_file.empty()) {
-    log = std::fopen(o.log_file.c_str(), "w");
-    if (log == nullptr) {
-      std::fprintf(stderr, "windhover-plant: cannot create the log %s: %s; check that its folder exists and is writable\n",
-                   o.log_file.c_str(), std::strerror(errno));
-      return 2;
-    }
-    std::setvbuf(log, nullptr, _IOFBF, 1 << 20);
-    write_log_header(log);
+  bool log_failed = false;
+  std::FILE* log = open_log(o.log_file, log_failed);
+  if (log_failed) {
+    return 2;
   }
   // SIGINT/SIGTERM end the loop after the current step; the log is then closed whole and the
   // exit line printed.
@@ -451,13 +710,6 @@ int main(int argc, char** argv) {
   auto node = std::make_unique<PlantNode>(can, o, unique_id.id, vehicle.truth());
   node->escs() = EscEmulator(vehicle.truth(), params.active().esc);  // the parameters' ESC settings
   node->attach_params(param_server);
-  const double dt_s = 1.0 / cfg.rate_hz;
-  const auto period_ns = static_cast<std::uint64_t>(1e9 / cfg.rate_hz);
-  const auto steps = static_cast<std::uint64_t>(std::llround(cfg.duration_s * cfg.rate_hz));
-  auto esc_every = [&] {  // esc.status_rate_hz is a live parameter
-    const double hz = params.active().esc.status_rate_hz;
-    return o.lockstep ? 1ULL : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(cfg.rate_hz / hz));
-  };
   std::fprintf(stderr, "windhover-plant: node %d on %s, scenario %s, airframe %s, %s at %.0f Hz for %.1f s\n", o.node_id,
                o.iface.c_str(), cfg.scenario.name.c_str(), cfg.airframe_name.c_str(), o.lockstep ? "lockstep" : "real time",
                cfg.rate_hz, cfg.duration_s);
@@ -467,167 +719,14 @@ int main(int argc, char** argv) {
                identity.software_minor, build::kVcsRevisionText, hal::posix::unique_id_hex(identity.unique_id).c_str(),
                unique_id.source.c_str());
 
-  // --state-source estimate: the raw sensors, on the plant's own time base (one period per loop
-  // turn, held or flying), their fixes placed about the world origin's geodetic position.
-  std::unique_ptr<RawSensorModel> sensors;
-  if (cfg.state_source == StateSource::kEstimate) {
-    sensors = std::make_unique<RawSensorModel>(cfg.sensors, vehicle.truth().gravity_m_s2, cfg.seed);
-  }
-  const app::LocalTangentPlane plane(o.gnss_origin);
-  std::uint64_t sensor_ticks = 0;
-  auto sensor_time_us = [&](std::uint64_t tick) {
-    return static_cast<std::uint64_t>(std::llround(static_cast<double>(tick) * 1e6 / cfg.rate_hz));
-  };
-  auto sample_sensors = [&](const PlantState& before, const PlantState& after) {
-    if (sensors) {
-      sensors->sample(TruthInterval{before, after, sensor_time_us(sensor_ticks), sensor_time_us(sensor_ticks + 1)});
-      ++sensor_ticks;
-      node->publish_sensors(*sensors, plane);
-    }
-  };
-
-  hal::posix::MonotonicClock wall;
-  // Time on the bus side: sim time in lockstep (deterministic), the wall clock in real time.
-  auto bus_time_us = [&](std::uint64_t k) {
-    return o.lockstep ? static_cast<std::uint64_t>(static_cast<double>(k) * dt_s * 1e6) + 1'000'000U
-                      : wall.now_ns() / 1000U;
-  };
-  std::uint64_t deadline = wall.now_ns();
-  std::uint64_t k = 0;
-  std::array<double, 4> throttle{};
-  if (log != nullptr) {
-    write_log_row(log, 0, vehicle, throttle);
-  }
-  can.hold();
-  node->publish_esc_status(vehicle.state().rotor_speed_rad_s, dt_s);
-  const control::VehicleState first_state = vehicle.measure();
-  const double ground_z_m = vehicle.state().position_m(2);
-  node->publish_state(first_state, 0);
-  can.flush();
-  bool fc_lost = false;
-  bool never_armed = false;
-  // The scenario's clock starts when the controller arms the ESCs: until then the vehicle is held
-  // at its start point (a vehicle on a stand) and its state keeps going out, so that the controller
-  // has a fresh state to arm on. In lockstep the controller arms on its first step.
-  std::uint32_t seq = 0;
-  bool started = false;
-  std::uint64_t held_steps = 0;
-  const auto hold_limit = static_cast<std::uint64_t>(o.arm_timeout_s * cfg.rate_hz);
-  while (k < steps && !g_stop) {
-    if (o.lockstep) {
-      // Wait for the controller's command for this step (the timeout counts idle 10 ms waits:
-      // no clock reads, which cost a system call each inside user-mode Linux).
-      // Frames that wake the wait but are not a command (other nodes' traffic, a babbling node)
-      // must not hold the timeout off: from the first such wake-up on, the clock measures it.
-      // Until the controller's first command the two may have started in either order, and a
-      // controller that opened its socket after the first state went out never saw it: the plant
-      // sends that same state (and the ESC telemetry before it) again every 100 ms (the same
-      // sample and sequence, so the controller takes it once and the flight stays deterministic)
-      // and waits up to --arm-timeout-s for it, as in real time. Measured without this: a controller started 1 to 2 s late inside
-      // user-mode Linux found no state, and the plant gave up after --fc-timeout-s.
-      const bool first_command = k == 0;
-      const double timeout_s = first_command ? std::max(o.fc_timeout_s, o.arm_timeout_s) : o.fc_timeout_s;
-      bool got = node->service(bus_time_us(k));
-      std::uint64_t busy_since_ns = 0;
-      double resend_at_s = 0.1;
-      double waited_s = 0.0;  // idle waits, plus the wall clock once frames keep waking the wait
-      for (double idle_s = 0.0; !got && !g_stop && idle_s < timeout_s;) {
-        if (!can.wait_readable(10'000)) {
-          idle_s += 0.01;
-          waited_s += 0.01;
-        } else {
-          const std::uint64_t now_ns = wall.now_ns();
-          busy_since_ns = busy_since_ns == 0 ? now_ns : busy_since_ns;
-          waited_s = idle_s + static_cast<double>(now_ns - busy_since_ns) * 1e-9;
-          if (waited_s >= timeout_s) {
-            break;
-          }
-        }
-        got = node->service(bus_time_us(k));
-        if (!got && first_command && waited_s >= resend_at_s) {
-          can.hold();
-          // The first ESC telemetry too: a controller that missed it would fly its first steps
-          // without rotor speeds, a different flight (measured: 4 esc.Status short, yaw RMS 9 %
-          // off). dt 0: the same status again, the ESCs' thermal model not advanced.
-          node->publish_esc_status(vehicle.state().rotor_speed_rad_s, 0.0);
-          node->publish_state(first_state, 0);
-          can.flush();
-          resend_at_s = waited_s + 0.1;
-        }
-      }
-      if (!got) {
-        fc_lost = !g_stop;
-        break;
-      }
-    } else {
-      deadline += period_ns;
-      wall.sleep_until_ns(deadline);
-      (void)node->service(bus_time_us(k));
-    }
-    node->between_steps(sensors.get());  // the step boundary: accepted parameters, SAVE/ERASE
-    g_stop = g_stop || param_server.restart_requested();  // RestartNode: this step, then re-execute
-    started = started || node->escs().armed();
-    if (!started) {
-      if (++held_steps > hold_limit) {
-        never_armed = true;
-        break;
-      }
-      ++seq;
-      if (log != nullptr) {
-        write_log_row(log, seq, vehicle, throttle);
-      }
-      can.hold();
-      sample_sensors(vehicle.state(), vehicle.state());  // held: the vehicle stands still
-      node->publish_state(vehicle.measure(), seq);
-      can.flush();
-      continue;
-    }
-    throttle = node->escs().throttle(bus_time_us(k));
-    const PlantState before = vehicle.state();
-    vehicle.step_throttle(throttle, dt_s);
-    if (o.ground) {
-      (void)vehicle.rest_on_ground(ground_z_m);
-    }
-    ++k;
-    ++seq;
-    if (log != nullptr) {
-      write_log_row(log, seq, vehicle, throttle);
-    }
-    can.hold();  // this step's ESC telemetry, sensor messages and state leave in one system call
-    if (k % esc_every() == 0) {
-      node->publish_esc_status(vehicle.state().rotor_speed_rad_s, dt_s * static_cast<double>(esc_every()));
-    }
-    sample_sensors(before, vehicle.state());
-    node->publish_state(vehicle.measure(), seq);  // last: in lockstep it tells the controller the step is complete
-    can.flush();
-  }
+  Flight flight(o, cfg, can, *node, vehicle, params, param_server, log);
+  flight.run();
   if (log != nullptr) {
     std::fclose(log);
   }
-  const EscCounters& e = node->escs().counters();
-  std::fprintf(stderr,
-               "windhover-plant: %llu steps (%.2f s)%s; RawCommand %llu (%llu short, %llu negative), command timeouts %llu, "
-               "untrusted %llu, undecodable %llu; frames sent %llu, dropped %llu; dronecan rx delivered %u, rejected %u\n",
-               static_cast<unsigned long long>(k), static_cast<double>(k) * dt_s,
-               fc_lost        ? ", stopped: no RawCommand from the controller"
-               : never_armed  ? ", stopped: the controller never armed the ESCs"
-                              : "",
-               static_cast<unsigned long long>(e.commands),
-               static_cast<unsigned long long>(e.short_commands), static_cast<unsigned long long>(e.negative_commands),
-               static_cast<unsigned long long>(e.timeouts), static_cast<unsigned long long>(node->untrusted()),
-               static_cast<unsigned long long>(node->undecodable()),
-               static_cast<unsigned long long>(node->tx_counters().frames),
-               static_cast<unsigned long long>(node->tx_counters().dropped_frames), node->rx_counters().delivered(),
-               node->rx_counters().total_rejections());
+  print_exit_line(flight, *node);
   if (param_server.restart_requested()) {
-    // RestartNode (docs/parameters.md): the log is closed and the exit line printed; the same
-    // binary starts again with the same arguments, and so with the saved parameters. The CAN
-    // socket is close-on-exec.
-    std::fprintf(stderr, "windhover-plant: restarting (uavcan.protocol.RestartNode)\n");
-    std::fflush(nullptr);
-    ::execv("/proc/self/exe", argv);
-    std::fprintf(stderr, "windhover-plant: restart failed: execv(/proc/self/exe): %s\n", std::strerror(errno));
-    return 1;
+    return restart(argv);
   }
-  return fc_lost || never_armed ? 1 : 0;
+  return flight.fc_lost() || flight.never_armed() ? 1 : 0;
 }
