@@ -1,7 +1,8 @@
 // HAL contract: one command per rotor to the ESCs. The flight code always writes a command, every
 // step: the rotor commands while armed, the safe command (all zero, armed = false) otherwise.
-// Implementations: DroneCAN RawCommand over a CanPort (firmware/app/dronecan_node), timer PWM or
-// DShot (boards/stm32h743), memory (hal/memory).
+// Implementations: DroneCAN RawCommand over a CanPort (firmware/app/dronecan_node), timer PWM and
+// DShot600 on TIM1 with DMA (boards/stm32h743: drivers/pwm_output.hpp, drivers/dshot_output.hpp),
+// memory (hal/memory).
 #pragma once
 
 #include <array>

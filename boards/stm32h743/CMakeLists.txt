@@ -10,6 +10,7 @@ add_subdirectory(${PROJECT_SOURCE_DIR}/boards/common ${CMAKE_BINARY_DIR}/boards/
 add_library(windhover_stm32h743_drivers STATIC
   drivers/clock_tree.cpp
   drivers/data_ready_line.cpp
+  drivers/dshot_output.cpp
   drivers/fdcan_port.cpp
   drivers/flash_param_storage.cpp
   drivers/icm42688.cpp

@@ -1,14 +1,16 @@
 // Board description of stm32h743: a Pixhawk-class flight controller on an STM32H743 (Cortex-M7
 // with FPv5-D16, revision V silicon for 480 MHz), 8 MHz HSE crystal, DroneCAN on FDCAN1 at
-// 1 Mbit/s, four PWM ESC outputs on TIM1. Declarative: the drivers and main.cpp read only these
-// constants, and each one is checked at compile time below (a pin without the signal, a clock
-// out of range or a bit rate the kernel clock cannot make does not build).
+// 1 Mbit/s, four ESC outputs on TIM1 (PWM or DShot600) when the ESCs are not on DroneCAN.
+// Declarative: the drivers and main.cpp read only these constants, and each one is checked at
+// compile time below (a pin without the signal, a clock out of range or a bit rate the kernel
+// clock cannot make does not build).
 // Pins as on Pixhawk FMUv5/FMUv6 (CAN1 on PD0/PD1, FMU PWM 1-4 on PE14/PE13/PE11/PE9).
 #pragma once
 
 #include <cstdint>
 
 #include "boards/stm32h743/drivers/clock_tree.hpp"
+#include "boards/stm32h743/drivers/dshot_output.hpp"
 #include "boards/stm32h743/drivers/fdcan_config.hpp"
 #include "boards/stm32h743/drivers/gpio_pin.hpp"
 #include "boards/stm32h743/drivers/pwm_output.hpp"
@@ -17,7 +19,7 @@
 
 namespace windhover::boards::stm32h743 {
 
-enum class EscProtocol : std::uint8_t { kDroneCan, kPwm };
+enum class EscProtocol : std::uint8_t { kDroneCan, kPwm, kDshot600 };
 
 // What the flight loop flies on (flight_board.hpp).
 //   kEstimate      the on-board estimator (firmware/estimation): the IMU on SPI, barometer,
@@ -79,10 +81,16 @@ struct Board {
   static constexpr SpiConfig kImuSpi{kClockPlan.fdcan_kernel_hz, 24'000'000U};
   static_assert(spi_clock_choice(kImuSpi.kernel_clock_hz, kImuSpi.max_sck_hz).sck_hz == 20'000'000U);
 
-  // ESCs: DroneCAN RawCommand by default; PWM on TIM1 channels 1-4 as the alternative.
+  // ESCs: DroneCAN RawCommand by default; PWM or DShot600 on TIM1 channels 1-4 (the same pins)
+  // as the alternatives.
   static constexpr EscProtocol kEscProtocol = EscProtocol::kDroneCan;
   static constexpr PwmConfig kPwm{kClockPlan.timer_hz, 400U, 1000U, 2000U, 1000U};
   static_assert(pwm_timing(kPwm).has_value());
+  // DShot600: 1.667 us bits, 75 % / 37.5 % high, TIM1's update requests on DMA1 stream 0
+  // (DMAMUX1 channel 0); nothing else on the board uses DMA.
+  static constexpr DshotConfig kDshot{kClockPlan.timer_hz, 600'000U, 750U, 375U};
+  static_assert(dshot_timing(kDshot).has_value(), "the TIM1 clock cannot make the DShot bit timing (dshot_timing)");
+  static constexpr DshotDma kDshotDma{1U, 0U};
   static constexpr Pin kPwmPins[4] = {{Port::kE, 9}, {Port::kE, 11}, {Port::kE, 13}, {Port::kE, 14}};
   static_assert(pin_supports(kPwmPins[0], Signal::kTim1Ch1) && pin_supports(kPwmPins[1], Signal::kTim1Ch2) &&
                 pin_supports(kPwmPins[2], Signal::kTim1Ch3) && pin_supports(kPwmPins[3], Signal::kTim1Ch4));

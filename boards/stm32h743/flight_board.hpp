@@ -1,6 +1,6 @@
 // The stm32h743 board as the flight loop sees it (hal/board.hpp FlightBoard): the cycle clock,
 // the flight controller's DroneCAN node (firmware/app/fc_node.hpp) over FDCAN1, the state input
-// board.hpp chose, and the ESC output (DroneCAN RawCommand, or PWM on TIM1).
+// board.hpp chose, and the ESC output (DroneCAN RawCommand, or PWM or DShot600 on TIM1).
 //
 // What is honest about this board today:
 //   * state, Board::kStateSource = kEstimate (default): the on-board estimator
@@ -22,6 +22,7 @@
 #include "boards/stm32h743/drivers/cycle_clock.hpp"
 #include "boards/stm32h743/drivers/cycle_delay.hpp"
 #include "boards/stm32h743/drivers/data_ready_line.hpp"
+#include "boards/stm32h743/drivers/dshot_output.hpp"
 #include "boards/stm32h743/drivers/fdcan_port.hpp"
 #include "boards/stm32h743/drivers/icm42688.hpp"
 #include "boards/stm32h743/drivers/pwm_output.hpp"
@@ -95,6 +96,11 @@ struct PwmEscOutput {
   void write(const hal::EscCommand& command) { pwm->write(command); }
 };
 
+struct DshotEscOutput {
+  DshotOutput* dshot;
+  void write(const hal::EscCommand& command) { dshot->write(command); }
+};
+
 // No automatic arming on a real board: the pilot's switch arms (the loop takes it from `pilot`).
 struct NoArmingInput {
   [[nodiscard]] hal::ArmRequest poll() const { return hal::ArmRequest::kNone; }
@@ -119,7 +125,9 @@ struct DroppingTelemetry {
   }
 };
 
-using EscOutputOf = std::conditional_t<Board::kEscProtocol == EscProtocol::kDroneCan, NodeEscOutput, PwmEscOutput>;
+using EscOutputOf = std::conditional_t<
+    Board::kEscProtocol == EscProtocol::kDroneCan, NodeEscOutput,
+    std::conditional_t<Board::kEscProtocol == EscProtocol::kPwm, PwmEscOutput, DshotEscOutput>>;
 using StateInputOf =
     std::conditional_t<Board::kStateSource == StateSource::kEstimate, EstimatorStateInput, NodeStateInput>;
 

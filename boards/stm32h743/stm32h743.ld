@@ -9,7 +9,8 @@
  *               be placed there; bank 2 sectors 0-5 are unused.
  *   0x00000000  ITCM RAM, 64 KiB (not used yet: room for the hot loop, see README)
  *   0x20000000  DTCM RAM, 128 KiB, zero wait states, never cached: data, bss and the stack
- *   0x24000000  AXI SRAM (D1), 512 KiB: DMA-reachable buffers (.axi_bss, none yet)
+ *   0x24000000  AXI SRAM (D1), 512 KiB: DMA-reachable buffers (.axi_bss, NOLOAD and not zeroed at
+ *               start-up: the DShot burst table, drivers/dshot_output.hpp, cleared by its start())
  *   0x30000000  SRAM1-3 (D2), 0x38000000 SRAM4 (D3): unused
  * The vector table is the first thing in flash, where the boot address BOOT_ADD0 points. */
 MEMORY

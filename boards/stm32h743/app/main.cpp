@@ -1,6 +1,6 @@
 // The stm32h743 flight image: clocks to 480 MHz, FDCAN1 at 1 Mbit/s with the DroneCAN filters,
-// PWM if the board says so, the cycle clock and its 1 kHz tick, the ICM-42688-P on SPI1 and the
-// on-board estimator when the board flies on its estimate (board.hpp kStateSource), then the
+// PWM or DShot600 if the board says so, the cycle clock and its 1 kHz tick, the ICM-42688-P on
+// SPI1 and the on-board estimator when the board flies on its estimate (board.hpp kStateSource), then the
 // flight loop (app::FlightLoop) on the compiled-in airframe and gains, or on the parameters stored
 // in the flash sector pair (board_params.hpp, docs/parameters.md "Storage"), for ever. Any failure
 // before the loop traps (no flying on a half-configured board); a stored set that is missing or
@@ -18,6 +18,7 @@
 #include "boards/stm32h743/drivers/spi_pins.hpp"
 #include "boards/stm32h743/drivers/unique_id.hpp"
 #include "boards/stm32h743/flight_board.hpp"
+#include "boards/stm32h743/registers/dma.hpp"
 #include "boards/stm32h743/registers/exti.hpp"
 #include "boards/stm32h743/registers/gpio.hpp"
 #include "boards/stm32h743/registers/spi.hpp"
@@ -44,8 +45,11 @@ constexpr std::uint32_t kTrapTick = 13U;
 constexpr std::uint32_t kTrapConfig = 14U;
 constexpr std::uint32_t kTrapImu = 15U;
 constexpr std::uint32_t kTrapEstimator = 16U;
+constexpr std::uint32_t kTrapDshot = 17U;
 
 constexpr bool kEstimate = Board::kStateSource == h7::StateSource::kEstimate;
+constexpr bool kTim1Esc =
+    Board::kEscProtocol == h7::EscProtocol::kPwm || Board::kEscProtocol == h7::EscProtocol::kDshot600;
 
 // DroneCAN acceptance: ESC telemetry, NodeStatus, services to this node, the RC receiver's RCInput,
 // and what the state needs: the plant's VehicleState (hardware in the loop), or the GNSS/compass/baro module's
@@ -103,6 +107,13 @@ constexpr std::span<const app::Setting> kGainsSettings = find_set(app::compiled:
 h7::FdcanPort g_can(cm::at<h7::FdcanRegisters>(h7::kFdcan1Address),
                     reinterpret_cast<volatile std::uint32_t*>(h7::kFdcanMessageRamAddress));
 h7::TimerPwmOutput g_pwm(cm::at<h7::AdvancedTimerRegisters>(h7::kTim1Address));
+// DShot: the burst table in AXI SRAM (DMA1 cannot reach the DTCM; .axi_bss is not zeroed at
+// start-up, DshotOutput::start clears it).
+[[gnu::section(".axi_bss")]] h7::DshotBurstTable g_dshot_table;
+constexpr std::uintptr_t kDshotDmaAddress = Board::kDshotDma.controller == 2U ? h7::kDma2Address : h7::kDma1Address;
+h7::DshotOutput g_dshot(cm::at<h7::AdvancedTimerRegisters>(h7::kTim1Address),
+                        cm::at<h7::DmaRegisters>(kDshotDmaAddress), cm::at<h7::DmamuxRegisters>(h7::kDmamux1Address),
+                        Board::kDshotDma, g_dshot_table);
 // Runs in the static initialisation of g_node, before main(): the UID is in system memory and
 // needs no clock, so it reads the same then as later.
 app::FcNodeConfig node_config() {
@@ -147,6 +158,8 @@ template <h7::EscProtocol kProtocol>
 auto make_esc_output() {
   if constexpr (kProtocol == h7::EscProtocol::kPwm) {
     return h7::PwmEscOutput{&g_pwm};
+  } else if constexpr (kProtocol == h7::EscProtocol::kDshot600) {
+    return h7::DshotEscOutput{&g_dshot};
   } else {
     return h7::NodeEscOutput{&g_node};
   }
@@ -177,13 +190,16 @@ void start_pins_and_peripherals() {
                 h7::rcc::ahb4enr_gpio_en(static_cast<unsigned>(Board::kPwmPins[0].port));
   rcc.APB1HENR = rcc.APB1HENR | h7::rcc::kApb1henrFdcanEn;
   rcc.APB2ENR = rcc.APB2ENR | h7::rcc::kApb2enrTim1En;
+  if constexpr (Board::kEscProtocol == h7::EscProtocol::kDshot600) {
+    rcc.AHB1ENR = rcc.AHB1ENR | (Board::kDshotDma.controller == 2U ? h7::rcc::kAhb1enrDma2En : h7::rcc::kAhb1enrDma1En);
+  }
   cm::dsb();
   for (const h7::Pin pin : {Board::kCanRx, Board::kCanTx}) {
     const h7::Signal signal = pin == Board::kCanRx ? h7::Signal::kFdcan1Rx : h7::Signal::kFdcan1Tx;
     h7::configure_alternate(cm::at<h7::GpioRegisters>(h7::gpio_address(static_cast<unsigned>(pin.port))), pin.number,
                             h7::alternate_function(pin, signal), pin == Board::kCanRx);
   }
-  if constexpr (Board::kEscProtocol == h7::EscProtocol::kPwm) {
+  if constexpr (kTim1Esc) {
     constexpr std::array<h7::Signal, 4> kChannels{h7::Signal::kTim1Ch1, h7::Signal::kTim1Ch2, h7::Signal::kTim1Ch3,
                                                   h7::Signal::kTim1Ch4};
     for (std::size_t i = 0; i < 4; ++i) {
@@ -289,6 +305,11 @@ int main() {
   if constexpr (Board::kEscProtocol == h7::EscProtocol::kPwm) {
     if (!g_pwm.start(Board::kPwm)) {
       cm::trap(kTrapPwm);
+    }
+  }
+  if constexpr (Board::kEscProtocol == h7::EscProtocol::kDshot600) {
+    if (!g_dshot.start(Board::kDshot)) {
+      cm::trap(kTrapDshot);
     }
   }
 

@@ -3,8 +3,8 @@
 //   armed:     min_pulse_us + raw * (max_pulse_us - min_pulse_us) / 8191   (raw clamped to 0..8191)
 //   disarmed:  disarmed_pulse_us on every channel (ESCs read it as "motor stopped")
 // The compare values are preloaded (OCxPE), so a new command takes effect at the next frame,
-// never in the middle of a pulse. DShot is not implemented: it needs one DMA burst of 16 compare
-// values per channel per frame into TIMx_DMAR (RM0433 38.3.26), see boards/stm32h743/README.md.
+// never in the middle of a pulse. DShot600 on the same timer and pins is drivers/dshot_output.hpp
+// (compare values per bit, written by DMA bursts into TIMx_DMAR).
 #pragma once
 
 #include <array>

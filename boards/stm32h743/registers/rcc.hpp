@@ -34,7 +34,7 @@ struct RccRegisters {
   Reg32 D3CCIPR;     // 0x058
   Reg32 reserved3[30];  // 0x05C..0x0D0
   Reg32 AHB3ENR;     // 0x0D4
-  Reg32 AHB1ENR;     // 0x0D8
+  Reg32 AHB1ENR;     // 0x0D8 DMA1, DMA2 clocks (8.7.41)
   Reg32 AHB2ENR;     // 0x0DC
   Reg32 AHB4ENR;     // 0x0E0 GPIO clocks (8.7.43)
   Reg32 APB3ENR;     // 0x0E4
@@ -97,6 +97,9 @@ inline constexpr Field kPll1divrDivr1{24, 7};
 inline constexpr Field kD2ccip1rFdcansel{28, 2};  // 0 = hse_ck, 1 = pll1_q_ck, 2 = pll2_q_ck
 inline constexpr std::uint32_t kFdcanselPll1Q = 1U;
 // Enable bits
+// DMAMUX1 has no RCC enable bit of its own (none in ST's CMSIS header either).
+inline constexpr std::uint32_t kAhb1enrDma1En = bit(0);
+inline constexpr std::uint32_t kAhb1enrDma2En = bit(1);
 inline constexpr std::uint32_t kApb1henrFdcanEn = bit(8);
 inline constexpr std::uint32_t kApb2enrTim1En = bit(0);
 inline constexpr std::uint32_t kApb4enrSyscfgEn = bit(1);

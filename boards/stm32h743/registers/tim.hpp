@@ -12,7 +12,7 @@ struct AdvancedTimerRegisters {
   Reg32 CR1;    // 0x00 CEN bit 0, ARPE bit 7
   Reg32 CR2;    // 0x04
   Reg32 SMCR;   // 0x08
-  Reg32 DIER;   // 0x0C
+  Reg32 DIER;   // 0x0C DMA/interrupt enable: UDE bit 8
   Reg32 SR;     // 0x10
   Reg32 EGR;    // 0x14 UG bit 0
   Reg32 CCMR1;  // 0x18 channels 1, 2 output compare mode
@@ -24,14 +24,16 @@ struct AdvancedTimerRegisters {
   Reg32 RCR;    // 0x30
   Reg32 CCR[4]; // 0x34..0x40 compare values of channels 1..4
   Reg32 BDTR;   // 0x44 break and dead-time: MOE bit 15 (main output enable)
-  Reg32 DCR;    // 0x48
-  Reg32 DMAR;   // 0x4C
+  Reg32 DCR;    // 0x48 DMA control: DBA (base register) bits 4:0, DBL (burst length - 1) bits 12:8
+  Reg32 DMAR;   // 0x4C DMA address for burst: each access goes to register DBA + n of the burst
 };
 static_assert(offsetof(AdvancedTimerRegisters, CCMR1) == 0x18);
 static_assert(offsetof(AdvancedTimerRegisters, CCER) == 0x20);
 static_assert(offsetof(AdvancedTimerRegisters, PSC) == 0x28);
 static_assert(offsetof(AdvancedTimerRegisters, CCR) == 0x34);
 static_assert(offsetof(AdvancedTimerRegisters, BDTR) == 0x44);
+static_assert(offsetof(AdvancedTimerRegisters, DCR) == 0x48);
+static_assert(offsetof(AdvancedTimerRegisters, DMAR) == 0x4C);
 
 inline constexpr std::uintptr_t kTim1Address = 0x40010000U;
 
@@ -40,6 +42,11 @@ inline constexpr std::uint32_t kCr1Cen = bit(0);
 inline constexpr std::uint32_t kCr1Arpe = bit(7);
 inline constexpr std::uint32_t kEgrUg = bit(0);
 inline constexpr std::uint32_t kBdtrMoe = bit(15);
+inline constexpr std::uint32_t kDierUde = bit(8);  // a DMA request on each update event
+// TIMx_DCR, DMA burst (RM0433 38.3.26): an update request makes DBL + 1 transfers through DMAR,
+// to the registers DBA, DBA + 1, ... (DBA in 32-bit words from CR1).
+inline constexpr Field kDcrDba{0, 5};
+inline constexpr Field kDcrDbl{8, 5};
 // CCMRx output compare, per channel within the register: OCxPE at bit 3 (+8), OCxM[2:0] at 6:4
 // (+8) and OCxM[3] at bit 16 (+8). PWM mode 1 = 0b0110.
 inline constexpr std::uint32_t kOcPreloadEnable = bit(3);

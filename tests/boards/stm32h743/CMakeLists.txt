@@ -1,5 +1,7 @@
 # Host tests of the STM32H743 drivers: the same driver sources the image is built from, compiled
-# for the host and run against register blocks and a message RAM in ordinary memory.
+# for the host and run against register blocks and a message RAM in ordinary memory. DShot
+# (drivers/dshot_output.hpp) is a header-only template tested with a recording cache in place of
+# the M7's; its .cpp (the cache clean, in asm) is the image's only.
 set(drivers ${PROJECT_SOURCE_DIR}/boards/stm32h743/drivers)
 add_library(windhover_stm32h743_drivers_host STATIC
   ${drivers}/clock_tree.cpp
@@ -14,7 +16,7 @@ windhover_firmware_target(windhover_stm32h743_drivers_host)
 
 windhover_add_gtest(board_stm32h743_driver_test
   SOURCES clock_tree_test.cpp fdcan_config_test.cpp fdcan_port_test.cpp pwm_output_test.cpp gpio_test.cpp
-    unique_id_test.cpp icm42688_test.cpp spi_port_test.cpp
+    unique_id_test.cpp icm42688_test.cpp spi_port_test.cpp dshot_output_test.cpp
   LIBS windhover_stm32h743_drivers_host windhover_dronecan
   LABELS board)
 
