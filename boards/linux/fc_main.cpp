@@ -495,16 +495,8 @@ int main(int argc, char** argv) {
   if (!load_compiled(o, airframe, gains)) {
     return 2;
   }
-  // The parameter table's defaults: the compiled-in airframe and gains, the command line's loop
-  // settings, the estimator's defaults with the site's gravity and declination.
-  app::ParamSet defaults;
-  defaults.airframe = airframe;
-  defaults.controller = gains;
-  defaults.loop.rate_hz = static_cast<float>(o.rate_hz);
-  defaults.loop.telemetry_every_steps = o.telemetry_every_steps;
-  defaults.loop.stale_limit_periods = static_cast<float>(o.stale_limit_periods);
-  defaults.estimator.gravity_m_s2 = airframe.gravity_m_s2;
-  defaults.estimator.mag_declination_rad = static_cast<float>(o.mag_declination_deg * std::numbers::pi / 180.0);
+  // The parameter table's defaults (shared with tools/param-reference, which documents them).
+  const app::ParamSet defaults = param_defaults(o, airframe, gains);
   if (const control::ConfigIssue bad = app::validate(defaults); !bad.ok()) {
     std::fprintf(stderr, "windhover-fc: configuration rejected: key '%s' = %g outside [%g, %g]%s%s\n", bad.key,
                  bad.value, bad.min, bad.max, bad.reason ? ": " : "", bad.reason ? bad.reason : "");

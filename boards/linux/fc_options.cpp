@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <numbers>
 
 #include "firmware/app/settings.hpp"
 #include "hal/linux/option_values.hpp"
@@ -277,6 +278,19 @@ bool load_compiled(FcOptions& o, control::VehicleParams<float>& airframe, contro
     return false;
   }
   return true;
+}
+
+app::ParamSet param_defaults(const FcOptions& o, const control::VehicleParams<float>& airframe,
+                             const control::ControllerConfig& gains) {
+  app::ParamSet defaults;
+  defaults.airframe = airframe;
+  defaults.controller = gains;
+  defaults.loop.rate_hz = static_cast<float>(o.rate_hz);
+  defaults.loop.telemetry_every_steps = o.telemetry_every_steps;
+  defaults.loop.stale_limit_periods = static_cast<float>(o.stale_limit_periods);
+  defaults.estimator.gravity_m_s2 = airframe.gravity_m_s2;
+  defaults.estimator.mag_declination_rad = static_cast<float>(o.mag_declination_deg * std::numbers::pi / 180.0);
+  return defaults;
 }
 
 }  // namespace windhover::boards::linux_board

@@ -9,6 +9,7 @@
 
 #include "boards/linux/fc_board.hpp"
 #include "firmware/app/gnss_local.hpp"
+#include "firmware/app/params.hpp"
 #include "firmware/app/pilot.hpp"
 #include "firmware/app/node_unique_id.hpp"
 #include "firmware/app/setpoint_source.hpp"
@@ -73,6 +74,12 @@ struct FcOptions {
 
 // Looks the airframe and gains up in the compiled-in sets; prints what is wrong and false if not.
 [[nodiscard]] bool load_compiled(FcOptions& o, control::VehicleParams<float>& airframe, control::ControllerConfig& gains);
+
+// The parameter table's defaults (docs/parameters.md, "Table"): the compiled-in airframe and gains,
+// the command line's loop settings, the estimator's defaults with the site's gravity and
+// declination. windhover-fc starts from them; tools/param-reference documents them.
+[[nodiscard]] app::ParamSet param_defaults(const FcOptions& o, const control::VehicleParams<float>& airframe,
+                                           const control::ControllerConfig& gains);
 
 // The exit report on stderr: safety counters, loop timing, bus counters.
 template <typename Loop>

@@ -72,3 +72,14 @@ windhover_add_gtest(app_dna_test
   SOURCES dna_server_test.cpp dna_table_test.cpp dna_exchange_test.cpp
   LIBS windhover_app windhover_hal_memory windhover_hal_linux_params windhover_dronecan
   LABELS app)
+
+# The generated parameter reference (tools/param-reference): every parameter described once, the
+# units, the rows; and docs/parameters-reference.md equal to what the generator prints now.
+windhover_add_gtest(app_param_reference_test
+  SOURCES param_reference_test.cpp
+  LIBS windhover_param_reference
+  LABELS app)
+add_test(NAME app.param_reference_current
+  COMMAND sh ${PROJECT_SOURCE_DIR}/tools/param-reference/check_reference.sh $<TARGET_FILE:windhover-param-reference>
+          ${PROJECT_SOURCE_DIR}/docs/parameters-reference.md ${CMAKE_CURRENT_BINARY_DIR}/parameters-reference.md)
+set_tests_properties(app.param_reference_current PROPERTIES LABELS app TIMEOUT 60)

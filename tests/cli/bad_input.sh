@@ -5,7 +5,7 @@
 #
 # Each row of TABLE (tab-separated; '#' starts a comment line) is one run:
 #   program   a name below (sim, fc, plant, report, compare, candump, jitter, canping, dsdl, param, pilot,
-#             faultbridge, sil-flight, vcan-run, plot) or 'sh' (ARGS is a shell command line)
+#             faultbridge, sil-flight, vcan-run, plot, param-reference) or 'sh' (ARGS is a shell command line)
 #   args      shell words ('-' for none); leading NAME=VALUE words set the environment
 #   exit      the expected exit status
 #   message   a fixed string the program's stderr (or stdout) must contain
@@ -37,6 +37,7 @@ declare -A bin=(
   [canping]=$build/tools/canping/windhover-canping
   [faultbridge]=$build/tools/faultbridge/windhover-faultbridge
   [param]=$build/tools/param/windhover-param
+  [param-reference]=$build/tools/param-reference/windhover-param-reference
   [pilot]=$build/tools/pilot/windhover-pilot
   [sil-flight]=$root/tools/sil-flight
   [vcan-run]=$root/tools/vcan-run
