@@ -11,7 +11,6 @@
 // and RestartNode re-executes this binary with the same arguments once the loop has stopped.
 // Dynamic node ID allocation (docs/dna.md): with --dna-table the node serves Allocation requests
 // from that table, which is saved between two steps after every new entry (DnaService).
-#include <numbers>
 #include <sys/stat.h>
 #include <unistd.h>
 
