@@ -24,6 +24,7 @@ if(WINDHOVER_BUILD_SIL)
   add_subdirectory(compare)
   add_subdirectory(sil)
   add_subdirectory(baselines)
+  add_subdirectory(replay)
 endif()
 # libFuzzer targets (only with -DWINDHOVER_FUZZ=ON), bad input of every program, faults on the bus.
 add_subdirectory(fuzz)

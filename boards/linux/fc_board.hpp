@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "boards/linux/fc_step_inputs.hpp"
 #include "firmware/app/dna_server.hpp"
 #include "firmware/app/estimated_state.hpp"
 #include "firmware/app/fc_node.hpp"
@@ -22,21 +23,34 @@ using hal::posix::SocketCanPort;
 // With the dynamic node ID allocator (docs/dna.md), attached when --dna-table is given.
 using Node = app::FcNode<SocketCanPort, app::DnaServer>;
 
+// The estimator's inputs, the node's sensor queues, read through RecordedSensors (fc_step_inputs.hpp).
+using NodeSensors = fc::RecordedSensors<decltype(app::FcSensorQueues::imu), decltype(app::FcSensorQueues::baro),
+                                        decltype(app::FcSensorQueues::mag), decltype(app::FcSensorQueues::gnss),
+                                        decltype(app::FcSensorQueues::ext)>;
+
 // The state input: the plant's VehicleState as the node received it ...
 struct NodeState {
   Node* node;
   void service(std::uint64_t /*now_us*/) {}
   [[nodiscard]] bool latest(hal::StateSample& out) const { return node->latest(out); }
+  [[nodiscard]] const NodeSensors* recorded() const { return nullptr; }  // no estimator, no sensors
 };
 
 // ... or the on-board estimator on the node's sensor queues, with the ESC telemetry's rotor speeds.
-using NodeEstimator = app::EstimatedState<decltype(app::FcSensorQueues::imu), decltype(app::FcSensorQueues::baro),
-                                          decltype(app::FcSensorQueues::mag), decltype(app::FcSensorQueues::gnss),
-                                          decltype(app::FcSensorQueues::ext)>;
+// The estimator reads the queues through NodeSensors, which keeps each step's samples for the
+// ULog file (windhover-replay runs the estimator again on them: docs/ulog.md, "Replay").
+using NodeEstimator = app::EstimatedState<decltype(NodeSensors::imu), decltype(NodeSensors::baro),
+                                          decltype(NodeSensors::mag), decltype(NodeSensors::gnss),
+                                          decltype(NodeSensors::ext)>;
 struct EstimatorState {
   Node* node;
   NodeEstimator* estimator;
-  void service(std::uint64_t now_us) { estimator->service(now_us); }
+  NodeSensors* sensors;
+  void service(std::uint64_t now_us) {
+    sensors->begin_step();
+    estimator->service(now_us);
+  }
+  [[nodiscard]] const NodeSensors* recorded() const { return sensors; }
   [[nodiscard]] bool latest(hal::StateSample& out) const {
     if (!estimator->latest(out)) {
       return false;
@@ -127,22 +141,29 @@ class LockstepClock {
   std::uint64_t now_ns_{1'000'000'000ULL};
 };
 
+// The clock, state, arming and pilot inputs keep what they last handed the loop, so that each
+// step's inputs can be logged for windhover-replay (fc_step_inputs.hpp, docs/ulog.md "Replay").
 template <typename Clock, typename State = NodeState>
 struct FcBoard {
-  Clock clock;
-  State state;
+  fc::RecordingClock<Clock> clock;
+  fc::RecordingState<State> state;
   NodeEsc esc;
-  AutoArm arming;
+  fc::RecordingArming<AutoArm> arming;
   hal::posix::StreamTelemetry<app::TelemetryRecord>& telemetry;
   Node* node;
-  NodePilot pilot;
+  fc::RecordingPilot<NodePilot> pilot;
 
+  // The loop calls it right after reading the clock at the step's start.
   void service(std::uint64_t now_us) {
+    recorder.begin_step(*this);
     node->service(now_us);
-    state.service(now_us);
-    arming.update(now_us, armed_seen);
+    state.inner.service(now_us);
+    arming.inner.update(now_us, armed_seen);
   }
+  // What the last step read.
+  [[nodiscard]] fc::StepInputs inputs() const { return recorder.inputs(*this); }
   bool armed_seen{false};
+  fc::InputRecorder recorder{};
 };
 
 }  // namespace windhover::boards::linux_board

@@ -339,8 +339,8 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
   using Board = FcBoard<Clock, State>;
   static_assert(hal::FlightBoard<Board, app::TelemetryRecord>);
   // With --pilot rc the automatic arming is off: the pilot's switch arms (docs/pilot.md).
-  Board board{clock,     state, NodeEsc{&node}, AutoArm(o.arm && !o.pilot_rc, static_cast<std::uint64_t>(o.arm_after_s * 1e6)),
-              telemetry, &node, NodePilot{&node}};
+  const AutoArm arming(o.arm && !o.pilot_rc, static_cast<std::uint64_t>(o.arm_after_s * 1e6));
+  Board board{{clock}, {state}, NodeEsc{&node}, {arming}, telemetry, &node, {NodePilot{&node}}};
   auto loop =
       std::make_unique<app::FlightLoop<Board, missions::MissionPlayer>>(board, missions::MissionPlayer(o.mission));
   app::LoopConfig config = params.active().loop;
@@ -368,12 +368,16 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
     if (o.pilot_rc) {
       events.after_step(*loop, board.clock.now_ns() / 1000U, node);
     }
-    const bool flew = loop->last_check() == app::SampleCheck::kFresh && loop->safety().mode() == app::FlightMode::kArmed;
+    const bool flew = fc::flew(*loop);
     log.row(*loop, node.last_state_sequence(), flew);
-    if (ulog && flew) {
-      hal::StateSample flown;
-      (void)board.state.latest(flown);
-      ulog->step(*loop, node.last_state_sequence(), board.clock.now_ns() / 1000U, flown);
+    if (ulog) {
+      if (const NodeSensors* sensors = board.state.inner.recorded()) {
+        ulog->sensors(*sensors, board.recorder.start_ns);  // what the estimator took in this step
+      }
+      ulog->input(board.inputs());  // every step: windhover-replay feeds them back (docs/ulog.md)
+      if (flew) {
+        ulog->step(*loop, node.last_state_sequence(), board.clock.now_ns() / 1000U, board.state.last);
+      }
     }
     service_params(*loop, params, node, filter, storage);
     dna.after_step(board.clock.now_ns() / 1000U);
@@ -382,6 +386,13 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
   node.write(hal::EscCommand{});
   log.close();
   close_fc_ulog(ulog.get());
+  const NodeSensors* sensors = board.state.inner.recorded();
+  if (ulog && sensors != nullptr && sensors->unrecorded() > 0) {
+    std::fprintf(stderr,
+                 "windhover-fc: %llu sensor samples were not logged (more in one step than the log keeps): the "
+                 "ULog file does not replay the estimator\n",
+                 static_cast<unsigned long long>(sensors->unrecorded()));
+  }
   print_exit_report(*loop, node, can);
   dna.report();
   return 0;
@@ -604,8 +615,9 @@ int main(int argc, char** argv) {
       return 2;
     }
     app::FcSensorQueues& q = node.sensors();
-    static NodeEstimator estimator(filter, q.imu, q.baro, q.mag, q.gnss, q.ext);
-    const EstimatorState state{&node, &estimator};
+    static NodeSensors sensors{{&q.imu}, {&q.baro}, {&q.mag}, {&q.gnss}, {&q.ext}};
+    static NodeEstimator estimator(filter, sensors.imu, sensors.baro, sensors.mag, sensors.gnss, sensors.ext);
+    const EstimatorState state{&node, &estimator, &sensors};
     std::fprintf(stderr, "windhover-fc: flying on the on-board estimate (sensors from node %d, GNSS origin %s)\n",
                  o.sensor_node_id, o.gnss_origin ? "given" : "the first 3-D fix");
     if (o.lockstep) {

@@ -8,10 +8,18 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "firmware/app/safety.hpp"
+#include "firmware/app/state_check.hpp"
 #include "firmware/control/cascade.hpp"
 #include "hal/state_input.hpp"
 
 namespace windhover::fc {
+
+// Whether the step just run is one the CSV and windhover_fc_step log: armed, on a fresh state.
+template <typename Loop>
+[[nodiscard]] bool flew(const Loop& loop) {
+  return loop.last_check() == app::SampleCheck::kFresh && loop.safety().mode() == app::FlightMode::kArmed;
+}
 
 template <typename Loop, typename Visitor>
 void for_each_step_column(const Loop& loop, std::uint32_t seq, Visitor&& v) {

@@ -14,13 +14,17 @@ py=python3
 # Checks that need no bus run on the host after the guest is done, on files the guest copies into
 # WINDHOVER_SIL_KEEP (the guest's /tmp is the host's): the controller's ULog file of the lockstep
 # flight read by @foxglove/ulog, which is Node.js code better not run 50 times slower in an emulated
-# CPU.
+# CPU, and replayed by windhover-replay.
 host_checks() {  # KEEP_DIR
   local keep=$1 reader="$build/npm-ulog-reader"
   "$root/tests/log/install_reader.sh" "$reader" || { echo "FAIL: cannot install the ULog reader"; return 1; }
   WINDHOVER_NPM_PREFIX=$reader node "$root/tests/log/check_ulog.mjs" "$keep/fc_log.ulg" windhover_fc_step "$keep/fc_log.csv" \
     --time-column none --digits 7 --info sys_toolchain=windhover-fc --info clock=lockstep --min-params 191 ||
     { echo "FAIL: the controller's fc_log.ulg does not read back as its fc_log.csv (files kept in $keep)"; return 1; }
+  # The flight's logged inputs fed back through this build's flight loop reproduce every logged
+  # output bit for bit (docs/ulog.md, "Replay").
+  "$build/tools/replay/windhover-replay" "$keep/fc_log.ulg" ||
+    { echo "FAIL: the lockstep flight's fc_log.ulg does not replay bit-identically (files kept in $keep)"; return 1; }
 }
 
 if [ -z "${WINDHOVER_VCAN_RUN:-}" ]; then
