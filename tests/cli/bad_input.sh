@@ -4,7 +4,7 @@
 #   bad_input.sh BUILD_DIR TABLE.tsv
 #
 # Each row of TABLE (tab-separated; '#' starts a comment line) is one run:
-#   program   a name below (sim, fc, plant, report, compare, candump, jitter, canping, dsdl, param, pilot,
+#   program   a name below (sim, fc, plant, report, compare, candump, jitter, canping, dsdl, param, pilot, replay,
 #             faultbridge, sil-flight, vcan-run, plot, param-reference) or 'sh' (ARGS is a shell command line)
 #   args      shell words ('-' for none); leading NAME=VALUE words set the environment
 #   exit      the expected exit status
@@ -39,6 +39,7 @@ declare -A bin=(
   [param]=$build/tools/param/windhover-param
   [param-reference]=$build/tools/param-reference/windhover-param-reference
   [pilot]=$build/tools/pilot/windhover-pilot
+  [replay]=$build/tools/replay/windhover-replay
   [sil-flight]=$root/tools/sil-flight
   [vcan-run]=$root/tools/vcan-run
   [plot]=$root/tools/plot_figures.py
