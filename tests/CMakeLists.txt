@@ -31,3 +31,5 @@ add_subdirectory(faults)
 if(WINDHOVER_BUILD_SIL)
   add_subdirectory(cli)
 endif()
+# clang-format and clang-tidy, as .clang-format and .clang-tidy configure them.
+add_subdirectory(style)

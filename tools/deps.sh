@@ -10,7 +10,7 @@ windhover_packages() {
   local base="build-essential cmake libeigen3-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib"
   case "$set" in
     paper) echo "$base" ;;
-    tests) echo "$base can-utils user-mode-linux qemu-system-x86 busybox-static cpio xz-utils kmod iproute2 gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib g++-aarch64-linux-gnu qemu-system-arm qemu-user-static clang libclang-rt-14-dev valgrind slurm-wlm munge parallel" ;;
+    tests) echo "$base can-utils user-mode-linux qemu-system-x86 busybox-static cpio xz-utils kmod iproute2 gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib g++-aarch64-linux-gnu qemu-system-arm qemu-user-static clang libclang-rt-14-dev clang-format clang-tidy valgrind slurm-wlm munge parallel" ;;
     *) echo "deps.sh: unknown package set '$set' (use paper or tests)" >&2; return 2 ;;
   esac
 }
