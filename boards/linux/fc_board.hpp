@@ -46,12 +46,12 @@ struct EstimatorState {
   }
 };
 struct NodeEsc {
-  Node* node;
+  Node* node{nullptr};
   void write(const hal::EscCommand& c) const { node->write(c); }
 };
 // The pilot input: the RC node's RCInput as the node mapped it (docs/pilot.md).
 struct NodePilot {
-  Node* node;
+  Node* node{nullptr};
   [[nodiscard]] bool latest(hal::PilotSample& out) const { return node->latest_pilot(out); }
 };
 
@@ -134,7 +134,7 @@ struct FcBoard {
   NodeEsc esc;
   AutoArm arming;
   hal::posix::StreamTelemetry<app::TelemetryRecord>& telemetry;
-  Node* node;
+  Node* node{nullptr};
   NodePilot pilot;
 
   void service(std::uint64_t now_us) {

@@ -27,8 +27,11 @@ struct GeodeticOriginOption {
     v[i] = std::strtod(p, &end);
     const char want = i < 2 ? ',' : '\0';
     if (end == p || errno == ERANGE || !std::isfinite(v[i]) || *end != want) {
-      r.error = option + " expects LAT,LON,ALT (degrees north, degrees east, metres above sea level, e.g. "
-                         "47.397742,8.545594,488), got '" + text + "'";
+      r.error = option;
+      r.error += " expects LAT,LON,ALT (degrees north, degrees east, metres above sea level, e.g. "
+                 "47.397742,8.545594,488), got '";
+      r.error += text;
+      r.error += "'";
       return r;
     }
     p = end + 1;

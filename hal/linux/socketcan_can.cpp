@@ -21,7 +21,7 @@ namespace windhover::hal::posix {
 namespace {
 
 constexpr std::int64_t kNsPerUs = 1000;
-constexpr std::int64_t kNsPerS = 1000 * 1000 * 1000;
+constexpr std::int64_t kNsPerS = 1'000'000'000;
 
 std::int64_t to_ns(const timespec& t) {
   return static_cast<std::int64_t>(t.tv_sec) * kNsPerS + static_cast<std::int64_t>(t.tv_nsec);
