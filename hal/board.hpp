@@ -21,7 +21,8 @@ namespace windhover::hal {
 template <typename B, typename Record>
 concept FlightBoard = requires(B& board, std::uint64_t now_us) {
   { board.service(now_us) } -> std::same_as<void>;
-} && MonotonicClock<decltype(B::clock)> && StateInput<decltype(B::state)> && EscOutput<decltype(B::esc)> &&
-    ArmingInput<decltype(B::arming)> && TelemetrySink<decltype(B::telemetry), Record>;
+}
+&&MonotonicClock<decltype(B::clock)>&& StateInput<decltype(B::state)>&& EscOutput<decltype(B::esc)>&&
+    ArmingInput<decltype(B::arming)>&& TelemetrySink<decltype(B::telemetry), Record>;
 
 }  // namespace windhover::hal

@@ -12,8 +12,8 @@ namespace windhover::hal {
 
 struct CanErrorCounters {
   std::uint64_t tx_ok{0};
-  std::uint64_t tx_dropped{0};   // queue full: the frame was not sent
-  std::uint64_t tx_errors{0};    // the controller or the driver refused it
+  std::uint64_t tx_dropped{0};  // queue full: the frame was not sent
+  std::uint64_t tx_errors{0};   // the controller or the driver refused it
   std::uint64_t rx_ok{0};
   std::uint64_t rx_overflow{0};  // frames lost because the receive queue was full
   std::uint64_t rx_errors{0};    // malformed frames dropped, bus errors, failed reads

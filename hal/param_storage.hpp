@@ -25,10 +25,14 @@ enum class StorageResult : std::uint8_t {
 
 [[nodiscard]] inline const char* to_string(StorageResult r) {
   switch (r) {
-    case StorageResult::kOk: return "ok";
-    case StorageResult::kEmpty: return "nothing stored";
-    case StorageResult::kTooLarge: return "too large";
-    case StorageResult::kIoError: return "i/o error";
+    case StorageResult::kOk:
+      return "ok";
+    case StorageResult::kEmpty:
+      return "nothing stored";
+    case StorageResult::kTooLarge:
+      return "too large";
+    case StorageResult::kIoError:
+      return "i/o error";
   }
   return "?";
 }

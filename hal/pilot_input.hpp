@@ -41,6 +41,9 @@ concept PilotInput = requires(const P& input, PilotSample& out) {
 // A board with a pilot: FlightBoard plus a `pilot` member (hal/board.hpp). Boards without one
 // (the simulators, the STM32 image) fly missions only.
 template <typename B>
-concept HasPilotInput = requires(B& board) { board.pilot; } && PilotInput<decltype(B::pilot)>;
+concept HasPilotInput = requires(B& board) {
+  board.pilot;
+}
+&&PilotInput<decltype(B::pilot)>;
 
 }  // namespace windhover::hal

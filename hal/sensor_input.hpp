@@ -16,12 +16,12 @@ namespace windhover::hal {
 // (timestamp_us - dt_s, timestamp_us], as a delta-angle/delta-velocity IMU gives them; dt_s = 0
 // means "not given" and the estimator takes the difference of successive timestamps.
 struct ImuSample {
-  std::uint64_t timestamp_us{0};          // end of the integration interval (measurement time)
+  std::uint64_t timestamp_us{0};  // end of the integration interval (measurement time)
   std::uint32_t sequence{0};
-  bool valid{false};                      // the driver's flag (e.g. no bus error, data ready)
-  std::array<float, 3> gyro_rad_s{};      // body rates about x, y, z
-  std::array<float, 3> accel_m_s2{};      // specific force (body): +g on z when level at rest
-  float dt_s{0.0F};                       // integration interval; 0: not given
+  bool valid{false};                  // the driver's flag (e.g. no bus error, data ready)
+  std::array<float, 3> gyro_rad_s{};  // body rates about x, y, z
+  std::array<float, 3> accel_m_s2{};  // specific force (body): +g on z when level at rest
+  float dt_s{0.0F};                   // integration interval; 0: not given
 };
 
 // One barometer sample: static pressure and the sensor's temperature.
@@ -63,7 +63,7 @@ struct GnssSample {
 
 // One external pose sample (motion capture), already in the world frame.
 struct ExtPositionSample {
-  std::uint64_t timestamp_us{0};  // arrival at the board
+  std::uint64_t timestamp_us{0};         // arrival at the board
   std::uint64_t measurement_time_us{0};  // when the cameras saw the vehicle, <= timestamp_us
   std::uint32_t sequence{0};
   bool valid{false};

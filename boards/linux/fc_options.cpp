@@ -7,9 +7,9 @@
 #include <cstring>
 
 #include "firmware/app/settings.hpp"
-#include "hal/linux/option_values.hpp"
 #include "hal/linux/geodetic_option.hpp"
 #include "hal/linux/host_identity.hpp"
+#include "hal/linux/option_values.hpp"
 #include "windhover/compiled_settings.hpp"
 
 namespace windhover::boards::linux_board {
@@ -46,10 +46,14 @@ const app::SettingSet* find(const Sets& sets, const std::string& name) {
 
 const char* mission_name(missions::Mission m) {
   switch (m) {
-    case missions::Mission::kPaper: return "paper";
-    case missions::Mission::kHold: return "hold";
-    case missions::Mission::kStep: return "step";
-    case missions::Mission::kFigure8: return "figure8";
+    case missions::Mission::kPaper:
+      return "paper";
+    case missions::Mission::kHold:
+      return "hold";
+    case missions::Mission::kStep:
+      return "step";
+    case missions::Mission::kFigure8:
+      return "figure8";
   }
   return "?";
 }
@@ -135,16 +139,24 @@ FcOptions parse_fc_options(const std::vector<std::string>& args) {
       esc_rate_given = true;
     } else if (a == "--mission") {
       const std::string m = value();
-      if (m == "hold") o.mission = missions::Mission::kHold;
-      else if (m == "step") o.mission = missions::Mission::kStep;
-      else if (m == "figure8") o.mission = missions::Mission::kFigure8;
-      else if (m == "paper") o.mission = missions::Mission::kPaper;
-      else throw FcUsageError("--mission = '" + m + "' is not one of: hold, step, figure8, paper");
+      if (m == "hold")
+        o.mission = missions::Mission::kHold;
+      else if (m == "step")
+        o.mission = missions::Mission::kStep;
+      else if (m == "figure8")
+        o.mission = missions::Mission::kFigure8;
+      else if (m == "paper")
+        o.mission = missions::Mission::kPaper;
+      else
+        throw FcUsageError("--mission = '" + m + "' is not one of: hold, step, figure8, paper");
     } else if (a == "--mission-frame") {
       const std::string f = value();
-      if (f == "absolute") o.mission_frame = app::MissionFrame::kAbsolute;
-      else if (f == "arming") o.mission_frame = app::MissionFrame::kFromArming;
-      else throw FcUsageError("--mission-frame = '" + f + "' is not one of: absolute, arming");
+      if (f == "absolute")
+        o.mission_frame = app::MissionFrame::kAbsolute;
+      else if (f == "arming")
+        o.mission_frame = app::MissionFrame::kFromArming;
+      else
+        throw FcUsageError("--mission-frame = '" + f + "' is not one of: absolute, arming");
     } else if (a == "--lockstep") {
       o.lockstep = true;
     } else if (a == "--duration-s") {
@@ -207,9 +219,12 @@ FcOptions parse_fc_options(const std::vector<std::string>& args) {
       o.rc_node_id = whole(a, value(), 1, 127);
     } else if (a == "--rc-loss") {
       const std::string v = value();
-      if (v == "land") o.rc_loss = app::RcLossAction::kLand;
-      else if (v == "hold") o.rc_loss = app::RcLossAction::kHold;
-      else throw FcUsageError("--rc-loss = '" + v + "' is not one of: land, hold");
+      if (v == "land")
+        o.rc_loss = app::RcLossAction::kLand;
+      else if (v == "hold")
+        o.rc_loss = app::RcLossAction::kHold;
+      else
+        throw FcUsageError("--rc-loss = '" + v + "' is not one of: land, hold");
     } else if (a == "--rc-loss-timeout-s") {
       o.rc_loss_timeout_s = number(a, value(), 0.05, 10.0);
     } else if (a == "--telemetry-every") {
@@ -241,8 +256,9 @@ FcOptions parse_fc_options(const std::vector<std::string>& args) {
     throw FcUsageError("--dna-table and --param-file must name different files (both " + o.dna_table + ")");
   }
   if (o.pilot_rc && o.arm_given) {
-    throw FcUsageError("--no-arm and --arm-after-s belong to the automatic arming; with --pilot rc the pilot's "
-                       "switch arms");
+    throw FcUsageError(
+        "--no-arm and --arm-after-s belong to the automatic arming; with --pilot rc the pilot's "
+        "switch arms");
   }
   if (o.pilot_rc && (o.rc_node_id == o.node_id || o.rc_node_id == o.plant_node_id)) {
     throw FcUsageError("--rc-node-id " + std::to_string(o.rc_node_id) +

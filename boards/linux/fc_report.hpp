@@ -18,7 +18,8 @@ void print_exit_report(const Loop& loop, const Node& node, const SocketCanPort& 
   if (safety.mode() == app::FlightMode::kFailsafe) {
     std::fprintf(stderr, " (reason: %s)", app::to_string(safety.failsafe_reason()));
   }
-  std::fprintf(stderr, "\n  safety: %llu samples rejected, %llu repeated, %llu arm refusals (last: %s), %llu failsafes\n",
+  std::fprintf(stderr,
+               "\n  safety: %llu samples rejected, %llu repeated, %llu arm refusals (last: %s), %llu failsafes\n",
                static_cast<unsigned long long>(safety.counters().rejected_samples),
                static_cast<unsigned long long>(safety.counters().repeated_samples),
                static_cast<unsigned long long>(safety.counters().arm_refusals), app::to_string(safety.last_refusal()),
@@ -36,14 +37,15 @@ void print_exit_report(const Loop& loop, const Node& node, const SocketCanPort& 
                  static_cast<unsigned long long>(safety.counters().count(static_cast<app::ArmRefusal>(i))));
   }
   std::fprintf(stderr, "\n");
-  std::fprintf(stderr,
-               "  loop: execution us min/mean/p99/max %.1f/%.1f/%.1f/%.1f; period error us min/mean/p99/max "
-               "%.1f/%.1f/%.1f/%.1f; %llu overruns; rate windows %llu (%llu off by more than 1%%); dt guard %llu\n",
-               us(sup.execution().min_ns), sup.execution().mean_ns() / 1e3, us(sup.execution().histogram.quantile_ns(0.99)),
-               us(sup.execution().max_ns), us(sup.period_error().min_ns), sup.period_error().mean_ns() / 1e3,
-               us(sup.period_error().histogram.quantile_ns(0.99)), us(sup.period_error().max_ns),
-               static_cast<unsigned long long>(sup.overruns()), static_cast<unsigned long long>(sup.rate_windows()),
-               static_cast<unsigned long long>(sup.rate_violations()), static_cast<unsigned long long>(loop.dt_guard_trips()));
+  std::fprintf(
+      stderr,
+      "  loop: execution us min/mean/p99/max %.1f/%.1f/%.1f/%.1f; period error us min/mean/p99/max "
+      "%.1f/%.1f/%.1f/%.1f; %llu overruns; rate windows %llu (%llu off by more than 1%%); dt guard %llu\n",
+      us(sup.execution().min_ns), sup.execution().mean_ns() / 1e3, us(sup.execution().histogram.quantile_ns(0.99)),
+      us(sup.execution().max_ns), us(sup.period_error().min_ns), sup.period_error().mean_ns() / 1e3,
+      us(sup.period_error().histogram.quantile_ns(0.99)), us(sup.period_error().max_ns),
+      static_cast<unsigned long long>(sup.overruns()), static_cast<unsigned long long>(sup.rate_windows()),
+      static_cast<unsigned long long>(sup.rate_violations()), static_cast<unsigned long long>(loop.dt_guard_trips()));
   const app::FcNodeCounters& n = node.counters();
   std::fprintf(stderr, "  node: %llu states, %llu esc.Status, %llu RawCommand sent, %llu untrusted, %llu undecodable\n",
                static_cast<unsigned long long>(n.states), static_cast<unsigned long long>(n.esc_status),

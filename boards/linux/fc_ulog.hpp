@@ -33,7 +33,8 @@ class FcUlog {
   // Creates path; writes the header, information, parameters and the three topics' definitions
   // (their fields from the column lists, visited on `loop`). nullptr and error on failure.
   template <typename Loop>
-  static std::unique_ptr<FcUlog> open(const std::string& path, const std::vector<std::pair<std::string, std::string>>& info,
+  static std::unique_ptr<FcUlog> open(const std::string& path,
+                                      const std::vector<std::pair<std::string, std::string>>& info,
                                       const app::ParamTable& params, const Loop& loop, std::string& error) {
     auto sink = hal::posix::UlogFileSink::open(path, kRingBytes, error);
     if (!sink) return nullptr;
@@ -48,8 +49,8 @@ class FcUlog {
     FieldList state;
     for_each_state_column(hal::StateSample{}, state);
     log->state_topic_ = w.add_topic("windhover_fc_state", state.fields);
-    log->timing_topic_ = w.add_topic("windhover_fc_timing",
-                                     "uint64_t timestamp;uint32_t execution_ns;uint32_t overruns;uint32_t rate_violations;");
+    log->timing_topic_ = w.add_topic(
+        "windhover_fc_timing", "uint64_t timestamp;uint32_t execution_ns;uint32_t overruns;uint32_t rate_violations;");
     ok = w.begin_data() && ok;
     if (!ok || log->step_topic_ < 0 || log->state_topic_ < 0 || log->timing_topic_ < 0) {
       error = "cannot write the definitions of " + path + " (" + std::to_string(w.counters().malformed) + " malformed)";

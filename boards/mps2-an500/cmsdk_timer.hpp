@@ -11,9 +11,9 @@
 namespace windhover::boards::mps2 {
 
 struct CmsdkTimerRegisters {
-  cortex_m::Reg32 CTRL;    // 0x00: EN bit 0, external input enable bit 1, external clock bit 2, IRQ enable bit 3
-  cortex_m::Reg32 VALUE;   // 0x04: current value (counts down)
-  cortex_m::Reg32 RELOAD;  // 0x08
+  cortex_m::Reg32 CTRL;       // 0x00: EN bit 0, external input enable bit 1, external clock bit 2, IRQ enable bit 3
+  cortex_m::Reg32 VALUE;      // 0x04: current value (counts down)
+  cortex_m::Reg32 RELOAD;     // 0x08
   cortex_m::Reg32 INTSTATUS;  // 0x0C: read status, write 1 to clear
 };
 

@@ -19,7 +19,7 @@ class Console {
   // Fixed point with `decimals` digits after the point.
   Console& fixed(double value, int decimals);
   Console& pad_to(std::size_t column);  // spaces up to this column of the current line
-  void end_line();  // appends '\n' and writes the line
+  void end_line();                      // appends '\n' and writes the line
 
  private:
   void put(char c);

@@ -13,7 +13,7 @@ namespace windhover::boards::mps2 {
 enum class SemihostingOp : std::uint32_t {
   kOpen = 0x01,
   kClose = 0x02,
-  kWrite0 = 0x04,   // null-terminated string to the console
+  kWrite0 = 0x04,  // null-terminated string to the console
   kWrite = 0x05,
   kRead = 0x06,
   kGetCmdline = 0x15,

@@ -38,9 +38,8 @@ namespace windhover::boards::stm32h743 {
 
 using FlightNode = app::FcNode<FdcanPort>;
 using Imu = Icm42688<SpiPort, CycleDelay>;
-using BoardEstimator =
-    app::EstimatedState<Imu, decltype(app::FcSensorQueues::baro), decltype(app::FcSensorQueues::mag),
-                        decltype(app::FcSensorQueues::gnss), decltype(app::FcSensorQueues::ext)>;
+using BoardEstimator = app::EstimatedState<Imu, decltype(app::FcSensorQueues::baro), decltype(app::FcSensorQueues::mag),
+                                           decltype(app::FcSensorQueues::gnss), decltype(app::FcSensorQueues::ext)>;
 
 // Board::kVehicleState: the plant's state as the node received it.
 struct NodeStateInput {

@@ -54,8 +54,8 @@ class DnaServer {
  public:
   using Allocation = dronecan::DynamicNodeIdAllocation;
   static constexpr std::uint64_t kFollowupTimeoutUs = Allocation::kFollowupTimeoutMs * 1000ULL;
-  static constexpr std::uint8_t kRequestBytes = Allocation::kMaxLengthOfUniqueIdInRequest;  // 6
-  static constexpr std::uint8_t kLastStageBytes = kUniqueIdBytes - std::size_t{2} * kRequestBytes;       // 4
+  static constexpr std::uint8_t kRequestBytes = Allocation::kMaxLengthOfUniqueIdInRequest;          // 6
+  static constexpr std::uint8_t kLastStageBytes = kUniqueIdBytes - std::size_t{2} * kRequestBytes;  // 4
 
   explicit DnaServer(std::uint8_t own_node_id) : own_node_id_(own_node_id) {}
 

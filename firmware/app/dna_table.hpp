@@ -126,7 +126,6 @@ enum class DnaRecordStatus : std::uint8_t {
   return "?";
 }
 
-
 // Serialises `table` into `out`; returns the record's size, 0 if `out` is too small.
 [[nodiscard]] inline std::size_t encode_dna_record(const DnaTable& table, std::span<std::uint8_t> out) {
   const std::size_t n = table.size();

@@ -114,8 +114,8 @@ class NodeCore {
 
   // Answers a GetNodeInfo request addressed to us; true if `t` was one.
   bool handle_get_node_info(const dronecan::RxTransfer& t) {
-    if (t.kind != dronecan::TransferKind::kServiceRequest || t.data_type_id != dronecan::GetNodeInfoRequest::kDataTypeId ||
-        t.destination_node_id != identity_.node_id) {
+    if (t.kind != dronecan::TransferKind::kServiceRequest ||
+        t.data_type_id != dronecan::GetNodeInfoRequest::kDataTypeId || t.destination_node_id != identity_.node_id) {
       return false;
     }
     dronecan::GetNodeInfoResponse response;

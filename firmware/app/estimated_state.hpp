@@ -40,7 +40,8 @@ class FreezeDetector {
   // True if the sample may be fused.
   bool accept(const Readings& readings, std::uint64_t t_us) {
     // Bit-identical is the point (above): -0 against +0 or two NaNs of one payload compare as they are.
-    if (have_ && std::memcmp(&readings, &last_, sizeof(Readings)) == 0) {  // NOLINT(bugprone-suspicious-memory-comparison)
+    if (have_ &&
+        std::memcmp(&readings, &last_, sizeof(Readings)) == 0) {  // NOLINT(bugprone-suspicious-memory-comparison)
       if (t_us - changed_us_ >= stuck_time_us_) {
         if (!frozen_) {
           ++freezes_;

@@ -24,10 +24,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <optional>
 #include <string_view>
-#include <cstdint>
 #include <type_traits>
 
 #include "firmware/app/dronecan_node.hpp"
@@ -52,19 +52,19 @@ namespace windhover::app {
 
 struct FcNodeConfig {
   NodeIdentity identity{10, "org.windhover.fc", 0, 1};
-  std::uint8_t state_source_node_id{20};  // the node whose VehicleState is flown on
-  std::uint8_t esc_node_id{20};           // the node whose esc.Status is believed
-  float esc_rate_hz{400.0F};              // RawCommand rate; every write() when >= the loop rate
+  std::uint8_t state_source_node_id{20};            // the node whose VehicleState is flown on
+  std::uint8_t esc_node_id{20};                     // the node whose esc.Status is believed
+  float esc_rate_hz{400.0F};                        // RawCommand rate; every write() when >= the loop rate
   std::uint64_t esc_telemetry_timeout_us{100'000};  // older rpm is not used
-  bool use_frame_timestamps{true};        // state time = reception of its first frame (real time);
-                                          // false: the time service() was given (lockstep)
-  std::uint8_t sensor_node_id{20};        // the node whose sensor messages are taken
-  std::uint64_t gnss_delay_us{110'000};   // fix time = arrival - this (EKF2_GPS_DELAY's role)
-  std::uint64_t ext_delay_us{10'000};     // pose time = arrival - this (EKF2_EV_DELAY's role)
-  GeodeticOrigin gnss_origin{};           // the local frame's origin ...
-  bool gnss_origin_set{false};            // ... or, when not set, the first 3-D fix
-  std::uint8_t rc_node_id{0};             // the RC receiver whose RCInput is flown on (0: none)
-  RcMapping rc_mapping{};                 // which channel is which, and their ranges
+  bool use_frame_timestamps{true};                  // state time = reception of its first frame (real time);
+                                                    // false: the time service() was given (lockstep)
+  std::uint8_t sensor_node_id{20};                  // the node whose sensor messages are taken
+  std::uint64_t gnss_delay_us{110'000};             // fix time = arrival - this (EKF2_GPS_DELAY's role)
+  std::uint64_t ext_delay_us{10'000};               // pose time = arrival - this (EKF2_EV_DELAY's role)
+  GeodeticOrigin gnss_origin{};                     // the local frame's origin ...
+  bool gnss_origin_set{false};                      // ... or, when not set, the first 3-D fix
+  std::uint8_t rc_node_id{0};                       // the RC receiver whose RCInput is flown on (0: none)
+  RcMapping rc_mapping{};                           // which channel is which, and their ranges
 };
 
 struct FcNodeCounters {
@@ -129,8 +129,8 @@ class FcNode {
   static constexpr std::int64_t kOpcodeErrorNotDisarmed = 1;
   static constexpr std::int64_t kOpcodeErrorUnknownOpcode = 2;
   static constexpr std::int64_t kOpcodeErrorBusy = 3;
-  static constexpr std::int64_t kOpcodeErrorStorage = 4;     // the storage refused (the board logs why)
-  static constexpr std::int64_t kOpcodeErrorNoStorage = 5;   // nothing is persisted (no --param-file)
+  static constexpr std::int64_t kOpcodeErrorStorage = 4;    // the storage refused (the board logs why)
+  static constexpr std::int64_t kOpcodeErrorNoStorage = 5;  // nothing is persisted (no --param-file)
 
   FcNode(Can& can, const FcNodeConfig& config)
       : can_(can), config_(config), core_(can, config.identity), receiver_(receiver_config(config)) {
@@ -159,7 +159,8 @@ class FcNode {
       }
     }
     (void)receiver_.expire(now_us);
-    core_.maybe_publish_node_status(now_us, dronecan::NodeStatus::kHealthOk, static_cast<std::uint16_t>(armed_ ? 1 : 0));
+    core_.maybe_publish_node_status(now_us, dronecan::NodeStatus::kHealthOk,
+                                    static_cast<std::uint16_t>(armed_ ? 1 : 0));
     if (now_us >= next_arming_us_) {
       publish_arming_status();
     }
@@ -260,7 +261,8 @@ class FcNode {
   // An Allocation message to the allocator, and its reply to the bus; true if `t` was one
   // (without an allocator they are dropped, not counted: a node asking for an ID is no error).
   bool take_allocation(const dronecan::RxTransfer& t, std::uint64_t wall_us) {
-    if (t.kind != dronecan::TransferKind::kMessage || t.data_type_id != dronecan::DynamicNodeIdAllocation::kDataTypeId) {
+    if (t.kind != dronecan::TransferKind::kMessage ||
+        t.data_type_id != dronecan::DynamicNodeIdAllocation::kDataTypeId) {
       return false;
     }
     if constexpr (kHasAllocator) {
@@ -408,7 +410,8 @@ class FcNode {
                                            static_cast<double>(m.height_msl_mm) * 1e-3});
         }
         hal::GnssSample s;
-        if (!from_fix2(m, plane_, time_us, config_.gnss_delay_us, static_cast<std::uint32_t>(counters_.gnss_fixes), s)) {
+        if (!from_fix2(m, plane_, time_us, config_.gnss_delay_us, static_cast<std::uint32_t>(counters_.gnss_fixes),
+                       s)) {
           ++counters_.unusable_sensor_data;
           return;
         }
@@ -559,10 +562,13 @@ class FcNode {
 
   static dronecan::ParamValue to_param_value(ParamKind kind, double v) {
     switch (kind) {
-      case ParamKind::kReal: return dronecan::ParamValue::of_real(static_cast<float>(v));
-      case ParamKind::kBoolean: return dronecan::ParamValue::of_boolean(v != 0.0);
+      case ParamKind::kReal:
+        return dronecan::ParamValue::of_real(static_cast<float>(v));
+      case ParamKind::kBoolean:
+        return dronecan::ParamValue::of_boolean(v != 0.0);
       case ParamKind::kInteger:
-      case ParamKind::kChoice: return dronecan::ParamValue::of_integer(static_cast<std::int64_t>(v));
+      case ParamKind::kChoice:
+        return dronecan::ParamValue::of_integer(static_cast<std::int64_t>(v));
     }
     return dronecan::ParamValue::empty();
   }

@@ -67,7 +67,7 @@ namespace windhover::app {
 // step), and no reference whose lifetime the loop would depend on. The flight firmware thereby
 // links no mission it is not given.
 template <typename Board, typename MissionT>
-  requires hal::FlightBoard<Board, TelemetryRecord> && MissionSource<MissionT>
+requires hal::FlightBoard<Board, TelemetryRecord> && MissionSource<MissionT>
 class FlightLoop {
  public:
   explicit FlightLoop(Board& board, MissionT mission = MissionT{}) : board_(board), mission_(mission) {}
@@ -108,7 +108,8 @@ class FlightLoop {
       return control::ConfigIssue{};
     }
     if (safety_.mode() != FlightMode::kDisarmed) {
-      return control::ConfigIssue::make("loop", 0.0, 0.0, 0.0, "not disarmed: configure() would reset the safety monitor");
+      return control::ConfigIssue::make("loop", 0.0, 0.0, 0.0,
+                                        "not disarmed: configure() would reset the safety monitor");
     }
     LoopConfig c = loop;
     c.mission_frame = config_.mission_frame;
@@ -369,7 +370,8 @@ class FlightLoop {
   // The thrust the controller would command on the first armed step, over the weight: a dry run
   // of one step from the reset state (the estimates are reset again when arming goes through).
   // With a pilot the first setpoint is where the vehicle is (the hold, or the mission moved there).
-  float thrust_demand_ratio_at_arming(const hal::StateSample& sample, const std::array<float, 3>& offset_m, bool pilot) {
+  float thrust_demand_ratio_at_arming(const hal::StateSample& sample, const std::array<float, 3>& offset_m,
+                                      bool pilot) {
     cascade_.reset();
     control::Setpoint first = shifted(mission_.first_setpoint(), offset_m);
     if (pilot) {

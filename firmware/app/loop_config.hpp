@@ -12,8 +12,8 @@
 namespace windhover::app {
 
 struct LoopConfig {
-  float rate_hz{1000.0F};            // fixed control rate, 100 Hz to 8 kHz
-  float stale_limit_periods{3.0F};   // a state older than this many periods is stale
+  float rate_hz{1000.0F};           // fixed control rate, 100 Hz to 8 kHz
+  float stale_limit_periods{3.0F};  // a state older than this many periods is stale
   SafetyConfig safety{};
   StateLimits limits{};
   // Where the mission source's origin is (setpoint_source.hpp). The mission itself is not

@@ -53,15 +53,24 @@ inline constexpr std::size_t kParamRecordStatusCount = 9;
 
 [[nodiscard]] inline const char* to_string(ParamRecordStatus s) {
   switch (s) {
-    case ParamRecordStatus::kOk: return "ok";
-    case ParamRecordStatus::kTruncated: return "truncated (shorter than its header says)";
-    case ParamRecordStatus::kOversized: return "longer than its header says";
-    case ParamRecordStatus::kNotAParamRecord: return "not a Windhover parameter file (no WHPR magic)";
-    case ParamRecordStatus::kUnsupportedVersion: return "written in another format version";
-    case ParamRecordStatus::kCrcMismatch: return "corrupted (CRC mismatch)";
-    case ParamRecordStatus::kCountMismatch: return "from another build (another number of parameters)";
-    case ParamRecordStatus::kNamesMismatch: return "from another build (other parameter names)";
-    case ParamRecordStatus::kValueRejected: return "holds a value the configuration check refuses";
+    case ParamRecordStatus::kOk:
+      return "ok";
+    case ParamRecordStatus::kTruncated:
+      return "truncated (shorter than its header says)";
+    case ParamRecordStatus::kOversized:
+      return "longer than its header says";
+    case ParamRecordStatus::kNotAParamRecord:
+      return "not a Windhover parameter file (no WHPR magic)";
+    case ParamRecordStatus::kUnsupportedVersion:
+      return "written in another format version";
+    case ParamRecordStatus::kCrcMismatch:
+      return "corrupted (CRC mismatch)";
+    case ParamRecordStatus::kCountMismatch:
+      return "from another build (another number of parameters)";
+    case ParamRecordStatus::kNamesMismatch:
+      return "from another build (other parameter names)";
+    case ParamRecordStatus::kValueRejected:
+      return "holds a value the configuration check refuses";
   }
   return "?";
 }
@@ -72,7 +81,6 @@ struct ParamRecordCounters {
   void add(ParamRecordStatus s) { ++by_status[static_cast<std::size_t>(s)]; }
   [[nodiscard]] std::uint32_t count(ParamRecordStatus s) const { return by_status[static_cast<std::size_t>(s)]; }
 };
-
 
 // Serialises `set` (normally the table's staged set: what a get shows) into `out`; returns the
 // record's size, 0 if `out` is too small.
@@ -91,8 +99,9 @@ struct ParamRecordCounters {
   detail::put_le(out, 8, table.names_hash(), 8);
   for (std::size_t i = 0; i < n; ++i) {
     const double v = ParamTable::read(set, i);
-    const std::uint32_t word = table.info(i).kind == ParamKind::kReal ? std::bit_cast<std::uint32_t>(static_cast<float>(v))
-                                                                      : static_cast<std::uint32_t>(v);
+    const std::uint32_t word = table.info(i).kind == ParamKind::kReal
+                                   ? std::bit_cast<std::uint32_t>(static_cast<float>(v))
+                                   : static_cast<std::uint32_t>(v);
     detail::put_le(out, kParamRecordHeaderBytes + 4 * i, word, 4);
   }
   const std::size_t body = size - kParamRecordCrcBytes;
@@ -147,7 +156,8 @@ struct ParamRecordResult {
   for (std::size_t i = 0; i < count; ++i) {
     const auto word = static_cast<std::uint32_t>(detail::get_le(in, kParamRecordHeaderBytes + 4 * i, 4));
     const ParamInfo& p = table.info(i);
-    const double v = p.kind == ParamKind::kReal ? static_cast<double>(std::bit_cast<float>(word)) : static_cast<double>(word);
+    const double v =
+        p.kind == ParamKind::kReal ? static_cast<double>(std::bit_cast<float>(word)) : static_cast<double>(word);
     r.issue = control::check_range(p.key(), v, p.min, p.max);
     if (!r.issue.ok()) {
       return fail(ParamRecordStatus::kValueRejected);

@@ -76,20 +76,26 @@ struct ParamInfo {
 enum class ParamSetStatus : std::uint8_t {
   kOk = 0,
   kNoSuchParameter,
-  kWrongType,            // e.g. a real for an integer, a string for anything
-  kOutOfRange,           // outside the list's [min, max] (the loader's check_range)
-  kInvalidCombination,   // in range, but the whole-configuration validate() refuses it
-  kRefusedWhileArmed,    // a kWhileDisarmed setting while the loop is armed or failed safe
+  kWrongType,           // e.g. a real for an integer, a string for anything
+  kOutOfRange,          // outside the list's [min, max] (the loader's check_range)
+  kInvalidCombination,  // in range, but the whole-configuration validate() refuses it
+  kRefusedWhileArmed,   // a kWhileDisarmed setting while the loop is armed or failed safe
 };
 
 [[nodiscard]] inline const char* to_string(ParamSetStatus s) {
   switch (s) {
-    case ParamSetStatus::kOk: return "ok";
-    case ParamSetStatus::kNoSuchParameter: return "no such parameter";
-    case ParamSetStatus::kWrongType: return "wrong type";
-    case ParamSetStatus::kOutOfRange: return "out of range";
-    case ParamSetStatus::kInvalidCombination: return "refused by the configuration check";
-    case ParamSetStatus::kRefusedWhileArmed: return "refused while armed";
+    case ParamSetStatus::kOk:
+      return "ok";
+    case ParamSetStatus::kNoSuchParameter:
+      return "no such parameter";
+    case ParamSetStatus::kWrongType:
+      return "wrong type";
+    case ParamSetStatus::kOutOfRange:
+      return "out of range";
+    case ParamSetStatus::kInvalidCombination:
+      return "refused by the configuration check";
+    case ParamSetStatus::kRefusedWhileArmed:
+      return "refused while armed";
   }
   return "?";
 }

@@ -21,20 +21,25 @@ enum class RcLossAction : std::uint8_t { kLand = 0, kHold = 1 };
 
 // What the vehicle flies while armed with a pilot.
 enum class PilotMode : std::uint8_t {
-  kNone = 0,        // no pilot (the mission source from arming), or disarmed
-  kPositionHold = 1,// sticks move the hold point (mode switch low or middle)
-  kMission = 2,     // the mission source, started where the vehicle is (mode switch high)
-  kRcLossLand = 3,  // RC lost: descend at land_speed_m_s where it is, disarm on touchdown
-  kRcLossHold = 4,  // RC lost: hold where it is
+  kNone = 0,          // no pilot (the mission source from arming), or disarmed
+  kPositionHold = 1,  // sticks move the hold point (mode switch low or middle)
+  kMission = 2,       // the mission source, started where the vehicle is (mode switch high)
+  kRcLossLand = 3,    // RC lost: descend at land_speed_m_s where it is, disarm on touchdown
+  kRcLossHold = 4,    // RC lost: hold where it is
 };
 
 [[nodiscard]] inline const char* to_string(PilotMode m) {
   switch (m) {
-    case PilotMode::kNone: return "none";
-    case PilotMode::kPositionHold: return "position hold";
-    case PilotMode::kMission: return "mission";
-    case PilotMode::kRcLossLand: return "rc-loss land";
-    case PilotMode::kRcLossHold: return "rc-loss hold";
+    case PilotMode::kNone:
+      return "none";
+    case PilotMode::kPositionHold:
+      return "position hold";
+    case PilotMode::kMission:
+      return "mission";
+    case PilotMode::kRcLossLand:
+      return "rc-loss land";
+    case PilotMode::kRcLossHold:
+      return "rc-loss hold";
   }
   return "?";
 }
@@ -50,15 +55,15 @@ struct PilotConfig {
   float arm_max_throttle{0.1F};          // arming needs the throttle at or below this
   float rc_loss_timeout_s{0.5F};         // no usable RCInput this long: RC lost (PX4 COM_RC_LOSS_T 0.5 s)
   RcLossAction rc_loss_action{RcLossAction::kLand};
-  float land_speed_m_s{0.7F};            // RC-loss descent (PX4 MPC_LAND_SPEED 0.7 m/s)
+  float land_speed_m_s{0.7F};  // RC-loss descent (PX4 MPC_LAND_SPEED 0.7 m/s)
   // Land detector: descent asked for (throttle at or below arm_max_throttle in position hold, or
   // the RC-loss land), thrust demand below land_max_thrust_ratio x weight and vertical speed below
   // land_max_speed_m_s, all held together for land_time_s (after a climb was asked for since
   // arming) or preflight_disarm_s (never asked for one: armed and left on the ground).
   float land_max_thrust_ratio{0.5F};
-  float land_max_speed_m_s{0.25F};       // PX4 LNDMC_Z_VEL_MAX 0.25 m/s
-  float land_time_s{2.0F};               // PX4 COM_DISARM_LAND 2 s (its 1 s detector inside)
-  float preflight_disarm_s{10.0F};       // PX4 COM_DISARM_PRFLT 10 s, ArduPilot DISARM_DELAY 10 s
+  float land_max_speed_m_s{0.25F};  // PX4 LNDMC_Z_VEL_MAX 0.25 m/s
+  float land_time_s{2.0F};          // PX4 COM_DISARM_LAND 2 s (its 1 s detector inside)
+  float preflight_disarm_s{10.0F};  // PX4 COM_DISARM_PRFLT 10 s, ArduPilot DISARM_DELAY 10 s
 };
 
 template <typename Config, typename F>
@@ -145,7 +150,9 @@ class PilotLink {
   [[nodiscard]] hal::ArmRequest request() const { return request_; }
   // The last usable sample (what the sticks said).
   [[nodiscard]] const hal::PilotSample& sample() const { return sample_; }
-  [[nodiscard]] bool throttle_low(const PilotConfig& c) const { return usable_ && sample_.throttle <= c.arm_max_throttle; }
+  [[nodiscard]] bool throttle_low(const PilotConfig& c) const {
+    return usable_ && sample_.throttle <= c.arm_max_throttle;
+  }
 
  private:
   hal::PilotSample sample_{};
@@ -171,8 +178,8 @@ class LandDetector {
   bool update(std::uint64_t now_us, bool descent_asked, bool climb_asked, float thrust_ratio, float vertical_speed_m_s,
               const PilotConfig& c) {
     climb_asked_ = climb_asked_ || climb_asked;
-    const bool condition = descent_asked && thrust_ratio < c.land_max_thrust_ratio &&
-                           std::fabs(vertical_speed_m_s) < c.land_max_speed_m_s;
+    const bool condition =
+        descent_asked && thrust_ratio < c.land_max_thrust_ratio && std::fabs(vertical_speed_m_s) < c.land_max_speed_m_s;
     if (!condition) {
       holding_ = false;
       return false;

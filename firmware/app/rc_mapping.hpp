@@ -17,7 +17,7 @@ struct RcChannel {
   float min_us{1000.0F};
   float centre_us{1500.0F};
   float max_us{2000.0F};
-  bool reversed{false};     // max_us means stick left/back/down (or switch low)
+  bool reversed{false};  // max_us means stick left/back/down (or switch low)
 };
 
 // Defaults: AETR on channels 1-4 (ArduPilot's RCMAP_ROLL/PITCH/THROTTLE/YAW = 1/2/3/4), the arm
@@ -52,12 +52,12 @@ void for_each_rc_field(Config& c, F&& f) {
                             "rc.roll.reversed", c.roll, f);
   for_each_rc_channel_field("rc.pitch.channel", "rc.pitch.min_us", "rc.pitch.centre_us", "rc.pitch.max_us",
                             "rc.pitch.reversed", c.pitch, f);
-  for_each_rc_channel_field("rc.throttle.channel", "rc.throttle.min_us", "rc.throttle.centre_us",
-                            "rc.throttle.max_us", "rc.throttle.reversed", c.throttle, f);
-  for_each_rc_channel_field("rc.yaw.channel", "rc.yaw.min_us", "rc.yaw.centre_us", "rc.yaw.max_us",
-                            "rc.yaw.reversed", c.yaw, f);
-  for_each_rc_channel_field("rc.arm.channel", "rc.arm.min_us", "rc.arm.centre_us", "rc.arm.max_us",
-                            "rc.arm.reversed", c.arm, f);
+  for_each_rc_channel_field("rc.throttle.channel", "rc.throttle.min_us", "rc.throttle.centre_us", "rc.throttle.max_us",
+                            "rc.throttle.reversed", c.throttle, f);
+  for_each_rc_channel_field("rc.yaw.channel", "rc.yaw.min_us", "rc.yaw.centre_us", "rc.yaw.max_us", "rc.yaw.reversed",
+                            c.yaw, f);
+  for_each_rc_channel_field("rc.arm.channel", "rc.arm.min_us", "rc.arm.centre_us", "rc.arm.max_us", "rc.arm.reversed",
+                            c.arm, f);
   for_each_rc_channel_field("rc.mode.channel", "rc.mode.min_us", "rc.mode.centre_us", "rc.mode.max_us",
                             "rc.mode.reversed", c.mode, f);
   f("rc.valid_min_us", c.valid_min_us, 0.0, 4095.0);
@@ -111,7 +111,8 @@ namespace detail {
 // A stick's value in [-1, 1]: 0 at centre_us, +-1 at max_us/min_us (each side scaled on its own,
 // so an off-centre trim still reaches both ends), clamped.
 [[nodiscard]] inline float normalised_stick(float us, const RcChannel& c) {
-  float v = us >= c.centre_us ? (us - c.centre_us) / (c.max_us - c.centre_us) : (us - c.centre_us) / (c.centre_us - c.min_us);
+  float v =
+      us >= c.centre_us ? (us - c.centre_us) / (c.max_us - c.centre_us) : (us - c.centre_us) / (c.centre_us - c.min_us);
   v = v > 1.0F ? 1.0F : (v < -1.0F ? -1.0F : v);
   return c.reversed ? -v : v;
 }

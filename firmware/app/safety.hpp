@@ -35,39 +35,51 @@ enum class FailsafeReason : std::uint8_t { kNone = 0, kStateStale = 1, kStateRej
 
 enum class ArmRefusal : std::uint8_t {
   kNone = 0,
-  kNoFreshState = 1,     // no sample, stale, or repeated
-  kStateRejected = 2,    // not valid, not finite or out of range
-  kThrustTooHigh = 3,    // the controller would start with more than the allowed thrust
-  kInFailsafe = 4,       // disarm first
-  kThrottleNotLow = 5,   // a pilot's throttle stick is not at its bottom (docs/pilot.md, "Arming")
+  kNoFreshState = 1,    // no sample, stale, or repeated
+  kStateRejected = 2,   // not valid, not finite or out of range
+  kThrustTooHigh = 3,   // the controller would start with more than the allowed thrust
+  kInFailsafe = 4,      // disarm first
+  kThrottleNotLow = 5,  // a pilot's throttle stick is not at its bottom (docs/pilot.md, "Arming")
 };
 
 [[nodiscard]] inline const char* to_string(FlightMode m) {
   switch (m) {
-    case FlightMode::kDisarmed: return "disarmed";
-    case FlightMode::kArmed: return "armed";
-    case FlightMode::kFailsafe: return "failsafe";
+    case FlightMode::kDisarmed:
+      return "disarmed";
+    case FlightMode::kArmed:
+      return "armed";
+    case FlightMode::kFailsafe:
+      return "failsafe";
   }
   return "?";
 }
 
 [[nodiscard]] inline const char* to_string(FailsafeReason r) {
   switch (r) {
-    case FailsafeReason::kNone: return "none";
-    case FailsafeReason::kStateStale: return "state stale";
-    case FailsafeReason::kStateRejected: return "state rejected";
+    case FailsafeReason::kNone:
+      return "none";
+    case FailsafeReason::kStateStale:
+      return "state stale";
+    case FailsafeReason::kStateRejected:
+      return "state rejected";
   }
   return "?";
 }
 
 [[nodiscard]] inline const char* to_string(ArmRefusal r) {
   switch (r) {
-    case ArmRefusal::kNone: return "none";
-    case ArmRefusal::kNoFreshState: return "no fresh state";
-    case ArmRefusal::kStateRejected: return "state rejected";
-    case ArmRefusal::kThrustTooHigh: return "thrust demand too high";
-    case ArmRefusal::kInFailsafe: return "in failsafe";
-    case ArmRefusal::kThrottleNotLow: return "throttle not low";
+    case ArmRefusal::kNone:
+      return "none";
+    case ArmRefusal::kNoFreshState:
+      return "no fresh state";
+    case ArmRefusal::kStateRejected:
+      return "state rejected";
+    case ArmRefusal::kThrustTooHigh:
+      return "thrust demand too high";
+    case ArmRefusal::kInFailsafe:
+      return "in failsafe";
+    case ArmRefusal::kThrottleNotLow:
+      return "throttle not low";
   }
   return "?";
 }
@@ -77,7 +89,7 @@ struct SafetyConfig {
   // nor break the run, so each bad sample counts once however many steps see it. An earlier stop
   // than the time rule when the state stream is as fast as the loop; never a later one.
   std::uint32_t invalid_limit_steps{3};
-  float arm_max_thrust_ratio{1.5F};      // thrust demand at arming <= this x weight
+  float arm_max_thrust_ratio{1.5F};  // thrust demand at arming <= this x weight
 };
 
 inline constexpr std::size_t kSampleCheckCount = static_cast<std::size_t>(SampleCheck::kOutOfRange) + 1U;

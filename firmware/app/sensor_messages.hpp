@@ -120,8 +120,9 @@ namespace windhover::app {
 [[nodiscard]] inline dronecan::GnssFix2 to_fix2(const hal::GnssSample& s, const LocalTangentPlane& plane) {
   dronecan::GnssFix2 m;
   m.timestamp_usec = s.fix_time_us;
-  const std::array<double, 3> geo = plane.to_geodetic(
-      {static_cast<double>(s.position_m[0]), static_cast<double>(s.position_m[1]), static_cast<double>(s.position_m[2])});
+  const std::array<double, 3> geo =
+      plane.to_geodetic({static_cast<double>(s.position_m[0]), static_cast<double>(s.position_m[1]),
+                         static_cast<double>(s.position_m[2])});
   m.latitude_deg_1e8 = std::llround(geo[0] * 1e8);
   m.longitude_deg_1e8 = std::llround(geo[1] * 1e8);
   m.height_msl_mm = static_cast<std::int32_t>(std::lround(geo[2] * 1000.0));

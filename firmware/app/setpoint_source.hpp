@@ -19,8 +19,8 @@ namespace windhover::app {
 
 // What a source is told each flown step.
 struct SetpointTick {
-  float t_s{0.0F};   // time since the source was started (steps since then x dt: judged by time)
-  float dt_s{0.0F};  // the loop's period
+  float t_s{0.0F};                      // time since the source was started (steps since then x dt: judged by time)
+  float dt_s{0.0F};                     // the loop's period
   std::array<float, 3> velocity_m_s{};  // commanded velocity, world frame (the hold only)
   float yaw_rate_rad_s{0.0F};           // commanded yaw rate (the hold only)
 };

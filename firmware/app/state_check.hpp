@@ -10,24 +10,31 @@
 namespace windhover::app {
 
 enum class SampleCheck : std::uint8_t {
-  kFresh = 0,      // new, fresh and valid: fly on it
-  kRepeat = 1,     // the same sample as last step, still fresh: hold the last command
-  kNone = 2,       // the input never delivered a sample
-  kStale = 3,      // older than the stale limit
-  kNotValid = 4,   // the estimator flagged it invalid
-  kNotFinite = 5,  // NaN or Inf in a field
-  kOutOfRange = 6, // angle, rate, position or speed beyond its limit
+  kFresh = 0,       // new, fresh and valid: fly on it
+  kRepeat = 1,      // the same sample as last step, still fresh: hold the last command
+  kNone = 2,        // the input never delivered a sample
+  kStale = 3,       // older than the stale limit
+  kNotValid = 4,    // the estimator flagged it invalid
+  kNotFinite = 5,   // NaN or Inf in a field
+  kOutOfRange = 6,  // angle, rate, position or speed beyond its limit
 };
 
 [[nodiscard]] inline const char* to_string(SampleCheck c) {
   switch (c) {
-    case SampleCheck::kFresh: return "fresh";
-    case SampleCheck::kRepeat: return "repeat";
-    case SampleCheck::kNone: return "no state";
-    case SampleCheck::kStale: return "stale state";
-    case SampleCheck::kNotValid: return "state flagged invalid";
-    case SampleCheck::kNotFinite: return "state not finite";
-    case SampleCheck::kOutOfRange: return "state out of range";
+    case SampleCheck::kFresh:
+      return "fresh";
+    case SampleCheck::kRepeat:
+      return "repeat";
+    case SampleCheck::kNone:
+      return "no state";
+    case SampleCheck::kStale:
+      return "stale state";
+    case SampleCheck::kNotValid:
+      return "state flagged invalid";
+    case SampleCheck::kNotFinite:
+      return "state not finite";
+    case SampleCheck::kOutOfRange:
+      return "state out of range";
   }
   return "?";
 }
@@ -36,10 +43,10 @@ enum class SampleCheck : std::uint8_t {
 [[nodiscard]] inline bool is_rejection(SampleCheck c) { return c >= SampleCheck::kNone; }
 
 struct StateLimits {
-  float max_tilt_rad{1.4F};           // |roll|, |pitch| (80 deg; the Euler kinematics are singular at 90)
-  float max_rate_rad_s{35.0F};        // |p|, |q|, |r| (2000 deg/s, a typical gyro range)
-  float max_position_m{10000.0F};     // |x|, |y|, |z|
-  float max_speed_m_s{60.0F};         // |vx|, |vy|, |vz|
+  float max_tilt_rad{1.4F};        // |roll|, |pitch| (80 deg; the Euler kinematics are singular at 90)
+  float max_rate_rad_s{35.0F};     // |p|, |q|, |r| (2000 deg/s, a typical gyro range)
+  float max_position_m{10000.0F};  // |x|, |y|, |z|
+  float max_speed_m_s{60.0F};      // |vx|, |vy|, |vz|
   float max_rotor_speed_rad_s{5000.0F};
 };
 
@@ -89,8 +96,10 @@ template <std::size_t N>
       (s.rotor_speed_valid && !detail::all_finite(s.rotor_speed_rad_s))) {
     return SampleCheck::kNotFinite;
   }
-  if (!detail::all_within(s.attitude_rad, limits.max_tilt_rad, 2) || !detail::all_within(s.body_rate_rad_s, limits.max_rate_rad_s) ||
-      !detail::all_within(s.position_m, limits.max_position_m) || !detail::all_within(s.velocity_m_s, limits.max_speed_m_s) ||
+  if (!detail::all_within(s.attitude_rad, limits.max_tilt_rad, 2) ||
+      !detail::all_within(s.body_rate_rad_s, limits.max_rate_rad_s) ||
+      !detail::all_within(s.position_m, limits.max_position_m) ||
+      !detail::all_within(s.velocity_m_s, limits.max_speed_m_s) ||
       (s.rotor_speed_valid && !detail::all_within(s.rotor_speed_rad_s, limits.max_rotor_speed_rad_s))) {
     return SampleCheck::kOutOfRange;
   }

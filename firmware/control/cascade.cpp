@@ -66,9 +66,9 @@ Cascade::KnownForces Cascade::known_forces(const Vec3f& attitude_rad, const Vec3
   const float dpsi = euler_rate_rad_s(2);
   const ThrustDirection dir = thrust_direction(attitude_rad(0), attitude_rad(1), attitude_rad(2));
   KnownForces f;
-  f.n[kRoll] = a1 * dth * dpsi + gyro * dth;   // eq. 5, line 2
+  f.n[kRoll] = a1 * dth * dpsi + gyro * dth;     // eq. 5, line 2
   f.n[kPitch] = a2 * dphi * dpsi - gyro * dphi;  // eq. 5, line 4
-  f.n[kYaw] = a3 * dphi * dth;                  // eq. 5, line 6
+  f.n[kYaw] = a3 * dphi * dth;                   // eq. 5, line 6
   const float vz = velocity_m_s(2);
   const float vx = velocity_m_s(0);
   const float vy = velocity_m_s(1);
@@ -108,12 +108,9 @@ const CascadeOutput& Cascade::step(const VehicleState& state, const Setpoint& sp
   const Wrench applied = applied_wrench_last_period(state);
   const KnownForces& prev = previous_forces_;
   const std::array<float, kAxisCount> known_last_period{
-      prev.n[kRoll] + applied.roll_Nm,
-      prev.n[kPitch] + applied.pitch_Nm,
-      prev.n[kYaw] + applied.yaw_Nm,
-      prev.n[kZ] + prev.b4 * applied.thrust_N,
-      prev.n[kX] + prev.b5 * applied.thrust_N,
-      prev.n[kY] + prev.b6 * applied.thrust_N,
+      prev.n[kRoll] + applied.roll_Nm,         prev.n[kPitch] + applied.pitch_Nm,
+      prev.n[kYaw] + applied.yaw_Nm,           prev.n[kZ] + prev.b4 * applied.thrust_N,
+      prev.n[kX] + prev.b5 * applied.thrust_N, prev.n[kY] + prev.b6 * applied.thrust_N,
   };
   const std::array<float, kAxisCount> rate{euler_rate(0), euler_rate(1), euler_rate(2), vel(2), vel(0), vel(1)};
   std::array<float, kAxisCount> f_hat{};
@@ -123,9 +120,9 @@ const CascadeOutput& Cascade::step(const VehicleState& state, const Setpoint& sp
     f_hat[i] = cfg.observer.enabled ? estimate : 0.0F;
   }
 
-  const float net_rotor_speed = net_rotor_speed_rad_s(
-      cfg.use_measured_rotor_speeds && state.rotor_speed_valid ? state.rotor_speed_rad_s
-                                                               : output_.mixer.rotor_speed_rad_s);
+  const float net_rotor_speed =
+      net_rotor_speed_rad_s(cfg.use_measured_rotor_speeds && state.rotor_speed_valid ? state.rotor_speed_rad_s
+                                                                                     : output_.mixer.rotor_speed_rad_s);
   const KnownForces now = known_forces(att, euler_rate, vel, net_rotor_speed);
 
   // 2. Altitude, eq. 29 with the erratum of docs/equations.md 2: U4 = (w - F_hat4)/B4, q4 has +g.
@@ -138,10 +135,10 @@ const CascadeOutput& Cascade::step(const VehicleState& state, const Setpoint& sp
 
   // 3. Horizontal, eq. 33 with the erratum of docs/equations.md 5: Ux = (w - F_hat5)/U4.
   const float thrust_divisor = std::max(thrust_N, cfg.thrust_floor_ratio * p.mass_kg * p.gravity_m_s2);
-  const float w_x = channel_[kX].update(pos(0) - sp.x.pos, vel(0) - sp.x.vel, sp.x.acc, now.n[kX], 0.0F,
-                                        previous_tilt_limited_);
-  const float w_y = channel_[kY].update(pos(1) - sp.y.pos, vel(1) - sp.y.vel, sp.y.acc, now.n[kY], 0.0F,
-                                        previous_tilt_limited_);
+  const float w_x =
+      channel_[kX].update(pos(0) - sp.x.pos, vel(0) - sp.x.vel, sp.x.acc, now.n[kX], 0.0F, previous_tilt_limited_);
+  const float w_y =
+      channel_[kY].update(pos(1) - sp.y.pos, vel(1) - sp.y.vel, sp.y.acc, now.n[kY], 0.0F, previous_tilt_limited_);
   const float ux = (w_x - f_hat[kX]) / thrust_divisor;
   const float uy = (w_y - f_hat[kY]) / thrust_divisor;
 
@@ -153,8 +150,8 @@ const CascadeOutput& Cascade::step(const VehicleState& state, const Setpoint& sp
   // 5. Attitude laws (eq. 15, 20) and 6. compensation U_i = U_si - F_hat_i (eq. 18).
   const float w_roll = channel_[kRoll].update(att(0) - roll_ref.pos, euler_rate(0) - roll_ref.vel, roll_ref.acc,
                                               now.n[kRoll], 0.0F, previous_saturation_.roll);
-  const float w_pitch = channel_[kPitch].update(att(1) - pitch_ref.pos, euler_rate(1) - pitch_ref.vel,
-                                                pitch_ref.acc, now.n[kPitch], 0.0F, previous_saturation_.pitch);
+  const float w_pitch = channel_[kPitch].update(att(1) - pitch_ref.pos, euler_rate(1) - pitch_ref.vel, pitch_ref.acc,
+                                                now.n[kPitch], 0.0F, previous_saturation_.pitch);
   const float w_yaw = channel_[kYaw].update(wrap_pi(att(2) - sp.yaw.pos), euler_rate(2) - sp.yaw.vel, sp.yaw.acc,
                                             now.n[kYaw], 0.0F, previous_saturation_.yaw);
 

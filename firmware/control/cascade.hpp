@@ -25,19 +25,19 @@
 namespace windhover::control {
 
 struct CascadeOutput {
-  Wrench demand{};  // U after compensation, before the mixer
-  MixerOutput mixer{};  // rotor speeds, achieved wrench, saturation per axis
+  Wrench demand{};                                  // U after compensation, before the mixer
+  MixerOutput mixer{};                              // rotor speeds, achieved wrench, saturation per axis
   std::array<float, kRotorCount> throttle{};        // normalized [0, 1]
   std::array<std::int16_t, kRotorCount> esc_raw{};  // DroneCAN RawCommand units 0..8191
 };
 
 struct CascadeStatus {
-  std::array<ChannelStatus, kAxisCount> channel{};           // roll, pitch, yaw, z, x, y
-  std::array<float, kAxisCount> disturbance_estimate{};      // F_hat1..6 (N*m, N*m, N*m, N, N, N)
-  Vec3f attitude_ref_rad{Vec3f::Zero()};                     // phi_d, theta_d, psi_d (filtered)
+  std::array<ChannelStatus, kAxisCount> channel{};       // roll, pitch, yaw, z, x, y
+  std::array<float, kAxisCount> disturbance_estimate{};  // F_hat1..6 (N*m, N*m, N*m, N, N, N)
+  Vec3f attitude_ref_rad{Vec3f::Zero()};                 // phi_d, theta_d, psi_d (filtered)
   Vec3f attitude_ref_rate_rad_s{Vec3f::Zero()};
-  Vec3f euler_rate_rad_s{Vec3f::Zero()};                     // measured, from body rates
-  float ux{0.0F};                                            // demanded B5, B6 after the tilt limit
+  Vec3f euler_rate_rad_s{Vec3f::Zero()};  // measured, from body rates
+  float ux{0.0F};                         // demanded B5, B6 after the tilt limit
   float uy{0.0F};
   bool tilt_limited{false};
   Wrench applied_last_period{};  // the input the observers were fed with this step

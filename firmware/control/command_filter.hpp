@@ -50,9 +50,7 @@ class CommandFilter {
   }
 
   // Reference at the current sample for input r, without advancing.
-  [[nodiscard]] FilteredReference current(float r) const {
-    return {x_, v_, w_ * w_ * (r - x_) - 2.0F * w_ * v_};
-  }
+  [[nodiscard]] FilteredReference current(float r) const { return {x_, v_, w_ * w_ * (r - x_) - 2.0F * w_ * v_}; }
 
   void invalidate() { initialized_ = false; }
 

@@ -11,7 +11,7 @@ namespace windhover::control {
 struct ConfigIssue {
   static constexpr std::size_t kKeyCapacity = 64;
 
-  char key[kKeyCapacity]{};     // empty: no issue. Copied, so keys built in a buffer stay valid.
+  char key[kKeyCapacity]{};  // empty: no issue. Copied, so keys built in a buffer stay valid.
   double value{0.0};
   double min{0.0};
   double max{0.0};

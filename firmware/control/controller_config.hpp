@@ -32,10 +32,10 @@ struct ControllerConfig {
   ObserverConfig observer{};
   float tilt_max_rad{0.7F};                       // limit on the demanded tilt (about 40 deg)
   float attitude_filter_bandwidth_rad_s{200.0F};  // command filter of phi_d, theta_d
-  float thrust_floor_ratio{0.2F};  // U4 used as divisor in eq. 33 is at least this x m*g
+  float thrust_floor_ratio{0.2F};                 // U4 used as divisor in eq. 33 is at least this x m*g
   MixerPriority mixer_priority{MixerPriority::kAttitudeFirst};
   bool use_measured_rotor_speeds{true};  // observer input and Jr*Omega_r from ESC telemetry when valid
-  bool ideal_actuators{false};  // U applied directly, no rotor limits (the paper's nominal setting)
+  bool ideal_actuators{false};           // U applied directly, no rotor limits (the paper's nominal setting)
 
   ControllerConfig() {
     // The paper: lambda_x = lambda_y = 15 (eq. 34); everything else shares the defaults above.

@@ -14,7 +14,7 @@ RotorGeometry rotor_geometry(const VehicleParams<float>& params) {
     g.y_m = {l, 0.0F, -l, 0.0F};
   } else {
     const float a = l * 0.70710678F;  // plus layout turned -45 deg about z
-    g.x_m = {a, -a, -a, a};         // 1 front-left, 2 back-left, 3 back-right, 4 front-right
+    g.x_m = {a, -a, -a, a};           // 1 front-left, 2 back-left, 3 back-right, 4 front-right
     g.y_m = {a, a, -a, -a};
   }
   g.yaw_sign = {1.0F, -1.0F, 1.0F, -1.0F};  // rotors 1, 3 give positive yaw reaction torque

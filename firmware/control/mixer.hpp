@@ -38,7 +38,7 @@ struct AxisSaturation {
 
 struct MixerOutput {
   std::array<float, kRotorCount> rotor_speed_rad_s{};
-  Wrench achieved{};          // B*w of the rotor speeds above
+  Wrench achieved{};  // B*w of the rotor speeds above
   AxisSaturation saturation{};
 };
 

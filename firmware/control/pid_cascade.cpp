@@ -229,9 +229,8 @@ Vec3f PidCascade::attitude_control(const Eigen::Quaternionf& q, const Eigen::Qua
   Eigen::Quaternionf q_yaw = canonical(q_red.conjugate() * q_sp);
   const float yaw_w = std::clamp(q_yaw.w(), -1.0F, 1.0F);
   const float yaw_z = std::clamp(q_yaw.z(), -1.0F, 1.0F);
-  const Eigen::Quaternionf q_mixed =
-      q_red * Eigen::Quaternionf(std::cos(c.yaw_weight * std::acos(yaw_w)), 0.0F, 0.0F,
-                                 std::sin(c.yaw_weight * std::asin(yaw_z)));
+  const Eigen::Quaternionf q_mixed = q_red * Eigen::Quaternionf(std::cos(c.yaw_weight * std::acos(yaw_w)), 0.0F, 0.0F,
+                                                                std::sin(c.yaw_weight * std::asin(yaw_z)));
   // Error rotation from q to the mixed setpoint; 2*vec(q_e) is the rotation vector for small errors.
   const Eigen::Quaternionf q_e = canonical(q.conjugate() * q_mixed);
   const Vec3f error = 2.0F * q_e.vec();
@@ -280,8 +279,8 @@ Vec3f PidCascade::rate_control(const VehicleState& state, const Vec3f& rate_sp_r
     status_.rate_integral_held[k] = e != error(i);
     const float fade = e / kIntegralFadeRate_rad_s;
     const float gain_factor = std::max(0.0F, 1.0F - fade * fade);
-    rate_integral_(i) = std::clamp(rate_integral_(i) + gain_factor * g.i * e * dt_s_, -g.integral_limit,
-                                   g.integral_limit);
+    rate_integral_(i) =
+        std::clamp(rate_integral_(i) + gain_factor * g.i * e * dt_s_, -g.integral_limit, g.integral_limit);
   }
   status_.rate_integral_rad_s2 = rate_integral_;
   return alpha;

@@ -144,18 +144,18 @@ void for_each_pid_field(Config& c, F&& f) {
 [[nodiscard]] ConfigIssue validate(const PidConfig& config);
 
 struct PidStatus {
-  Vec3f velocity_setpoint_m_s{Vec3f::Zero()};      // world, after the limits
-  Vec3f acceleration_setpoint_m_s2{Vec3f::Zero()}; // world, the velocity PID's demand
+  Vec3f velocity_setpoint_m_s{Vec3f::Zero()};       // world, after the limits
+  Vec3f acceleration_setpoint_m_s2{Vec3f::Zero()};  // world, the velocity PID's demand
   Vec3f velocity_integral_m_s2{Vec3f::Zero()};
-  Vec3f thrust_setpoint_N{Vec3f::Zero()};          // world, after the tilt and thrust limits
+  Vec3f thrust_setpoint_N{Vec3f::Zero()};                                // world, after the tilt and thrust limits
   Eigen::Quaternionf attitude_setpoint{Eigen::Quaternionf::Identity()};  // body to world
-  Vec3f attitude_setpoint_rad{Vec3f::Zero()};      // the same as Z-Y-X Euler angles
-  Vec3f rate_setpoint_rad_s{Vec3f::Zero()};        // body
+  Vec3f attitude_setpoint_rad{Vec3f::Zero()};                            // the same as Z-Y-X Euler angles
+  Vec3f rate_setpoint_rad_s{Vec3f::Zero()};                              // body
   Vec3f angular_accel_setpoint_rad_s2{Vec3f::Zero()};
   Vec3f rate_integral_rad_s2{Vec3f::Zero()};
-  bool tilt_limited{false};             // body_z was pulled back to tilt_max
-  bool thrust_limited{false};           // the thrust vector was cut to [T_min, T_max]
-  bool velocity_z_integral_held{false}; // vertical anti-windup acted this step
+  bool tilt_limited{false};                  // body_z was pulled back to tilt_max
+  bool thrust_limited{false};                // the thrust vector was cut to [T_min, T_max]
+  bool velocity_z_integral_held{false};      // vertical anti-windup acted this step
   std::array<bool, 3> rate_integral_held{};  // an axis' integration was blocked by mixer saturation
 };
 
@@ -191,7 +191,7 @@ class PidCascade {
   float thrust_min_N_{0.0F};
   float velocity_d_pole_{0.0F};  // exp(-2 pi f_c dt) of the first-order derivative filters
   float rate_d_pole_{0.0F};
-  float yaw_gain_scale_{1.0F};   // 1/yaw_weight: restores the yaw gain the weighting scales down
+  float yaw_gain_scale_{1.0F};  // 1/yaw_weight: restores the yaw gain the weighting scales down
   Mixer mixer_{};
   EscMap esc_map_{};
 

@@ -41,10 +41,9 @@ void SlidingModeChannel::reset() {
   status_.eta_hat = eta_hat_;
 }
 
-float SlidingModeChannel::update(float e, float de, float acc_ref, float known_force, float q_offset,
-                                 bool frozen) {
+float SlidingModeChannel::update(float e, float de, float acc_ref, float known_force, float q_offset, bool frozen) {
   const ChannelGains& g = gains_;
-  const float s = g.c2 * integral_ + de + g.c1 * e;          // eq. 11: S = c2*Int(e) + z2
+  const float s = g.c2 * integral_ + de + g.c1 * e;           // eq. 11: S = c2*Int(e) + z2
   const float q = acc_ref - g.c2 * e - g.c1 * de + q_offset;  // eq. 14/19: z2 - c1*e = de
   const float w = theta_hat_ * q - known_force - g.h * s - eta_hat_ * switching(g.switching, s, g.epsilon);
 

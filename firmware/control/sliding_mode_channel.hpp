@@ -20,38 +20,38 @@ namespace windhover::control {
 
 // How theta_hat and eta_hat adapt. All options off is the paper's pure law.
 struct AdaptationConfig {
-  float dead_zone{0.0F};         // |S| <= dead_zone adapts nothing (unit of S); 0 = off
-  bool projection{false};        // clamp theta_hat and eta_hat to the bounds below
-  float theta_min_ratio{0.5F};   // theta_hat bounds as multiples of the nominal M (docs/equations.md 7)
+  float dead_zone{0.0F};        // |S| <= dead_zone adapts nothing (unit of S); 0 = off
+  bool projection{false};       // clamp theta_hat and eta_hat to the bounds below
+  float theta_min_ratio{0.5F};  // theta_hat bounds as multiples of the nominal M (docs/equations.md 7)
   float theta_max_ratio{2.0F};
-  float eta_min{0.0F};           // eta_hat bounds (unit of force)
+  float eta_min{0.0F};  // eta_hat bounds (unit of force)
   float eta_max{1000.0F};
-  float leakage_per_s{0.0F};     // sigma-modification towards the initial values; 0 = off
+  float leakage_per_s{0.0F};  // sigma-modification towards the initial values; 0 = off
 };
 
 struct ChannelGains {
-  float c1{15.0F};            // 1/s: z2 = de + c1*e
-  float c2{15.0F};            // 1/s^2: integral weight in S
-  float h{20.0F};             // reaching gain: force per unit of S
-  float rho{20.0F};           // theta_hat adaptation gain (rho_i; lambda_1; lambda_x, lambda_y)
-  float gamma{20.0F};         // eta_hat adaptation gain (gamma_i)
-  float eta0{5.0F};           // eta_hat(0): the paper's eta_i = 5.0
-  float theta0_ratio{0.0F};   // theta_hat(0) / M: the paper starts its estimates at 0
-  float epsilon{0.01F};       // boundary layer width (unit of S)
+  float c1{15.0F};           // 1/s: z2 = de + c1*e
+  float c2{15.0F};           // 1/s^2: integral weight in S
+  float h{20.0F};            // reaching gain: force per unit of S
+  float rho{20.0F};          // theta_hat adaptation gain (rho_i; lambda_1; lambda_x, lambda_y)
+  float gamma{20.0F};        // eta_hat adaptation gain (gamma_i)
+  float eta0{5.0F};          // eta_hat(0): the paper's eta_i = 5.0
+  float theta0_ratio{0.0F};  // theta_hat(0) / M: the paper starts its estimates at 0
+  float epsilon{0.01F};      // boundary layer width (unit of S)
   SwitchingFunction switching{SwitchingFunction::kSaturation};
   float integral_limit{1.0e3F};  // anti-windup clamp on |Int(e)| (unit of e times s)
   AdaptationConfig adaptation{};
 };
 
 struct ChannelStatus {
-  float error{0.0F};        // e
-  float integral{0.0F};     // Int(e)
-  float surface{0.0F};      // S
-  float q{0.0F};            // q of eq. 14/27
-  float theta_hat{0.0F};    // estimate of M (inertia or mass)
-  float eta_hat{0.0F};      // switching gain
-  float output{0.0F};       // w
-  bool frozen{false};       // integral and adaptation held this step (saturation)
+  float error{0.0F};      // e
+  float integral{0.0F};   // Int(e)
+  float surface{0.0F};    // S
+  float q{0.0F};          // q of eq. 14/27
+  float theta_hat{0.0F};  // estimate of M (inertia or mass)
+  float eta_hat{0.0F};    // switching gain
+  float output{0.0F};     // w
+  bool frozen{false};     // integral and adaptation held this step (saturation)
 };
 
 class SlidingModeChannel {

@@ -18,10 +18,10 @@ inline constexpr int kRotorCount = 4;
 // The estimate the controller flies on: attitude, body rates, position and velocity, and
 // (when ESC telemetry provides it) the measured rotor speeds.
 struct VehicleState {
-  Vec3f attitude_rad{Vec3f::Zero()};      // roll phi, pitch theta, yaw psi (Z-Y-X Euler angles)
-  Vec3f body_rate_rad_s{Vec3f::Zero()};   // p, q, r
-  Vec3f position_m{Vec3f::Zero()};        // world frame
-  Vec3f velocity_m_s{Vec3f::Zero()};      // world frame
+  Vec3f attitude_rad{Vec3f::Zero()};                   // roll phi, pitch theta, yaw psi (Z-Y-X Euler angles)
+  Vec3f body_rate_rad_s{Vec3f::Zero()};                // p, q, r
+  Vec3f position_m{Vec3f::Zero()};                     // world frame
+  Vec3f velocity_m_s{Vec3f::Zero()};                   // world frame
   std::array<float, kRotorCount> rotor_speed_rad_s{};  // measured, valid only if the flag says so
   bool rotor_speed_valid{false};
 };

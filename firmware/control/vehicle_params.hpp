@@ -20,23 +20,23 @@ enum class FrameType : std::uint8_t { kPlus = 0, kX = 1 };
 template <typename Scalar>
 struct VehicleParams {
   Scalar mass_kg{};
-  Scalar inertia_x_kg_m2{};       // Jx
-  Scalar inertia_y_kg_m2{};       // Jy
-  Scalar inertia_z_kg_m2{};       // Jz
-  Scalar rotor_inertia_kg_m2{};   // Jr: one rotor with its motor, about its spin axis
-  Scalar arm_length_m{};          // l of eq. 2: rotor hub to centre of mass
+  Scalar inertia_x_kg_m2{};      // Jx
+  Scalar inertia_y_kg_m2{};      // Jy
+  Scalar inertia_z_kg_m2{};      // Jz
+  Scalar rotor_inertia_kg_m2{};  // Jr: one rotor with its motor, about its spin axis
+  Scalar arm_length_m{};         // l of eq. 2: rotor hub to centre of mass
   FrameType frame{FrameType::kPlus};
-  Scalar thrust_coeff_N_s2{};     // C_tau of eq. 2: thrust of one rotor = C_tau * Omega^2
-  Scalar torque_coeff_Nm_s2{};    // c_o of eq. 2: reaction torque of one rotor = c_o * Omega^2
-  Scalar drag_x_N_s2_m2{};        // quadratic body drag, force = -k*|v|*v (docs/equations.md section 1)
+  Scalar thrust_coeff_N_s2{};   // C_tau of eq. 2: thrust of one rotor = C_tau * Omega^2
+  Scalar torque_coeff_Nm_s2{};  // c_o of eq. 2: reaction torque of one rotor = c_o * Omega^2
+  Scalar drag_x_N_s2_m2{};      // quadratic body drag, force = -k*|v|*v (docs/equations.md section 1)
   Scalar drag_y_N_s2_m2{};
   Scalar drag_z_N_s2_m2{};
-  Scalar rotor_speed_min_rad_s{}; // idle speed while armed
+  Scalar rotor_speed_min_rad_s{};  // idle speed while armed
   Scalar rotor_speed_max_rad_s{};
   // Motor: brushed-equivalent DC model driven by a voltage-mode ESC, u = throttle * V_batt.
   //   Jr*dOmega = k_e*(u - k_e*Omega)/R - c_o*Omega^2   (eq. 1 last line, with tau_M = Jr*R/k_e^2)
   //   steady state: u = k_e*Omega + R*c_o*Omega^2/k_e
-  Scalar motor_ke_V_s_rad{};      // back-EMF constant, equal to the torque constant in SI units
+  Scalar motor_ke_V_s_rad{};  // back-EMF constant, equal to the torque constant in SI units
   Scalar motor_resistance_ohm{};
   Scalar battery_voltage_V{};
   Scalar gravity_m_s2{static_cast<Scalar>(9.81)};

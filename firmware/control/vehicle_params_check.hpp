@@ -16,8 +16,7 @@ namespace windhover::control {
 template <typename Scalar>
 [[nodiscard]] Scalar motor_voltage_for_speed_V(const VehicleParams<Scalar>& p, Scalar omega_rad_s) {
   return p.motor_ke_V_s_rad * omega_rad_s +
-         p.motor_resistance_ohm * p.torque_coeff_Nm_s2 * omega_rad_s * omega_rad_s /
-             p.motor_ke_V_s_rad;
+         p.motor_resistance_ohm * p.torque_coeff_Nm_s2 * omega_rad_s * omega_rad_s / p.motor_ke_V_s_rad;
 }
 
 template <typename Scalar>
@@ -56,14 +55,13 @@ template <typename Scalar>
   }
   if (!(p.rotor_speed_min_rad_s < p.rotor_speed_max_rad_s)) {
     return ConfigIssue::make("rotor_speed_min_rad_s", static_cast<double>(p.rotor_speed_min_rad_s), 0.0,
-                       static_cast<double>(p.rotor_speed_max_rad_s),
-                       "must be below rotor_speed_max_rad_s");
+                             static_cast<double>(p.rotor_speed_max_rad_s), "must be below rotor_speed_max_rad_s");
   }
   // The battery must be able to drive the motor to its maximum speed.
   const auto u_max = static_cast<double>(motor_voltage_for_speed_V(p, p.rotor_speed_max_rad_s));
   if (u_max > static_cast<double>(p.battery_voltage_V)) {
     return ConfigIssue::make("battery_voltage_V", static_cast<double>(p.battery_voltage_V), u_max, 100.0,
-                       "cannot drive the motors to rotor_speed_max_rad_s (the minimum shown is what they need)");
+                             "cannot drive the motors to rotor_speed_max_rad_s (the minimum shown is what they need)");
   }
   // Hover needs margin: full thrust at least 1.3 x weight, so that attitude control keeps authority.
   const double thrust_max_N = 4.0 * static_cast<double>(p.thrust_coeff_N_s2) *
@@ -72,8 +70,8 @@ template <typename Scalar>
   const double weight_N = static_cast<double>(p.mass_kg) * static_cast<double>(p.gravity_m_s2);
   if (thrust_max_N < 1.3 * weight_N) {
     return ConfigIssue::make("rotor_speed_max_rad_s", static_cast<double>(p.rotor_speed_max_rad_s),
-                       std::sqrt(1.3 * weight_N / (4.0 * static_cast<double>(p.thrust_coeff_N_s2))),
-                       10000.0, "gives less than 1.3 x weight of thrust at full speed");
+                             std::sqrt(1.3 * weight_N / (4.0 * static_cast<double>(p.thrust_coeff_N_s2))), 10000.0,
+                             "gives less than 1.3 x weight of thrust at full speed");
   }
   return ConfigIssue{};
 }

@@ -26,13 +26,12 @@ constexpr float kUsToS = 1.0e-6F;
 
 // Smallest variances kept on the diagonal (docs/estimator.md, section 4.5): far below anything
 // the filter reaches in use, so they only stop float round-off from making P indefinite.
-constexpr std::array<float, kErrorStateCount> kVarianceFloor{
-    1e-6F, 1e-6F, 1e-6F,     // position m^2
-    1e-8F, 1e-8F, 1e-8F,     // velocity (m/s)^2
-    1e-10F, 1e-10F, 1e-10F,  // angle rad^2
-    1e-14F, 1e-14F, 1e-14F,  // gyro bias (rad/s)^2
-    1e-12F, 1e-12F, 1e-12F,  // accel bias (m/s^2)^2
-    1e-8F};                  // baro offset m^2
+constexpr std::array<float, kErrorStateCount> kVarianceFloor{1e-6F,  1e-6F,  1e-6F,   // position m^2
+                                                             1e-8F,  1e-8F,  1e-8F,   // velocity (m/s)^2
+                                                             1e-10F, 1e-10F, 1e-10F,  // angle rad^2
+                                                             1e-14F, 1e-14F, 1e-14F,  // gyro bias (rad/s)^2
+                                                             1e-12F, 1e-12F, 1e-12F,  // accel bias (m/s^2)^2
+                                                             1e-8F};                  // baro offset m^2
 
 }  // namespace
 
@@ -182,10 +181,10 @@ void Eskf::predict(const Vec3f& gyro_rad_s, const Vec3f& accel_m_s2, float dt_s)
   //   biases and baro offset: random walks.
   // P' = F_x P F_x^T + F_i Q_i F_i^T, written out by blocks: F_x is the identity except in a few
   // 3x3 blocks, and a dense 16x16 product would spend most of its time multiplying zeros.
-  const Mat3f A = -R * skew(f) * dt_s;   // dv/dtheta
-  const Mat3f B = -R * dt_s;             // dv/da_b
+  const Mat3f A = -R * skew(f) * dt_s;                // dv/dtheta
+  const Mat3f B = -R * dt_s;                          // dv/da_b
   const Mat3f C = dq.toRotationMatrix().transpose();  // dtheta/dtheta
-  const float D = -dt_s;                 // dtheta/dw_b (times I)
+  const float D = -dt_s;                              // dtheta/dw_b (times I)
 
   // Rows: F P, in place (no 16x16 temporary: on the board this runs on the loop's stack). Only the
   // rows of p, v and theta change, each from rows that have not changed yet: p from v before v is
@@ -197,9 +196,8 @@ void Eskf::predict(const Vec3f& gyro_rad_s, const Vec3f& accel_m_s2, float dt_s)
       (C.lazyProduct(P_.middleRows<3>(err::kTheta)) + D * P_.middleRows<3>(err::kGyroBias)).eval();
   // Columns: (F P) F^T, in place in the same order.
   P_.middleCols<3>(err::kPos) += dt_s * P_.middleCols<3>(err::kVel);
-  P_.middleCols<3>(err::kVel) +=
-      P_.middleCols<3>(err::kTheta).lazyProduct(A.transpose()) +
-      P_.middleCols<3>(err::kAccelBias).lazyProduct(B.transpose());
+  P_.middleCols<3>(err::kVel) += P_.middleCols<3>(err::kTheta).lazyProduct(A.transpose()) +
+                                 P_.middleCols<3>(err::kAccelBias).lazyProduct(B.transpose());
   P_.middleCols<3>(err::kTheta) =
       (P_.middleCols<3>(err::kTheta).lazyProduct(C.transpose()) + D * P_.middleCols<3>(err::kGyroBias)).eval();
 
@@ -286,13 +284,20 @@ bool Eskf::fuse(Sensor sensor, const Eigen::Matrix<float, M, kErrorStateCount>& 
   SensorGateStats& stats = stats_[index_of(sensor)];
   const GateResult g = gate(nis, [&] {
     switch (sensor) {
-      case Sensor::kBaro: return config_.baro_gate_chi2;
-      case Sensor::kMag: return config_.mag_gate_chi2;
-      case Sensor::kGnssPosition: return config_.gnss_position_gate_chi2;
-      case Sensor::kGnssVelocity: return config_.gnss_velocity_gate_chi2;
-      case Sensor::kExtPosition: return config_.ext_position_gate_chi2;
-      case Sensor::kExtYaw: return config_.ext_yaw_gate_chi2;
-      case Sensor::kNone: break;
+      case Sensor::kBaro:
+        return config_.baro_gate_chi2;
+      case Sensor::kMag:
+        return config_.mag_gate_chi2;
+      case Sensor::kGnssPosition:
+        return config_.gnss_position_gate_chi2;
+      case Sensor::kGnssVelocity:
+        return config_.gnss_velocity_gate_chi2;
+      case Sensor::kExtPosition:
+        return config_.ext_position_gate_chi2;
+      case Sensor::kExtYaw:
+        return config_.ext_yaw_gate_chi2;
+      case Sensor::kNone:
+        break;
     }
     return 0.0F;
   }());

@@ -57,11 +57,11 @@ enum class Mode : std::uint8_t { kUnconfigured = 0, kAligning = 1, kRunning = 2 
 struct Health {
   Mode mode{Mode::kUnconfigured};
   bool aligned{false};
-  bool healthy{false};          // aligned, IMU fresh and not stuck, state finite
-  bool attitude_valid{false};   // = healthy
-  bool velocity_valid{false};   // healthy and GNSS velocity or a position fused recently
-  bool position_valid{false};   // healthy and GNSS or external position fused recently
-  bool height_valid{false};     // healthy and baro or a position fused recently
+  bool healthy{false};         // aligned, IMU fresh and not stuck, state finite
+  bool attitude_valid{false};  // = healthy
+  bool velocity_valid{false};  // healthy and GNSS velocity or a position fused recently
+  bool position_valid{false};  // healthy and GNSS or external position fused recently
+  bool height_valid{false};    // healthy and baro or a position fused recently
   bool imu_timed_out{false};
   bool imu_stuck{false};
   Sensor last_rejected{Sensor::kNone};
@@ -69,9 +69,9 @@ struct Health {
   std::array<std::uint32_t, kSensorCount> accepted{};  // per sensor
   std::array<std::uint32_t, kSensorCount> rejected{};  // per sensor, by the gate
   std::array<std::uint32_t, kSensorCount> resets{};    // position or heading resets to a sensor
-  std::uint32_t too_old{0};         // measurements older than the state history (not fused)
-  std::uint32_t imu_gaps{0};        // IMU intervals longer than imu_dt_max_s
-  std::uint32_t align_restarts{0};  // motion seen during alignment
+  std::uint32_t too_old{0};                            // measurements older than the state history (not fused)
+  std::uint32_t imu_gaps{0};                           // IMU intervals longer than imu_dt_max_s
+  std::uint32_t align_restarts{0};                     // motion seen during alignment
 };
 
 class Eskf {

@@ -39,17 +39,17 @@ struct EskfConfig {
 
   // Alignment at rest: average the accelerometer (tilt) and the magnetometer (heading).
   float align_duration_s{1.0F};
-  float align_max_rate_rad_s{0.05F};        // more than this: moving, start the average again
-  float align_max_accel_error_m_s2{0.5F};   // | |f| - g | above this: moving
+  float align_max_rate_rad_s{0.05F};       // more than this: moving, start the average again
+  float align_max_accel_error_m_s2{0.5F};  // | |f| - g | above this: moving
 
   // Magnetometer: heading from the tilt-compensated field (docs/estimator.md, 4.4).
   float mag_declination_rad{0.0F};  // magnetic north east of true north, positive east
   float mag_heading_noise_rad{0.05F};
-  float mag_gate_chi2{9.0F};        // 1 dof: 3 sigma
+  float mag_gate_chi2{9.0F};  // 1 dof: 3 sigma
 
   // Barometer: ISA height, offset state absorbs the difference to the local frame.
   float baro_height_noise_m{0.1F};
-  float baro_gate_chi2{9.0F};       // 1 dof: 3 sigma
+  float baro_gate_chi2{9.0F};  // 1 dof: 3 sigma
 
   // GNSS: the receiver's accuracies, floored by these (u-blox M9 class: 1.5 m CEP, 0.05 m/s).
   float gnss_position_noise_min_m{0.3F};
@@ -66,9 +66,9 @@ struct EskfConfig {
   float ext_reset_after_s{1.0F};
 
   // Health (docs/estimator.md, section 7).
-  float imu_timeout_s{0.05F};        // no IMU sample this long: not healthy
-  float imu_stuck_timeout_s{0.1F};   // bit-identical samples this long: not healthy
-  float position_timeout_s{1.0F};    // no accepted GNSS or ext position: position not valid
+  float imu_timeout_s{0.05F};       // no IMU sample this long: not healthy
+  float imu_stuck_timeout_s{0.1F};  // bit-identical samples this long: not healthy
+  float position_timeout_s{1.0F};   // no accepted GNSS or ext position: position not valid
 
   // State history for latency compensation: one entry every history_spacing_s, so the buffer
   // (kHistoryCapacity entries) reaches back history_spacing_s * (kHistoryCapacity - 1).

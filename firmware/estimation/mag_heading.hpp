@@ -14,8 +14,8 @@ namespace windhover::estimation {
 // atan2(m_l.y, m_l.x) = -(yaw + declination).
 [[nodiscard]] inline float mag_heading_rad(const Vec3f& field_body, float roll_rad, float pitch_rad,
                                            float declination_rad) {
-  const Mat3f tilt = (Eigen::AngleAxisf(pitch_rad, Vec3f::UnitY()) * Eigen::AngleAxisf(roll_rad, Vec3f::UnitX()))
-                         .toRotationMatrix();
+  const Mat3f tilt =
+      (Eigen::AngleAxisf(pitch_rad, Vec3f::UnitY()) * Eigen::AngleAxisf(roll_rad, Vec3f::UnitX())).toRotationMatrix();
   const Vec3f level = tilt * field_body;
   return wrap_pi(-std::atan2(level.y(), level.x()) - declination_rad);
 }
@@ -59,10 +59,10 @@ namespace windhover::estimation {
     return false;
   }
   const float v_over_h = m_w.z() / std::sqrt(h2);
-  const Eigen::Matrix<float, 1, 3> H_w(-v_over_h * std::cos(declination_rad), v_over_h * std::sin(declination_rad), 1.0F);
+  const Eigen::Matrix<float, 1, 3> H_w(-v_over_h * std::cos(declination_rad), v_over_h * std::sin(declination_rad),
+                                       1.0F);
   H = H_w * R;
   return true;
 }
-
 
 }  // namespace windhover::estimation

@@ -112,8 +112,7 @@ template <std::size_t Capacity>
 class Packer {
  public:
   template <typename T>
-    requires(std::is_arithmetic_v<T>)
-  Packer& put(T value) {
+  requires(std::is_arithmetic_v<T>) Packer& put(T value) {
     static_assert(std::endian::native == std::endian::little, "ULog is little-endian; add a byte swap");
     if (size_ + sizeof(T) > Capacity) {
       overflow_ = true;
@@ -173,12 +172,22 @@ class Writer {
   bool info(std::string_view name, std::string_view value) {
     return keyed(MessageType::kInformation, "char", name, value.size(), value);
   }
-  bool info(std::string_view name, std::uint32_t value) { return keyed_number(MessageType::kInformation, "uint32_t", name, value); }
-  bool info(std::string_view name, std::int32_t value) { return keyed_number(MessageType::kInformation, "int32_t", name, value); }
-  bool info(std::string_view name, float value) { return keyed_number(MessageType::kInformation, "float", name, value); }
+  bool info(std::string_view name, std::uint32_t value) {
+    return keyed_number(MessageType::kInformation, "uint32_t", name, value);
+  }
+  bool info(std::string_view name, std::int32_t value) {
+    return keyed_number(MessageType::kInformation, "int32_t", name, value);
+  }
+  bool info(std::string_view name, float value) {
+    return keyed_number(MessageType::kInformation, "float", name, value);
+  }
   // The parameter messages of the definitions section (ULog allows int32_t and float only).
-  bool parameter(std::string_view name, std::int32_t value) { return keyed_number(MessageType::kParameter, "int32_t", name, value); }
-  bool parameter(std::string_view name, float value) { return keyed_number(MessageType::kParameter, "float", name, value); }
+  bool parameter(std::string_view name, std::int32_t value) {
+    return keyed_number(MessageType::kParameter, "int32_t", name, value);
+  }
+  bool parameter(std::string_view name, float value) {
+    return keyed_number(MessageType::kParameter, "float", name, value);
+  }
 
   // Defines topic `name` with `fields` (a format message); returns its msg_id, or -1 when the
   // fields are malformed (fields_bytes() == 0), the name longer than kMaxTopicName, the table
@@ -257,8 +266,7 @@ class Writer {
   bool keyed_number(MessageType type, std::string_view type_name, std::string_view name, T value) {
     std::array<std::uint8_t, sizeof(T)> bytes{};
     std::memcpy(bytes.data(), &value, sizeof(T));
-    return keyed(type, type_name, name, 0,
-                 std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+    return keyed(type, type_name, name, 0, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
   }
 
   // The key "type name" or "type[len] name" (len > 0 for strings), then the value's bytes.
@@ -267,7 +275,8 @@ class Writer {
     std::array<char, 8> digits{};
     std::size_t n_digits = 0;
     bool string = type_name == "char";
-    for (std::size_t v = len; string && (v > 0 || n_digits == 0); v /= 10) digits[n_digits++] = static_cast<char>('0' + v % 10);
+    for (std::size_t v = len; string && (v > 0 || n_digits == 0); v /= 10)
+      digits[n_digits++] = static_cast<char>('0' + v % 10);
     const std::size_t key_len = type_name.size() + (string ? n_digits + 2 : 0) + 1 + name.size();
     if (key_len > 255) {
       ++counters_.malformed;

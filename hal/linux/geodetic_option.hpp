@@ -28,8 +28,9 @@ struct GeodeticOriginOption {
     const char want = i < 2 ? ',' : '\0';
     if (end == p || errno == ERANGE || !std::isfinite(v[i]) || *end != want) {
       r.error = option;
-      r.error += " expects LAT,LON,ALT (degrees north, degrees east, metres above sea level, e.g. "
-                 "47.397742,8.545594,488), got '";
+      r.error +=
+          " expects LAT,LON,ALT (degrees north, degrees east, metres above sea level, e.g. "
+          "47.397742,8.545594,488), got '";
       r.error += text;
       r.error += "'";
       return r;
@@ -37,8 +38,9 @@ struct GeodeticOriginOption {
     p = end + 1;
   }
   if (std::fabs(v[0]) > 89.0 || std::fabs(v[1]) > 180.0 || v[2] < -500.0 || v[2] > 9000.0) {
-    r.error = option + " = '" + text + "': latitude must be within [-89, 89] deg, longitude [-180, 180] deg, "
-                       "altitude [-500, 9000] m";
+    r.error = option + " = '" + text +
+              "': latitude must be within [-89, 89] deg, longitude [-180, 180] deg, "
+              "altitude [-500, 9000] m";
     return r;
   }
   r.origin = app::GeodeticOrigin{v[0], v[1], v[2]};

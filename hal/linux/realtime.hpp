@@ -8,9 +8,9 @@
 namespace windhover::hal::posix {
 
 struct RealtimeResult {
-  bool fifo{false};    // SCHED_FIFO in effect
-  bool locked{false};  // all memory locked (mlockall MCL_CURRENT | MCL_FUTURE)
-  std::string message; // one line for the log: what was set, or what was refused and how to allow it
+  bool fifo{false};     // SCHED_FIFO in effect
+  bool locked{false};   // all memory locked (mlockall MCL_CURRENT | MCL_FUTURE)
+  std::string message;  // one line for the log: what was set, or what was refused and how to allow it
 };
 
 // Call once at start-up, before the loop, from the thread that runs it.

@@ -471,10 +471,9 @@ bool SocketCan::refill() {
         ++counters_.rx_bus_errors;
         continue;
       }
-      const bool malformed = (message.msg_flags & MSG_TRUNC) != 0 ||
-                             length != static_cast<ssize_t>(CAN_MTU) ||  // CAN FD or short
-                             (r.can_id & CAN_RTR_FLAG) != 0 || (r.can_id & CAN_EFF_FLAG) == 0 ||
-                             r.len > CanFrame::kMaxDataBytes;
+      const bool malformed =
+          (message.msg_flags & MSG_TRUNC) != 0 || length != static_cast<ssize_t>(CAN_MTU) ||  // CAN FD or short
+          (r.can_id & CAN_RTR_FLAG) != 0 || (r.can_id & CAN_EFF_FLAG) == 0 || r.len > CanFrame::kMaxDataBytes;
       if (malformed) {
         ++counters_.rx_malformed;
         continue;

@@ -71,9 +71,9 @@ struct CanOpenResult {
 /// Turns kernel receive stamps (CLOCK_REALTIME: all that SO_TIMESTAMPNS gives) into
 /// CLOCK_MONOTONIC by adding the offset between the two clocks. The offset is measured when the
 /// first stamps come and again once kRefreshNs of monotonic time has passed (SocketCan checks
-/// that once per batch of frames read, due()), so most frames cost no clock read (in user-mode Linux a clock read is a system
-/// call of tens of microseconds). A step of the wall clock can show in the timestamps for at
-/// most kRefreshNs; NTP slewing (at most 500 ppm) moves them by at most 50 us.
+/// that once per batch of frames read, due()), so most frames cost no clock read (in user-mode Linux a clock read is a
+/// system call of tens of microseconds). A step of the wall clock can show in the timestamps for at most kRefreshNs;
+/// NTP slewing (at most 500 ppm) moves them by at most 50 us.
 class StampToMonotonic {
  public:
   static constexpr std::int64_t kRefreshNs = 100'000'000;
@@ -91,8 +91,8 @@ class StampToMonotonic {
 
  private:
   bool measured_{false};
-  std::int64_t measured_at_ns_{0};  // CLOCK_REALTIME of the last measurement
-  std::int64_t offset_ns_{0};       // CLOCK_MONOTONIC - CLOCK_REALTIME
+  std::int64_t measured_at_ns_{0};         // CLOCK_REALTIME of the last measurement
+  std::int64_t offset_ns_{0};              // CLOCK_MONOTONIC - CLOCK_REALTIME
   std::int64_t measured_monotonic_ns_{0};  // CLOCK_MONOTONIC of the last measurement
 };
 

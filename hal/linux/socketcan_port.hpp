@@ -37,8 +37,8 @@ class SocketCanPort {
   bool receive(CanFrame& frame) { return can_.receive(frame); }
   [[nodiscard]] CanErrorCounters error_counters() const {
     const SocketCanCounters& c = can_.counters();
-    return {c.tx_ok, c.tx_would_block, c.tx_errors + c.tx_invalid, c.rx_ok, c.rx_kernel_dropped,
-            c.rx_malformed + c.rx_bus_errors + c.rx_errors};
+    return {c.tx_ok, c.tx_would_block,    c.tx_errors + c.tx_invalid,
+            c.rx_ok, c.rx_kernel_dropped, c.rx_malformed + c.rx_bus_errors + c.rx_errors};
   }
   [[nodiscard]] bool wait_readable(std::int64_t timeout_us) const { return can_.wait_readable(timeout_us); }
   [[nodiscard]] const SocketCan& socket() const { return can_; }

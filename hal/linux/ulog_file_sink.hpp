@@ -23,8 +23,8 @@ struct UlogSinkCounters {
   std::uint64_t messages{0};          // taken into the ring
   std::uint64_t dropped_messages{0};  // refused for want of room
   std::uint64_t dropped_bytes{0};
-  std::uint64_t dropouts{0};          // dropout messages written (one per gap)
-  std::uint64_t bytes_written{0};     // by the writer thread, into the file
+  std::uint64_t dropouts{0};       // dropout messages written (one per gap)
+  std::uint64_t bytes_written{0};  // by the writer thread, into the file
 };
 
 class UlogFileSink {

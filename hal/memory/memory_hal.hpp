@@ -1,7 +1,7 @@
 // In-memory implementations of the HAL contracts: a clock that only moves when told (or when
 // slept on), a state input the caller sets, an ESC output that keeps what it was given, an arming
-// input fed from a queue, a telemetry sink that counts, a pilot input the caller sets. For tests and benchmarks of the flight
-// loop on the host, with nothing but memory behind them. No allocation.
+// input fed from a queue, a telemetry sink that counts, a pilot input the caller sets. For tests and benchmarks of the
+// flight loop on the host, with nothing but memory behind them. No allocation.
 #pragma once
 
 #include <array>

@@ -21,10 +21,10 @@
 namespace windhover::sil {
 
 struct EscEmulatorConfig {
-  std::uint64_t command_timeout_us{100'000};  // no RawCommand for this long: motor off
-  std::uint64_t arming_timeout_us{1'000'000}; // no ArmingStatus for this long: disarmed
+  std::uint64_t command_timeout_us{100'000};   // no RawCommand for this long: motor off
+  std::uint64_t arming_timeout_us{1'000'000};  // no ArmingStatus for this long: disarmed
   double ambient_K{298.15};
-  double thermal_resistance_K_W{2.0};         // winding + ESC to air
+  double thermal_resistance_K_W{2.0};  // winding + ESC to air
   double thermal_time_constant_s{30.0};
   // esc.Status per ESC in real time: the plant node sends them at this rate (lockstep: every step).
   std::uint32_t status_rate_hz{50};
@@ -46,9 +46,9 @@ constexpr void for_each_esc_field(Config& c, F&& f) {
 
 struct EscCounters {
   std::uint64_t commands{0};
-  std::uint64_t short_commands{0};  // fewer than 4 channels: the missing ones read as 0
-  std::uint64_t negative_commands{0};  // reverse requested: a multirotor ESC clamps to 0
-  std::uint64_t timeouts{0};        // motor stopped for want of commands
+  std::uint64_t short_commands{0};        // fewer than 4 channels: the missing ones read as 0
+  std::uint64_t negative_commands{0};     // reverse requested: a multirotor ESC clamps to 0
+  std::uint64_t timeouts{0};              // motor stopped for want of commands
   std::uint64_t undecodable_commands{0};  // RawCommand payloads that failed to decode: ignored
 };
 
@@ -118,8 +118,7 @@ class EscEmulator {
     // Winding current (u - ke omega) / R. A hobby ESC does not brake regeneratively: when the
     // back-EMF exceeds the applied voltage (throttle cut on a spinning rotor) the phases float and
     // no current flows, so the reported current is never negative.
-    const double current_A =
-        std::max(0.0, (u - motor_.motor_ke_V_s_rad * omega_rad_s) / motor_.motor_resistance_ohm);
+    const double current_A = std::max(0.0, (u - motor_.motor_ke_V_s_rad * omega_rad_s) / motor_.motor_resistance_ohm);
     const double loss_W = current_A * current_A * motor_.motor_resistance_ohm;
     const double target_K = config_.ambient_K + config_.thermal_resistance_K_W * loss_W;
     temperature_K_[i] += (target_K - temperature_K_[i]) * std::min(1.0, dt_s / config_.thermal_time_constant_s);

@@ -72,7 +72,8 @@ std::string plant_usage() {
          "CAN options:\n"
          "  --iface NAME          CAN interface (default vcan0)\n"
          "  --node-id N           this node's id, 1 to 127 (default 20); auto or auto:N: asks the bus's\n"
-         "                        allocator for one, preferring N (default 20), for up to --arm-timeout-s (docs/dna.md)\n"
+         "                        allocator for one, preferring N (default 20), for up to --arm-timeout-s "
+         "(docs/dna.md)\n"
          "  --fc-node-id N        the flight controller whose RawCommand and ArmingStatus are obeyed (default 10)\n" +
          hal::posix::unique_id_option_help() +
          "  --lockstep            one plant step per RawCommand (windhover-fc --lockstep)\n"
@@ -335,10 +336,11 @@ class PlantNode {
 };
 
 void write_log_header(std::FILE* f) {
-  std::fprintf(f,
-               "seq,t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,roll_rad,pitch_rad,yaw_rad,droll_rad_s,dpitch_rad_s,dyaw_rad_s,"
-               "U1_Nm,U2_Nm,U3_Nm,U4_N,F1_Nm,F2_Nm,F3_Nm,F4_N,F5_N,F6_N,omega1,omega2,omega3,omega4,"
-               "throttle1,throttle2,throttle3,throttle4\n");
+  std::fprintf(
+      f,
+      "seq,t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,roll_rad,pitch_rad,yaw_rad,droll_rad_s,dpitch_rad_s,dyaw_rad_s,"
+      "U1_Nm,U2_Nm,U3_Nm,U4_N,F1_Nm,F2_Nm,F3_Nm,F4_N,F5_N,F6_N,omega1,omega2,omega3,omega4,"
+      "throttle1,throttle2,throttle3,throttle4\n");
 }
 
 // Rows between flushes: a row is under 600 bytes, so 512 of them stay well inside the 1 MiB stdio
@@ -424,7 +426,8 @@ int main(int argc, char** argv) {
   if (!o.log_file.empty()) {
     log = std::fopen(o.log_file.c_str(), "w");
     if (log == nullptr) {
-      std::fprintf(stderr, "windhover-plant: cannot create the log %s: %s; check that its folder exists and is writable\n",
+      std::fprintf(stderr,
+                   "windhover-plant: cannot create the log %s: %s; check that its folder exists and is writable\n",
                    o.log_file.c_str(), std::strerror(errno));
       return 2;
     }
@@ -438,11 +441,11 @@ int main(int argc, char** argv) {
 
   PlantHarness vehicle(cfg);
   // With an allocated id the unique_id cannot depend on it: it is hashed with node id 0 (docs/dna.md).
-  const hal::posix::HostUniqueId unique_id =
-      hal::posix::host_unique_id(PlantNode::kName, static_cast<std::uint8_t>(o.node_id_auto ? 0 : o.node_id), o.unique_id);
+  const hal::posix::HostUniqueId unique_id = hal::posix::host_unique_id(
+      PlantNode::kName, static_cast<std::uint8_t>(o.node_id_auto ? 0 : o.node_id), o.unique_id);
   if (o.node_id_auto) {
-    const std::optional<std::uint8_t> id = allocate_plant_node_id(can, unique_id.id, static_cast<std::uint8_t>(o.node_id),
-                                                                  o.arm_timeout_s, g_stop);
+    const std::optional<std::uint8_t> id =
+        allocate_plant_node_id(can, unique_id.id, static_cast<std::uint8_t>(o.node_id), o.arm_timeout_s, g_stop);
     if (!id) {
       return 1;
     }
@@ -458,9 +461,9 @@ int main(int argc, char** argv) {
     const double hz = params.active().esc.status_rate_hz;
     return o.lockstep ? 1ULL : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(cfg.rate_hz / hz));
   };
-  std::fprintf(stderr, "windhover-plant: node %d on %s, scenario %s, airframe %s, %s at %.0f Hz for %.1f s\n", o.node_id,
-               o.iface.c_str(), cfg.scenario.name.c_str(), cfg.airframe_name.c_str(), o.lockstep ? "lockstep" : "real time",
-               cfg.rate_hz, cfg.duration_s);
+  std::fprintf(stderr, "windhover-plant: node %d on %s, scenario %s, airframe %s, %s at %.0f Hz for %.1f s\n",
+               o.node_id, o.iface.c_str(), cfg.scenario.name.c_str(), cfg.airframe_name.c_str(),
+               o.lockstep ? "lockstep" : "real time", cfg.rate_hz, cfg.duration_s);
   const app::NodeIdentity& identity = node->identity();
   std::fprintf(stderr, "windhover-plant: GetNodeInfo: %.*s %d.%d, vcs_commit %s, unique_id %s (%s)\n",
                static_cast<int>(identity.name.size()), identity.name.data(), identity.software_major,
@@ -523,8 +526,8 @@ int main(int argc, char** argv) {
       // controller that opened its socket after the first state went out never saw it: the plant
       // sends that same state (and the ESC telemetry before it) again every 100 ms (the same
       // sample and sequence, so the controller takes it once and the flight stays deterministic)
-      // and waits up to --arm-timeout-s for it, as in real time. Measured without this: a controller started 1 to 2 s late inside
-      // user-mode Linux found no state, and the plant gave up after --fc-timeout-s.
+      // and waits up to --arm-timeout-s for it, as in real time. Measured without this: a controller started 1 to 2 s
+      // late inside user-mode Linux found no state, and the plant gave up after --fc-timeout-s.
       const bool first_command = k == 0;
       const double timeout_s = first_command ? std::max(o.fc_timeout_s, o.arm_timeout_s) : o.fc_timeout_s;
       bool got = node->service(bus_time_us(k));
@@ -564,7 +567,7 @@ int main(int argc, char** argv) {
       wall.sleep_until_ns(deadline);
       (void)node->service(bus_time_us(k));
     }
-    node->between_steps(sensors.get());  // the step boundary: accepted parameters, SAVE/ERASE
+    node->between_steps(sensors.get());                   // the step boundary: accepted parameters, SAVE/ERASE
     g_stop = g_stop || param_server.restart_requested();  // RestartNode: this step, then re-execute
     started = started || node->escs().armed();
     if (!started) {
@@ -605,20 +608,20 @@ int main(int argc, char** argv) {
     std::fclose(log);
   }
   const EscCounters& e = node->escs().counters();
-  std::fprintf(stderr,
-               "windhover-plant: %llu steps (%.2f s)%s; RawCommand %llu (%llu short, %llu negative), command timeouts %llu, "
-               "untrusted %llu, undecodable %llu; frames sent %llu, dropped %llu; dronecan rx delivered %u, rejected %u\n",
-               static_cast<unsigned long long>(k), static_cast<double>(k) * dt_s,
-               fc_lost        ? ", stopped: no RawCommand from the controller"
-               : never_armed  ? ", stopped: the controller never armed the ESCs"
-                              : "",
-               static_cast<unsigned long long>(e.commands),
-               static_cast<unsigned long long>(e.short_commands), static_cast<unsigned long long>(e.negative_commands),
-               static_cast<unsigned long long>(e.timeouts), static_cast<unsigned long long>(node->untrusted()),
-               static_cast<unsigned long long>(node->undecodable()),
-               static_cast<unsigned long long>(node->tx_counters().frames),
-               static_cast<unsigned long long>(node->tx_counters().dropped_frames), node->rx_counters().delivered(),
-               node->rx_counters().total_rejections());
+  std::fprintf(
+      stderr,
+      "windhover-plant: %llu steps (%.2f s)%s; RawCommand %llu (%llu short, %llu negative), command timeouts %llu, "
+      "untrusted %llu, undecodable %llu; frames sent %llu, dropped %llu; dronecan rx delivered %u, rejected %u\n",
+      static_cast<unsigned long long>(k), static_cast<double>(k) * dt_s,
+      fc_lost       ? ", stopped: no RawCommand from the controller"
+      : never_armed ? ", stopped: the controller never armed the ESCs"
+                    : "",
+      static_cast<unsigned long long>(e.commands), static_cast<unsigned long long>(e.short_commands),
+      static_cast<unsigned long long>(e.negative_commands), static_cast<unsigned long long>(e.timeouts),
+      static_cast<unsigned long long>(node->untrusted()), static_cast<unsigned long long>(node->undecodable()),
+      static_cast<unsigned long long>(node->tx_counters().frames),
+      static_cast<unsigned long long>(node->tx_counters().dropped_frames), node->rx_counters().delivered(),
+      node->rx_counters().total_rejections());
   if (param_server.restart_requested()) {
     // RestartNode (docs/parameters.md): the log is closed and the exit line printed; the same
     // binary starts again with the same arguments, and so with the saved parameters. The CAN

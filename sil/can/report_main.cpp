@@ -7,8 +7,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -103,9 +103,8 @@ double number(const std::string& option, const std::string& text, double min, do
 int main(int argc, char** argv) {
   std::map<std::string, std::string> opt;
   bool interrupted = false;
-  const std::vector<std::string> known{"plant-log", "fc-log",      "out",         "scenario", "airframe",
-                                       "gains",     "rate-hz",     "mode",        "wall-time-s", "log-rate-hz",
-                                       "state-source"};
+  const std::vector<std::string> known{"plant-log", "fc-log", "out",         "scenario",    "airframe",    "gains",
+                                       "rate-hz",   "mode",   "wall-time-s", "log-rate-hz", "state-source"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -178,9 +177,9 @@ int main(int argc, char** argv) {
     auto f = [&](const char* name) { return fc.column(name, ff); };
     const std::size_t p_seq = p("seq"), p_t = p("t_s"), p_x = p("x_m"), p_vx = p("vx_m_s"), p_roll = p("roll_rad"),
                       p_droll = p("droll_rad_s"), p_u1 = p("U1_Nm"), p_f1 = p("F1_Nm"), p_w1 = p("omega1");
-    const std::size_t f_xref = f("x_ref_m"), f_rollref = f("roll_ref_rad"), f_ud = f("U1_demand_Nm"), f_fh = f("F1_hat"),
-                      f_th = f("theta_hat_roll"), f_eta = f("eta_hat_roll"), f_s = f("S_roll"), f_wc = f("omega1_cmd"),
-                      f_sat = f("sat_roll");
+    const std::size_t f_xref = f("x_ref_m"), f_rollref = f("roll_ref_rad"), f_ud = f("U1_demand_Nm"),
+                      f_fh = f("F1_hat"), f_th = f("theta_hat_roll"), f_eta = f("eta_hat_roll"), f_s = f("S_roll"),
+                      f_wc = f("omega1_cmd"), f_sat = f("sat_roll");
     // The controller's setpoint is in its state's frame; with --mission-frame arming that frame's
     // origin sits mission_offset from the mission's (MissionFrame, firmware/app/setpoint_source.hpp).
     // The truth is scored against the mission itself: where the vehicle is relative to where it

@@ -150,7 +150,8 @@ std::vector<const ComparisonScenario*> campaign_scenarios(const CampaignSpec& sp
   }
   std::vector<const ComparisonScenario*> list;
   for (const ComparisonScenario& s : comparison_scenarios()) {
-    if (spec.scenarios.empty() || std::find(spec.scenarios.begin(), spec.scenarios.end(), s.name) != spec.scenarios.end()) {
+    if (spec.scenarios.empty() ||
+        std::find(spec.scenarios.begin(), spec.scenarios.end(), s.name) != spec.scenarios.end()) {
       list.push_back(&s);
     }
   }

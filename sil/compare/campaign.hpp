@@ -50,10 +50,10 @@ struct CampaignSpec {
   std::uint64_t seed{1};
   std::uint64_t runs{10};
   std::vector<ControllerKind> controllers{kAllControllers.begin(), kAllControllers.end()};
-  std::vector<std::string> scenarios;                 // empty: all comparison_scenarios()
+  std::vector<std::string> scenarios;  // empty: all comparison_scenarios()
   std::vector<std::string> airframes{"iris", "os4"};
   std::vector<std::string> rates{"400", "1000", "native"};  // Hz, or "native": the scenario's own rate
-  std::optional<double> duration_s;                   // replaces every scenario's duration
+  std::optional<double> duration_s;                         // replaces every scenario's duration
   StateSource state_source{StateSource::kTruth};
   SensorProfile sensors{SensorProfile::kOutdoor};  // estimate only
 

@@ -14,11 +14,11 @@ constexpr float kPaperSwitchingGain = 10.5F;
 static_assert(kPaperSwitchingGain > kPaperDisturbanceBound);
 
 // The campaign's worst cases behind the full-fidelity bounds (scenarios.hpp, campaign.hpp):
-constexpr double kAttitudeGainPerInertia = 20.0;   // eta = 20 x J: the tuned sets' eta_max (gains/*.json)
-constexpr double kVerticalGustShareOfWeight = 0.1; // drag of a vertical gust, about 0.1 x m*g
-constexpr double kDesignWind_m_s = 9.0;            // hover-storm: 2.7 m/s steady + 6 m/s gust
+constexpr double kAttitudeGainPerInertia = 20.0;      // eta = 20 x J: the tuned sets' eta_max (gains/*.json)
+constexpr double kVerticalGustShareOfWeight = 0.1;    // drag of a vertical gust, about 0.1 x m*g
+constexpr double kDesignWind_m_s = 9.0;               // hover-storm: 2.7 m/s steady + 6 m/s gust
 constexpr double kMassError = kMassInertiaMax - 1.0;  // mass-inertia's range
-constexpr double kReferenceAccel_m_s2 = 1.6;       // figure8's peak, 1 m * (4 pi/10 rad/s)^2
+constexpr double kReferenceAccel_m_s2 = 1.6;          // figure8's peak, 1 m * (4 pi/10 rad/s)^2
 
 }  // namespace
 
@@ -93,9 +93,9 @@ control::ControllerConfig classic_smc(const control::ControllerConfig& base, con
   c.observer.enabled = false;
   for (std::size_t i = 0; i < control::kAxisCount; ++i) {
     control::ChannelGains& g = c.channel[i];
-    g.rho = 0.0F;          // no adaptation of theta_hat ...
-    g.gamma = 0.0F;        // ... nor of eta_hat
-    g.theta0_ratio = 1.0F; // the nominal model's inertia (the paper's theta_hat(0) = 0 would stay 0)
+    g.rho = 0.0F;           // no adaptation of theta_hat ...
+    g.gamma = 0.0F;         // ... nor of eta_hat
+    g.theta0_ratio = 1.0F;  // the nominal model's inertia (the paper's theta_hat(0) = 0 would stay 0)
     if (widen_boundary_layer && g.eta0 > 0.0F) {
       g.epsilon *= eta[i] / g.eta0;  // keeps eta/epsilon, the switching term's gain inside the layer
     }

@@ -1,11 +1,11 @@
 // windhover-compare: the paper's ASMC-DOB against its ablations and a PX4-style PID, side by side,
 // over a Monte Carlo campaign (sil/compare/campaign.hpp). See --help.
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "sil/compare/campaign.hpp"
@@ -55,7 +55,7 @@ void check_output_folder(const std::filesystem::path& out) {
   std::filesystem::path ancestor = out;
   while (!ancestor.empty() && !std::filesystem::exists(ancestor, ec)) {
     ancestor = ancestor.has_parent_path() && ancestor.parent_path() != ancestor ? ancestor.parent_path()
-                                                                                 : std::filesystem::path(".");
+                                                                                : std::filesystem::path(".");
   }
   if (!std::filesystem::is_directory(ancestor, ec) || access(ancestor.c_str(), W_OK) != 0) {
     throw UsageError("cannot create --out " + out.string() + ": " + ancestor.string() +

@@ -17,11 +17,11 @@ enum class CompareMode : std::uint8_t { kRun, kMerge, kHelp, kList };
 
 struct CompareOptions {
   CompareMode mode{CompareMode::kRun};
-  CampaignSpec campaign;           // scenarios always filled in (all of them by default)
+  CampaignSpec campaign;  // scenarios always filled in (all of them by default)
   Shard shard;
   std::string out_dir;
-  std::vector<std::string> inputs; // merge: the shards' output folders
-  unsigned threads{0};             // 0: default_thread_count()
+  std::vector<std::string> inputs;  // merge: the shards' output folders
+  unsigned threads{0};              // 0: default_thread_count()
   ProgressMode progress{ProgressMode::kAuto};
   bool plots{true};
 };

@@ -161,8 +161,8 @@ std::string draw_figures(const std::filesystem::path& dir) {
   const std::string command = quoted(python) + " " + quoted(script) + " " + quoted(dir) + " >&2";
   const int status = std::system(command.c_str());
   if (status != 0) {
-    return "the plot script failed (status " + std::to_string(status) + "); draw the figures later with: " +
-           python.string() + " " + script.string() + " " + dir.string();
+    return "the plot script failed (status " + std::to_string(status) +
+           "); draw the figures later with: " + python.string() + " " + script.string() + " " + dir.string();
   }
   return "";
 }

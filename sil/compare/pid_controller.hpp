@@ -20,9 +20,9 @@ class PidController final : public FlightController {
   PidController(const control::VehicleParams<float>& nominal, const control::PidConfig& config, float rate_hz) {
     const control::ConfigIssue issue = pid_.configure(nominal, config, rate_hz);
     if (!issue.ok()) {
-      throw std::runtime_error(std::string("PID configuration: key '") + issue.key + "' = " +
-                               std::to_string(issue.value) + " is outside [" + std::to_string(issue.min) + ", " +
-                               std::to_string(issue.max) + "]" +
+      throw std::runtime_error(std::string("PID configuration: key '") + issue.key +
+                               "' = " + std::to_string(issue.value) + " is outside [" + std::to_string(issue.min) +
+                               ", " + std::to_string(issue.max) + "]" +
                                (issue.reason != nullptr ? std::string(": ") + issue.reason : ""));
     }
   }

@@ -84,9 +84,7 @@ std::string fmt_rate(double hz) {
   return buf.data();
 }
 
-std::string diverged_text(const CellStats& c) {
-  return std::to_string(c.diverged) + "/" + std::to_string(c.runs);
-}
+std::string diverged_text(const CellStats& c) { return std::to_string(c.diverged) + "/" + std::to_string(c.runs); }
 
 // ", k failsafe" when runs ended on an unflyable estimate ("" else).
 std::string failsafe_text(const CellStats& c) {
@@ -221,8 +219,9 @@ std::string markdown_report(const std::vector<CellStats>& cells, const TableCont
   std::string out = "## windhover-compare: " + std::to_string(context.runs) + " Monte Carlo runs, campaign seed " +
                     std::to_string(context.seed) + ", " + std::to_string(context.jobs) + " flights" +
                     (estimate ? ", on the estimate (" + context.sensors + " sensors)" : "") + "\n\n";
-  out += "Statistics over the runs that did not diverge: mean [worst]; \"(k/N div)\" counts the runs that diverged, "
-         "\"diverged\" means all did. Deterministic scenarios (paper, step) are flown once.\n\n";
+  out +=
+      "Statistics over the runs that did not diverge: mean [worst]; \"(k/N div)\" counts the runs that diverged, "
+      "\"diverged\" means all did. Deterministic scenarios (paper, step) are flown once.\n\n";
   if (estimate) {
     out += "Every controller flies on the on-board estimator fed by the simulated raw sensors (" + context.sensors +
            (context.sensors == "indoor" ? ": IMU, barometer, magnetometer, motion capture"
@@ -231,9 +230,10 @@ std::string markdown_report(const std::vector<CellStats>& cells, const TableCont
            "); the errors are the true state's. \"k failsafe\" counts the runs that ended because the estimate was "
            "not flyable (the firmware's failsafe); they are among the diverged.\n\n";
   }
-  out += headline(cells, context, "Tracking: 3-D position error RMS (m)",
-                  "After each scenario's settling time (paper, hover, figure8 and their variants: 5 s; step: from t = 0).",
-                  &CellStats::position_rms_m, true);
+  out +=
+      headline(cells, context, "Tracking: 3-D position error RMS (m)",
+               "After each scenario's settling time (paper, hover, figure8 and their variants: 5 s; step: from t = 0).",
+               &CellStats::position_rms_m, true);
   out += headline(cells, context, "Chattering: total variation of the applied torques U1 + U2 + U3 (N m/s)",
                   "sum over steps of |U_i[k] - U_i[k-1]|, per second of flight: what a switching term that chatters "
                   "drives up.",
@@ -251,9 +251,10 @@ std::string markdown_report(const std::vector<CellStats>& cells, const TableCont
   }
 
   out += "### Every cell\n\n";
-  out += "| scenario | airframe | rate (Hz) | controller | diverged | pos RMS (m) | max pos err (m) | roll/pitch RMS "
-         "(rad) | yaw RMS (rad) | torque TV (N m/s) | thrust TV (N/s) | saturated | E aero (J) | E elec (J) | "
-         "eta roll / z / x | DOB err roll (N m) / z / x (N) |\n";
+  out +=
+      "| scenario | airframe | rate (Hz) | controller | diverged | pos RMS (m) | max pos err (m) | roll/pitch RMS "
+      "(rad) | yaw RMS (rad) | torque TV (N m/s) | thrust TV (N/s) | saturated | E aero (J) | E elec (J) | "
+      "eta roll / z / x | DOB err roll (N m) / z / x (N) |\n";
   out += "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const CellStats& c : cells) {
     out += "| " + c.scenario + " | " + c.airframe + " | " + fmt_rate(c.rate_hz) + " | " + c.controller + " | " +

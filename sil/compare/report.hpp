@@ -30,21 +30,21 @@ struct CellStats {
   std::string state_source{"truth"};
   std::string sensors{"none"};
   std::uint64_t runs{0};
-  std::uint64_t diverged{0};   // runs that ended early, failsafes included
-  std::uint64_t failsafe{0};   // of those, the runs ended by an unflyable estimate
-  Stat position_rms_m;         // 3-D position error RMS
-  Stat position_max_abs_m;     // largest |error| of x, y, z
-  Stat tilt_rms_rad;           // mean of the roll and pitch RMS errors (against each controller's reference)
+  std::uint64_t diverged{0};  // runs that ended early, failsafes included
+  std::uint64_t failsafe{0};  // of those, the runs ended by an unflyable estimate
+  Stat position_rms_m;        // 3-D position error RMS
+  Stat position_max_abs_m;    // largest |error| of x, y, z
+  Stat tilt_rms_rad;          // mean of the roll and pitch RMS errors (against each controller's reference)
   Stat yaw_rms_rad;
-  Stat torque_tv_Nm_per_s;     // total variation per second of U1 + U2 + U3 (chattering)
-  Stat thrust_tv_N_per_s;      // of U4
+  Stat torque_tv_Nm_per_s;  // total variation per second of U1 + U2 + U3 (chattering)
+  Stat thrust_tv_N_per_s;   // of U4
   Stat saturated_fraction;
   Stat energy_aero_J;
   Stat energy_electric_J;
-  Stat dob_rms_roll_Nm;        // observer estimation error
+  Stat dob_rms_roll_Nm;  // observer estimation error
   Stat dob_rms_z_N;
   Stat dob_rms_x_N;
-  Stat eta_final_roll_Nm;      // final switching gains
+  Stat eta_final_roll_Nm;  // final switching gains
   Stat eta_final_z_N;
   Stat eta_final_x_N;
   Stat seen_position_rms_m;      // on the estimate: the error the controller sees (RunResult)

@@ -72,8 +72,8 @@ struct ColumnReader {
       ok = r.ec == std::errc{} && r.ptr == end;
     }
     if (!ok) {
-      throw std::runtime_error(where + ": column " + std::to_string(column) + " (" + name + "): cannot read '" +
-                               text + "'");
+      throw std::runtime_error(where + ": column " + std::to_string(column) + " (" + name + "): cannot read '" + text +
+                               "'");
     }
   }
 };
@@ -110,8 +110,9 @@ std::vector<RunResult> parse_results_csv(const std::string& text, const std::str
   std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line) || line != results_csv_header()) {
-    throw std::runtime_error(context + ":1: not a windhover-compare results.csv (the header differs from this "
-                                       "version's; was it written by another version?)");
+    throw std::runtime_error(context +
+                             ":1: not a windhover-compare results.csv (the header differs from this "
+                             "version's; was it written by another version?)");
   }
   const std::size_t columns = split(line).size();
   std::vector<RunResult> results;

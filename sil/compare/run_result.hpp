@@ -23,15 +23,15 @@ inline constexpr double kNaNResult = std::numeric_limits<double>::quiet_NaN();
 
 struct RunResult {
   // Which run.
-  std::uint64_t job{0};   // index in the campaign's job list (campaign.hpp)
+  std::uint64_t job{0};  // index in the campaign's job list (campaign.hpp)
   std::string scenario;
   std::string airframe;
   double rate_hz{0.0};
   std::string controller;
   std::string state_source{"truth"};  // what it flew on: "truth" or "estimate" (campaign.hpp)
   std::string sensors{"none"};        // estimate: "outdoor" (GNSS) or "indoor" (motion capture)
-  std::uint64_t run{0};   // Monte Carlo run index
-  std::uint64_t seed{0};  // turbulence and sensor-noise seed of the run
+  std::uint64_t run{0};               // Monte Carlo run index
+  std::uint64_t seed{0};              // turbulence and sensor-noise seed of the run
   // The plant it flew: truth = factor x nominal.
   double mass_factor{1.0};
   double inertia_x_factor{1.0};
@@ -46,17 +46,17 @@ struct RunResult {
   double diverged_at_s{-1.0};
   std::string end_reason;  // why it ended early ("" if it did not): the plant's or the estimator's reason
   std::uint64_t steps{0};
-  std::array<double, 6> rms_error{};           // roll, pitch (against the controller's reference), yaw, z, x, y
+  std::array<double, 6> rms_error{};  // roll, pitch (against the controller's reference), yaw, z, x, y
   std::array<double, 6> max_abs_error{};
   double position_rms_m{0.0};
-  std::array<double, 6> dob_rms_error{};       // observer estimate - true F (NaN for pid)
-  std::array<double, 6> disturbance_max_abs{}; // max |F_i| the nominal model missed
-  std::array<double, 4> control_tv_per_s{};    // total variation per second of U1..U4 applied
-  std::array<double, 6> eta_hat_final{};       // switching gains at the end (NaN for pid)
-  double saturated_fraction{0.0};              // steps with any mixer axis saturated
+  std::array<double, 6> dob_rms_error{};        // observer estimate - true F (NaN for pid)
+  std::array<double, 6> disturbance_max_abs{};  // max |F_i| the nominal model missed
+  std::array<double, 4> control_tv_per_s{};     // total variation per second of U1..U4 applied
+  std::array<double, 6> eta_hat_final{};        // switching gains at the end (NaN for pid)
+  double saturated_fraction{0.0};               // steps with any mixer axis saturated
   double tilt_limited_fraction{0.0};
-  double energy_aero_J{0.0};                   // integral of sum_i Co*Omega_i^3 (rotor shaft power)
-  double energy_electric_J{0.0};               // integral of sum_i max(0, u_i*i_i); NaN on the nominal plant
+  double energy_aero_J{0.0};      // integral of sum_i Co*Omega_i^3 (rotor shaft power)
+  double energy_electric_J{0.0};  // integral of sum_i max(0, u_i*i_i); NaN on the nominal plant
   // On the estimate (NaN on the truth), over the same window:
   double seen_position_rms_m{kNaNResult};    // 3-D error of the estimated position from the reference
   double estimate_tilt_rms_rad{kNaNResult};  // mean of the roll and pitch RMS errors of the estimate

@@ -33,11 +33,11 @@ struct ComparisonScenario {
   double mass_inertia_factor{1.0};  // fixed factor on mass and inertias (the base's mismatch folded in)
   bool draw_mass_inertia{false};    // mass and inertias from the run's draw instead
   bool draw_motor_time_constant{false};
-  bool draw_thrust_coeff{false};  // from the run's thrust margin draw (campaign.hpp)
-  bool noise{false};                // kSensorNoise on every measurement
-  double delay_s{0.0};              // measurement delay, rounded to whole control periods
+  bool draw_thrust_coeff{false};       // from the run's thrust margin draw (campaign.hpp)
+  bool noise{false};                   // kSensorNoise on every measurement
+  double delay_s{0.0};                 // measurement delay, rounded to whole control periods
   std::vector<std::string> airframes;  // the airframes it is flown on; empty: all
-  bool randomized{true};            // false: nothing in it is random, only run 0 is flown
+  bool randomized{true};               // false: nothing in it is random, only run 0 is flown
 };
 
 // The sensor noise of noise-delay (the same levels as windhover-sim --noise): 0.002 rad, 0.01 rad/s,

@@ -123,9 +123,9 @@ json parse_json_text(const std::string& text, const std::string& context) {
     // holds (found by tests/fuzz/fuzz_config_*; it used to escape as an unhandled exception).
     const std::string what = e.what();
     const std::size_t bracket = what.find("] ");
-    throw ConfigError(context + ": JSON number out of range: " +
-                      (bracket == std::string::npos ? what : what.substr(bracket + 2)) +
-                      " (numbers must be within +-1.8e308)");
+    throw ConfigError(
+        context + ": JSON number out of range: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)) +
+        " (numbers must be within +-1.8e308)");
   }
 }
 

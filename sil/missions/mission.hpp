@@ -46,7 +46,7 @@ inline float step_at(float t_s, float at_s, float height) { return t_s >= at_s ?
       constexpr float kW = 0.5F;
       sp.x = detail::sine_axis(1.0F, kW, t_s, 0.0F);
       const control::AxisReference c = detail::sine_axis(1.0F, kW, t_s, 1.0F);
-      sp.y = {1.0F - c.pos, -c.vel, -c.acc};                  // 1 - cos(wt)
+      sp.y = {1.0F - c.pos, -c.vel, -c.acc};  // 1 - cos(wt)
       sp.z = {1.0F + 0.5F * (1.0F - c.pos), -0.5F * c.vel, -0.5F * c.acc};
       sp.yaw = detail::sine_axis(0.3F, kW, t_s, 0.0F);
       break;

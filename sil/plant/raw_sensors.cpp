@@ -122,8 +122,7 @@ void keep_readings(hal::ExtPositionSample& s, const hal::ExtPositionSample& good
 }  // namespace
 
 template <typename Sample>
-bool RawSensorModel::apply_fault(const SensorFault* f, Sample& sample, Sample& last_good,
-                                 bool& have_good) {
+bool RawSensorModel::apply_fault(const SensorFault* f, Sample& sample, Sample& last_good, bool& have_good) {
   const FaultKind kind = f != nullptr ? f->kind : FaultKind::kNone;
   if (kind == FaultKind::kLost) {
     return false;
@@ -321,7 +320,8 @@ void RawSensorModel::sample_baro(const PlantState& x, std::uint64_t t_us) {
   s.valid = true;
   const SensorFault* fault = fault_at(FaultSensor::kBaro, t_us);
   const double noise_Pa = noise_scale(fault) * p.noise_Pa * baro_rng_.normal();
-  s.pressure_Pa = static_cast<float>(isa_pressure_Pa(p.origin_altitude_m + x.position_m.z()) + baro_drift_Pa_ + noise_Pa);
+  s.pressure_Pa =
+      static_cast<float>(isa_pressure_Pa(p.origin_altitude_m + x.position_m.z()) + baro_drift_Pa_ + noise_Pa);
   s.temperature_K = static_cast<float>(p.die_temperature_K);
   if (apply_fault(fault, s, last_baro_, have_baro_)) {
     baro.push(s);

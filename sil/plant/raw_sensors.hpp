@@ -27,17 +27,17 @@ using app::SampleQueue;
 
 // TDK InvenSense ICM-42688-P class IMU (datasheet DS-000347).
 struct ImuModelParams {
-  double gyro_noise_density_rad_s_sqrt_hz{4.887e-5};    // DS-000347: 2.8 mdps/sqrt(Hz)
-  double accel_noise_density_m_s2_sqrt_hz{6.865e-4};    // DS-000347: 70 ug/sqrt(Hz)
-  double gyro_turn_on_bias_max_rad_s{8.727e-3};         // DS-000347: zero-rate offset +-0.5 dps
-  double accel_turn_on_bias_max_m_s2{0.196};            // DS-000347: zero-g offset +-20 mg
+  double gyro_noise_density_rad_s_sqrt_hz{4.887e-5};  // DS-000347: 2.8 mdps/sqrt(Hz)
+  double accel_noise_density_m_s2_sqrt_hz{6.865e-4};  // DS-000347: 70 ug/sqrt(Hz)
+  double gyro_turn_on_bias_max_rad_s{8.727e-3};       // DS-000347: zero-rate offset +-0.5 dps
+  double accel_turn_on_bias_max_m_s2{0.196};          // DS-000347: zero-g offset +-20 mg
   // The flight controller's accelerometer calibration (the six-position calibration of PX4 and
   // ArduPilot) removes the zero-g offset down to this residual (chosen: 2 mg); 0 turns it off, so
   // that the whole turn-on offset stays. Gyro offsets are left to the estimator, as they are in
   // flight stacks that calibrate the gyro at boot.
   double accel_calibration_residual_max_m_s2{0.0196};
-  double gyro_bias_random_walk_rad_s2_sqrt_hz{2e-5};    // chosen: not in DS-000347
-  double accel_bias_random_walk_m_s3_sqrt_hz{2e-4};     // chosen: not in DS-000347
+  double gyro_bias_random_walk_rad_s2_sqrt_hz{2e-5};  // chosen: not in DS-000347
+  double accel_bias_random_walk_m_s3_sqrt_hz{2e-4};   // chosen: not in DS-000347
   // Rotor vibration on the IMU: each rotor's imbalance is a force rotating with it (once per
   // revolution, in the rotor plane) that grows with the square of its speed; the amplitudes are
   // those at 1000 rad/s (chosen: a soft-mounted flight controller).
@@ -48,32 +48,32 @@ struct ImuModelParams {
 // Barometer: TE MS5611-01BA03 class at OSR 4096.
 struct BaroModelParams {
   double rate_hz{50.0};
-  double noise_Pa{1.2};                   // MS5611 datasheet: resolution RMS 0.012 mbar at OSR 4096
-  double drift_Pa_sqrt_s{0.25};           // chosen: weather and warm-up drift, a few Pa per minute
-  double origin_altitude_m{100.0};        // height of the world origin above mean sea level
-  double die_temperature_K{308.15};       // reported as the sensor's temperature
+  double noise_Pa{1.2};              // MS5611 datasheet: resolution RMS 0.012 mbar at OSR 4096
+  double drift_Pa_sqrt_s{0.25};      // chosen: weather and warm-up drift, a few Pa per minute
+  double origin_altitude_m{100.0};   // height of the world origin above mean sea level
+  double die_temperature_K{308.15};  // reported as the sensor's temperature
 };
 
 // Magnetometer: PNI RM3100 class (200 cycle counts), calibrated by the flight controller except
 // for a residual hard-iron offset.
 struct MagModelParams {
   double rate_hz{50.0};
-  double noise_gauss{1.5e-4};                     // PNI: 15 nT RMS at 200 cycle counts
+  double noise_gauss{1.5e-4};                                            // PNI: 15 nT RMS at 200 cycle counts
   std::array<double, 3> hard_iron_residual_gauss{0.003, -0.002, 0.002};  // chosen: after calibration
-  double field_strength_gauss{0.50};              // chosen site: central Europe
-  double inclination_rad{1.117};                  // 64 deg, field pointing down
-  double declination_rad{0.05235987755982988};   // 3 deg east
+  double field_strength_gauss{0.50};                                     // chosen site: central Europe
+  double inclination_rad{1.117};                                         // 64 deg, field pointing down
+  double declination_rad{0.05235987755982988};                           // 3 deg east
 };
 
 // GNSS receiver: u-blox M9 class (NEO-M9N) at 10 Hz.
 struct GnssModelParams {
   double rate_hz{10.0};
-  double latency_s{0.11};                     // chosen: the order of EKF2's default GNSS delay (EKF2_GPS_DELAY)
-  double horizontal_sigma_m{1.27};            // u-blox NEO-M9N: 1.5 m CEP = 1.1774 sigma per axis
-  double vertical_sigma_m{2.5};               // chosen: about twice the horizontal, as receivers are
-  double error_correlation_time_s{30.0};      // chosen: the slow (random-walk-like) part of the error
-  double white_position_noise_m{0.05};        // chosen: fix-to-fix jitter
-  double velocity_sigma_m_s{0.05};            // u-blox NEO-M9N: velocity accuracy 0.05 m/s
+  double latency_s{0.11};                 // chosen: the order of EKF2's default GNSS delay (EKF2_GPS_DELAY)
+  double horizontal_sigma_m{1.27};        // u-blox NEO-M9N: 1.5 m CEP = 1.1774 sigma per axis
+  double vertical_sigma_m{2.5};           // chosen: about twice the horizontal, as receivers are
+  double error_correlation_time_s{30.0};  // chosen: the slow (random-walk-like) part of the error
+  double white_position_noise_m{0.05};    // chosen: fix-to-fix jitter
+  double velocity_sigma_m_s{0.05};        // u-blox NEO-M9N: velocity accuracy 0.05 m/s
   std::uint8_t satellites{16};
 };
 

@@ -74,7 +74,8 @@ Summary run_closed_loop(const RunConfig& cfg, std::FILE* log_csv) {
   const control::VehicleParams<float> model = cfg.airframe.cast<float>();
   const auto rate = static_cast<float>(cfg.rate_hz);
   const std::unique_ptr<FlightController> controller =
-      cfg.make_controller ? cfg.make_controller(model, rate) : std::make_unique<CascadeController>(model, cfg.gains, rate);
+      cfg.make_controller ? cfg.make_controller(model, rate)
+                          : std::make_unique<CascadeController>(model, cfg.gains, rate);
   PlantHarness vehicle(cfg);
 
   Summary summary;

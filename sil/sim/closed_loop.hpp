@@ -30,8 +30,8 @@ class Plant;
 // What RunConfig::on_step sees once per control step; the references are valid during the call only.
 struct StepSample {
   double t_s;
-  const Plant& plant;                             // true state and truth parameters, before the step
-  const control::CascadeOutput& command;          // the controller's output this step
+  const Plant& plant;                     // true state and truth parameters, before the step
+  const control::CascadeOutput& command;  // the controller's output this step
   const control::CascadeStatus& status;
   const std::array<double, 6>& disturbance_true;  // F1..F6 the nominal model misses (eq. 6)
 };
@@ -45,8 +45,8 @@ struct RunConfig {
   double rate_hz{1000.0};
   double duration_s{20.0};
   std::uint64_t seed{1};
-  int substeps{0};                // RK4 steps per control period; 0 = enough for <= 1 ms each (default_substeps)
-  MismatchSpec mismatch{};        // applied on top of the scenario's mass/inertia mismatch
+  int substeps{0};          // RK4 steps per control period; 0 = enough for <= 1 ms each (default_substeps)
+  MismatchSpec mismatch{};  // applied on top of the scenario's mass/inertia mismatch
   SensorNoise noise{};
   int delay_steps{0};
   // What the controller flies on: the truth through `noise` and `delay_steps`, or the on-board
@@ -56,15 +56,14 @@ struct RunConfig {
   RawSensorParams sensors{};
   double preflight_s{5.0};
   std::FILE* estimate_log_csv{nullptr};  // estimate mode: one row per logged step (may be null)
-  std::optional<WindParams> wind;  // replaces scenario_wind() for DisturbanceKind::kWind
-  double log_rate_hz{500.0};      // rows per second in log.csv; 0 = no log
+  std::optional<WindParams> wind;        // replaces scenario_wind() for DisturbanceKind::kWind
+  double log_rate_hz{500.0};             // rows per second in log.csv; 0 = no log
   // Called with every row log.csv gets (at log_rate_hz; also without a CSV); empty: never.
   // windhover-sim writes log.ulg from it.
   std::function<void(const StepRecord&)> on_log_row;
   // Builds the controller to fly from the nominal model and the rate; empty: the paper's cascade
   // with `gains` (CascadeController).
-  std::function<std::unique_ptr<FlightController>(const control::VehicleParams<float>&, float rate_hz)>
-      make_controller;
+  std::function<std::unique_ptr<FlightController>(const control::VehicleParams<float>&, float rate_hz)> make_controller;
   // Called once per control step after the metrics are recorded and before the plant advances (also
   // on the step that diverges); empty: never called. For metrics Summary lacks (windhover-compare).
   std::function<void(const StepSample&)> on_step;
@@ -89,16 +88,16 @@ struct Summary {
   bool diverged{false};
   double diverged_at_s{-1.0};
   std::string diverged_reason;
-  std::array<double, 6> rms_error{};       // roll, pitch, yaw (rad), z, x, y (m)
+  std::array<double, 6> rms_error{};  // roll, pitch, yaw (rad), z, x, y (m)
   std::array<double, 6> max_abs_error{};
-  std::array<double, 6> dob_rms_error{};   // F_hat - F: roll, pitch, yaw (N m), z, x, y (N)
+  std::array<double, 6> dob_rms_error{};                  // F_hat - F: roll, pitch, yaw (N m), z, x, y (N)
   std::array<double, 4> control_total_variation_per_s{};  // U1..U4 applied
   std::array<double, 6> eta_hat_final{};
   std::array<double, 6> theta_hat_final{};  // inertia / mass estimates
   std::array<double, 4> max_abs_u{};
-  double saturated_fraction{0.0};           // steps with any mixer axis saturated
+  double saturated_fraction{0.0};  // steps with any mixer axis saturated
   double tilt_limited_fraction{0.0};
-  double position_rms_m{0.0};               // 3-D position error RMS
+  double position_rms_m{0.0};  // 3-D position error RMS
   double wall_time_s{0.0};
   double realtime_factor{0.0};
   std::uint64_t steps{0};

@@ -134,8 +134,8 @@ void EstimatedFlight::score(double t_s, const PlantState& truth, std::FILE* log_
   const Eigen::Vector3d dp = x.position_m.cast<double>() - truth.position_m;
   if (log_csv != nullptr) {
     const estimation::Health& h = state_.health();
-    std::fprintf(log_csv, "%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%d,%u\n", t_s, att_err[0],
-                 att_err[1], att_err[2], dv.x(), dv.y(), dv.z(), dp.x(), dp.y(), dp.z(),
+    std::fprintf(log_csv, "%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%d,%u\n", t_s,
+                 att_err[0], att_err[1], att_err[2], dv.x(), dv.y(), dv.z(), dp.x(), dp.y(), dp.z(),
                  static_cast<double>(x.gyro_bias_rad_s.z()), static_cast<double>(x.accel_bias_m_s2.z()),
                  static_cast<double>(x.baro_offset_m), h.healthy ? 1 : 0, app::flyable(h) ? 1 : 0,
                  static_cast<unsigned>(h.last_rejected));
@@ -157,7 +157,9 @@ EstimationSummary EstimatedFlight::summary() const {
   EstimationSummary s;
   s.profile = profile_name(sensors_.params().profile);
   const double nan = std::nan("");
-  const auto rms = [&](double sum_sq, std::uint64_t n) { return n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : nan; };
+  const auto rms = [&](double sum_sq, std::uint64_t n) {
+    return n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : nan;
+  };
   for (std::size_t i = 0; i < 3; ++i) {
     s.attitude_rms_rad[i] = rms(attitude_sum_sq_[i], samples_);
     s.attitude_max_rad[i] = samples_ > 0 ? attitude_max_[i] : nan;

@@ -33,12 +33,12 @@ struct EstimationSummary {
   std::string profile;
   std::array<double, 3> attitude_rms_rad{};  // roll, pitch, yaw (yaw wrapped)
   std::array<double, 3> attitude_max_rad{};
-  double velocity_rms_m_s{0.0};              // RMS of the 3-D error's norm
+  double velocity_rms_m_s{0.0};  // RMS of the 3-D error's norm
   double horizontal_position_rms_m{0.0};
   double vertical_position_rms_m{0.0};
-  double gnss_horizontal_error_rms_m{0.0};   // the receiver's own error (outdoor; NaN indoors)
+  double gnss_horizontal_error_rms_m{0.0};  // the receiver's own error (outdoor; NaN indoors)
   std::uint64_t samples{0};
-  std::uint64_t invalid_steps{0};            // steps whose estimate was not flyable
+  std::uint64_t invalid_steps{0};  // steps whose estimate was not flyable
   std::string first_invalid_reason;
   std::array<std::uint32_t, estimation::kSensorCount> accepted{};
   std::array<std::uint32_t, estimation::kSensorCount> rejected{};

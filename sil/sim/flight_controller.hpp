@@ -35,9 +35,9 @@ class CascadeController final : public FlightController {
                     float rate_hz) {
     const control::ConfigIssue issue = cascade_.configure(nominal, config, rate_hz);
     if (!issue.ok()) {
-      throw std::runtime_error(std::string("controller configuration: key '") + issue.key + "' = " +
-                               std::to_string(issue.value) + " is outside [" + std::to_string(issue.min) + ", " +
-                               std::to_string(issue.max) + "]" +
+      throw std::runtime_error(std::string("controller configuration: key '") + issue.key +
+                               "' = " + std::to_string(issue.value) + " is outside [" + std::to_string(issue.min) +
+                               ", " + std::to_string(issue.max) + "]" +
                                (issue.reason != nullptr ? std::string(": ") + issue.reason : ""));
     }
   }

@@ -87,15 +87,14 @@ std::unique_ptr<StepUlog> open_step_ulog(const std::string& path, const SimOptio
   set.airframe = config.airframe.cast<float>();
   set.loop.rate_hz = static_cast<float>(config.rate_hz);
   const windhover::app::ParamTable params(set);
-  const std::vector<std::pair<std::string, std::string>> info{
-      {"sys_name", "Windhover"},
-      {"ver_sw", windhover::build::kVcsRevisionText},
-      {"sys_toolchain", "windhover-sim"},
-      {"scenario", options.scenario},
-      {"airframe", config.airframe_name},
-      {"gains", config.gains_name},
-      {"state_source", options.state_source},
-      {"seed", std::to_string(options.seed)}};
+  const std::vector<std::pair<std::string, std::string>> info{{"sys_name", "Windhover"},
+                                                              {"ver_sw", windhover::build::kVcsRevisionText},
+                                                              {"sys_toolchain", "windhover-sim"},
+                                                              {"scenario", options.scenario},
+                                                              {"airframe", config.airframe_name},
+                                                              {"gains", config.gains_name},
+                                                              {"state_source", options.state_source},
+                                                              {"seed", std::to_string(options.seed)}};
   std::string error;
   std::unique_ptr<StepUlog> log = StepUlog::open(path, info, params, error);
   if (!log) std::cerr << "windhover-sim: " << error << "\n";
@@ -125,8 +124,8 @@ int main(int argc, char** argv) {
     }
     if (options.list) {
       for (const ScenarioSpec& s : scenarios()) {
-        std::cout << s.name << ": " << s.description << " (" << s.default_airframe << ", "
-                  << s.default_rate_hz << " Hz, " << s.duration_s << " s)\n";
+        std::cout << s.name << ": " << s.description << " (" << s.default_airframe << ", " << s.default_rate_hz
+                  << " Hz, " << s.duration_s << " s)\n";
       }
       return 0;
     }

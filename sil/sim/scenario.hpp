@@ -27,14 +27,14 @@ struct ScenarioSpec {
   std::string description;
   missions::Mission mission{missions::Mission::kHold};  // what the flight code flies (sil/missions/mission.hpp)
   std::string default_airframe;
-  std::string default_gains;         // "" = the airframe's tuned set (gains/<airframe>.json)
+  std::string default_gains;  // "" = the airframe's tuned set (gains/<airframe>.json)
   Fidelity fidelity{Fidelity::kFull};
   double default_rate_hz{1000.0};
   double duration_s{20.0};
-  double settle_s{5.0};               // metrics are taken after this time
+  double settle_s{5.0};  // metrics are taken after this time
   DisturbanceKind disturbance{DisturbanceKind::kNone};
   std::array<double, 6> constant_disturbance{};  // F1..F6 for kConstant
-  double mismatch{0.0};               // plant mass and inertias are (1 + mismatch) x nominal
+  double mismatch{0.0};                          // plant mass and inertias are (1 + mismatch) x nominal
   Eigen::Vector3d initial_position_m{0.0, 0.0, 1.0};
 };
 

@@ -66,8 +66,10 @@ SensorFault parse_sensor_fault(const std::string& spec) {
              : sensor == "gnss" ? FaultSensor::kGnss
                                 : FaultSensor::kExt;
   const std::string kind = one_of(option + ": KIND", parts[1], {"stuck", "lost", "offset", "noise"});
-  f.kind = kind == "stuck" ? FaultKind::kStuck : kind == "lost" ? FaultKind::kLost
-           : kind == "offset" ? FaultKind::kOffset : FaultKind::kNoise;
+  f.kind = kind == "stuck"    ? FaultKind::kStuck
+           : kind == "lost"   ? FaultKind::kLost
+           : kind == "offset" ? FaultKind::kOffset
+                              : FaultKind::kNoise;
   f.start_s = parse_number(option + ": START_S", parts[2], 0.0, 3600.0);
   f.duration_s = parts.size() > 3 ? parse_number(option + ": DURATION_S", parts[3], 0.0, 3600.0) : 0.0;
   if (parts.size() > 4) {
@@ -190,12 +192,14 @@ SimOptions parse_sim_options(const std::vector<std::string>& args, bool require_
     }
   }
   if (o.state_source == "truth" && (o.sensors != "outdoor" || o.preflight_s || !o.sensor_faults.empty())) {
-    throw UsageError("--sensors, --preflight-s and --sensor-fault apply to the estimator's flight; add "
-                     "--state-source estimate");
+    throw UsageError(
+        "--sensors, --preflight-s and --sensor-fault apply to the estimator's flight; add "
+        "--state-source estimate");
   }
   if (o.state_source == "estimate" && (o.noise || o.delay_steps != 0)) {
-    throw UsageError("--noise and --delay-steps act on the true state; with --state-source estimate the noise and "
-                     "latency are the simulated sensors' own (drop them, or fly --state-source truth)");
+    throw UsageError(
+        "--noise and --delay-steps act on the true state; with --state-source estimate the noise and "
+        "latency are the simulated sensors' own (drop them, or fly --state-source truth)");
   }
   if (require_out && !o.help && !o.list && o.out_dir.empty()) {
     throw UsageError("--out DIR is required (the folder for log.csv and summary.json)");
@@ -236,8 +240,8 @@ RunConfig make_run_config(const SimOptions& o) {
     for (const std::string& n : available_gains()) {
       available += (available.empty() ? "" : ", ") + n;
     }
-    throw ConfigError("--airframe " + airframe + " has no gain set of its own: without --gains, scenario '" +
-                      sc.name + "' flies the gain set named after the airframe ('" + cfg.airframe_name +
+    throw ConfigError("--airframe " + airframe + " has no gain set of its own: without --gains, scenario '" + sc.name +
+                      "' flies the gain set named after the airframe ('" + cfg.airframe_name +
                       "'), and there is none; pass --gains NAME (" + (available.empty() ? "none found" : available) +
                       ") or --gains FILE.json tuned for this airframe");
   }

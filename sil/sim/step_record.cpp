@@ -63,9 +63,12 @@ class CsvRow {
 }  // namespace
 
 std::array<double, 6> StepRecord::error() const {
-  return {attitude_rad(0) - attitude_reference[0], attitude_rad(1) - attitude_reference[1],
-          wrap_pi(attitude_rad(2) - reference[3]),  position_m(2) - reference[2],
-          position_m(0) - reference[0],             position_m(1) - reference[1]};
+  return {attitude_rad(0) - attitude_reference[0],
+          attitude_rad(1) - attitude_reference[1],
+          wrap_pi(attitude_rad(2) - reference[3]),
+          position_m(2) - reference[2],
+          position_m(0) - reference[0],
+          position_m(1) - reference[1]};
 }
 
 std::array<double, 6> StepRecord::dob_error() const {

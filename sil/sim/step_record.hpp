@@ -23,24 +23,26 @@ struct StepRecord {
   Eigen::Vector3d velocity_m_s{Eigen::Vector3d::Zero()};
   Eigen::Vector3d attitude_rad{Eigen::Vector3d::Zero()};
   Eigen::Vector3d euler_rate_rad_s{Eigen::Vector3d::Zero()};
-  std::array<double, 4> reference{};           // x, y, z (m), yaw (rad) of the setpoint flown
-  std::array<double, 2> attitude_reference{};  // roll, pitch from the controller (filtered)
-  std::array<double, 4> u_applied{};           // U1..U3 (N m), U4 (N) actually produced
-  std::array<double, 4> u_demand{};            // after compensation, before the mixer
-  std::array<double, 6> f_true{};              // F1..F6 the nominal model misses (eq. 6)
-  std::array<double, 6> f_hat{};               // the observers' estimates
-  std::array<double, 6> theta_hat{};           // inertia and mass estimates
-  std::array<double, 6> eta_hat{};             // switching gains
-  std::array<double, 6> surface{};             // S of each channel
-  std::array<double, 4> rotor_speed_rad_s{};   // truth
-  std::array<double, 4> rotor_command_rad_s{}; // mixer output
-  std::array<bool, 5> saturation{};            // roll, pitch, yaw, thrust, tilt limited
+  std::array<double, 4> reference{};            // x, y, z (m), yaw (rad) of the setpoint flown
+  std::array<double, 2> attitude_reference{};   // roll, pitch from the controller (filtered)
+  std::array<double, 4> u_applied{};            // U1..U3 (N m), U4 (N) actually produced
+  std::array<double, 4> u_demand{};             // after compensation, before the mixer
+  std::array<double, 6> f_true{};               // F1..F6 the nominal model misses (eq. 6)
+  std::array<double, 6> f_hat{};                // the observers' estimates
+  std::array<double, 6> theta_hat{};            // inertia and mass estimates
+  std::array<double, 6> eta_hat{};              // switching gains
+  std::array<double, 6> surface{};              // S of each channel
+  std::array<double, 4> rotor_speed_rad_s{};    // truth
+  std::array<double, 4> rotor_command_rad_s{};  // mixer output
+  std::array<bool, 5> saturation{};             // roll, pitch, yaw, thrust, tilt limited
 
   // Tracking errors: roll, pitch against the controller's references, yaw (wrapped) and the
   // position against the setpoint.
   [[nodiscard]] std::array<double, 6> error() const;
   [[nodiscard]] std::array<double, 6> dob_error() const;
-  [[nodiscard]] bool mixer_saturated() const { return saturation[0] || saturation[1] || saturation[2] || saturation[3]; }
+  [[nodiscard]] bool mixer_saturated() const {
+    return saturation[0] || saturation[1] || saturation[2] || saturation[3];
+  }
 };
 
 // Why a run counts as diverged at this step ("" if it does not).

@@ -103,16 +103,19 @@ nlohmann::json summary_to_json(const Summary& s) {
     const EstimationSummary& e = *s.estimation;
     nlohmann::json sensors;
     for (std::size_t i = 1; i < estimation::kSensorCount; ++i) {
-      sensors[sensor_key(static_cast<estimation::Sensor>(i))] = {{"accepted", e.accepted[i]}, {"rejected", e.rejected[i]}};
+      sensors[sensor_key(static_cast<estimation::Sensor>(i))] = {{"accepted", e.accepted[i]},
+                                                                 {"rejected", e.rejected[i]}};
     }
     j["estimation"] = {{"profile", e.profile},
                        {"samples", e.samples},
-                       {"attitude_rms_error_rad", {{"roll", number(e.attitude_rms_rad[0])},
-                                                   {"pitch", number(e.attitude_rms_rad[1])},
-                                                   {"yaw", number(e.attitude_rms_rad[2])}}},
-                       {"attitude_max_error_rad", {{"roll", number(e.attitude_max_rad[0])},
-                                                   {"pitch", number(e.attitude_max_rad[1])},
-                                                   {"yaw", number(e.attitude_max_rad[2])}}},
+                       {"attitude_rms_error_rad",
+                        {{"roll", number(e.attitude_rms_rad[0])},
+                         {"pitch", number(e.attitude_rms_rad[1])},
+                         {"yaw", number(e.attitude_rms_rad[2])}}},
+                       {"attitude_max_error_rad",
+                        {{"roll", number(e.attitude_max_rad[0])},
+                         {"pitch", number(e.attitude_max_rad[1])},
+                         {"yaw", number(e.attitude_max_rad[2])}}},
                        {"velocity_rms_error_m_s", number(e.velocity_rms_m_s)},
                        {"horizontal_position_rms_error_m", number(e.horizontal_position_rms_m)},
                        {"vertical_position_rms_error_m", number(e.vertical_position_rms_m)},
@@ -135,7 +138,8 @@ std::string summary_table(const Summary& s) {
       out.append(line, static_cast<std::size_t>(std::min(n, static_cast<int>(sizeof(line) - 1))));
     }
   };
-  add(std::snprintf(line, sizeof line, "scenario %s, airframe %s, gains %s, %s plant, %.0f Hz, %.1f s (metrics after %.1f s)\n",
+  add(std::snprintf(line, sizeof line,
+                    "scenario %s, airframe %s, gains %s, %s plant, %.0f Hz, %.1f s (metrics after %.1f s)\n",
                     s.scenario.c_str(), s.airframe.c_str(), s.gains.c_str(), s.fidelity.c_str(), s.control_rate_hz,
                     s.duration_s, s.settle_s));
   if (s.diverged) {

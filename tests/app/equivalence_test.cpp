@@ -40,7 +40,8 @@ TEST(FlightLoopEquivalence, CommandsEqualTheControlLibraryCalledDirectly) {
     loop.step(board.clock.now_ns());
     board.clock.advance_ns(config.period_ns());
     ASSERT_EQ(loop.safety().mode(), FlightMode::kArmed) << k;
-    const control::CascadeOutput& out = direct.step(v, missions::mission_setpoint(missions::Mission::kFigure8, static_cast<float>(k) * 1e-3F));
+    const control::CascadeOutput& out =
+        direct.step(v, missions::mission_setpoint(missions::Mission::kFigure8, static_cast<float>(k) * 1e-3F));
     ASSERT_EQ(board.esc.last().raw, out.esc_raw) << "step " << k;
     ++compared;
     sil::ActuatorInput in;

@@ -41,10 +41,9 @@ struct Sent {
 };
 
 Sent decode_sent(const Port& port) {
-  static constexpr std::array kTypes{dronecan::accepted_type_of<dronecan::EscRawCommand>(),
-                                     dronecan::accepted_type_of<dronecan::ArmingStatus>(),
-                                     dronecan::accepted_type_of<dronecan::NodeStatus>(),
-                                     dronecan::accepted_type_of<dronecan::GetNodeInfoResponse>()};
+  static constexpr std::array kTypes{
+      dronecan::accepted_type_of<dronecan::EscRawCommand>(), dronecan::accepted_type_of<dronecan::ArmingStatus>(),
+      dronecan::accepted_type_of<dronecan::NodeStatus>(), dronecan::accepted_type_of<dronecan::GetNodeInfoResponse>()};
   dronecan::ReceiverConfig c;
   c.accepted_types = kTypes;
   auto rx = std::make_unique<dronecan::Receiver<8, 400>>(c);

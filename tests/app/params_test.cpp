@@ -51,9 +51,12 @@ struct Collect {
   }
   template <typename Enum, std::size_t N>
   void operator()(const char* key, Enum& v, const std::array<const char*, N>& /*names*/) const {
-    out->push_back({std::string(prefix) + key, 0.0, static_cast<double>(N - 1), static_cast<double>(static_cast<int>(v))});
+    out->push_back(
+        {std::string(prefix) + key, 0.0, static_cast<double>(N - 1), static_cast<double>(static_cast<int>(v))});
   }
-  void operator()(const char* key, bool& v) const { out->push_back({std::string(prefix) + key, 0.0, 1.0, v ? 1.0 : 0.0}); }
+  void operator()(const char* key, bool& v) const {
+    out->push_back({std::string(prefix) + key, 0.0, 1.0, v ? 1.0 : 0.0});
+  }
 };
 
 TEST(ParamTable, EveryListFieldOnceWithTheListsRangesAndDefaults) {
@@ -399,7 +402,8 @@ TEST_F(ParamServicesTest, GetByIndexAndByNameAndPastTheEnd) {
   const dronecan::ParamGetSetResponse sw = get_set(*dronecan::ParamGetSetRequest::get_by_name("ctrl.yaw.switching"));
   EXPECT_EQ(sw.value.tag, dronecan::ParamValue::Tag::kIntegerValue);
   EXPECT_EQ(sw.max_value, dronecan::ParamNumericValue::of_integer(2));
-  const dronecan::ParamGetSetResponse flag = get_set(*dronecan::ParamGetSetRequest::get_by_name("ctrl.ideal_actuators"));
+  const dronecan::ParamGetSetResponse flag =
+      get_set(*dronecan::ParamGetSetRequest::get_by_name("ctrl.ideal_actuators"));
   EXPECT_EQ(flag.value.tag, dronecan::ParamValue::Tag::kBooleanValue);
   EXPECT_TRUE(flag.min_value.is_empty());
   const auto last = static_cast<std::uint16_t>(table_.size() - 1);

@@ -207,7 +207,7 @@ TEST(PilotLandDetector, DisarmsAfterLandingNotInHoverSameTimeAtTwoRates) {
   EXPECT_GE(t1000, land_time_s);
   EXPECT_LE(t400, land_time_s + 1.5);  // the thrust sinks below half the weight within 1.5 s
   EXPECT_LE(t1000, land_time_s + 1.5);
-  EXPECT_NEAR(t400, t1000, 0.05);      // judged by time: the rate does not change the outcome
+  EXPECT_NEAR(t400, t1000, 0.05);  // judged by time: the rate does not change the outcome
 }
 
 TEST(PilotLandDetector, ArmedAndLeftOnTheGroundDisarmsAfterThePreflightTime) {
@@ -273,8 +273,9 @@ TEST(PilotRcLoss, LandsAndDisarmsOnTouchdown) {
 TEST(PilotRcLoss, ReceiverFailsafeFlagIsRcLossAtOnceAndHoldIsConfigurable) {
   PilotLoop p(1000.0F);
   p.config_.pilot.rc_loss_action = RcLossAction::kHold;
-  ASSERT_TRUE(p.loop_.configure(sil::load_airframe_by_name("os4").params.cast<float>(),
-                                sil::load_gains(sil::find_gains("os4")).config, p.config_)
+  ASSERT_TRUE(p.loop_
+                  .configure(sil::load_airframe_by_name("os4").params.cast<float>(),
+                             sil::load_gains(sil::find_gains("os4")).config, p.config_)
                   .ok());
   p.arm();
   p.sticks.throttle = 0.5F;

@@ -20,7 +20,7 @@ struct StreamCase {
   const char* name;
   std::uint64_t state_hz;
   Pattern pattern;
-  std::uint64_t burst;            // bad states in the burst (kBurst only)
+  std::uint64_t burst;  // bad states in the burst (kBurst only)
   bool fails_safe;
   std::uint64_t failsafe_after_us;  // from the last good state's time to the failsafe step
 };
@@ -64,10 +64,14 @@ class StateRateTest : public testing::LoopTest, public ::testing::WithParamInter
     const StreamCase& c = GetParam();
     const std::uint64_t b = first_bad();
     switch (c.pattern) {
-      case Pattern::kNone: return false;
-      case Pattern::kAllBad: return k >= b;
-      case Pattern::kAlternating: return k >= b && (k - b) % 2U == 0U;
-      case Pattern::kBurst: return k >= b && k < b + c.burst;
+      case Pattern::kNone:
+        return false;
+      case Pattern::kAllBad:
+        return k >= b;
+      case Pattern::kAlternating:
+        return k >= b && (k - b) % 2U == 0U;
+      case Pattern::kBurst:
+        return k >= b && k < b + c.burst;
     }
     return false;
   }
@@ -77,9 +81,15 @@ class StateRateTest : public testing::LoopTest, public ::testing::WithParamInter
     hal::StateSample s = testing::hover_sample(t_us);
     if (is_bad(k)) {
       switch (k % 3U) {
-        case 0: s.attitude_rad[0] = std::numeric_limits<float>::quiet_NaN(); break;
-        case 1: s.attitude_rad[1] = 1.5F; break;  // beyond the 1.4 rad tilt limit
-        default: s.valid = false; break;
+        case 0:
+          s.attitude_rad[0] = std::numeric_limits<float>::quiet_NaN();
+          break;
+        case 1:
+          s.attitude_rad[1] = 1.5F;
+          break;  // beyond the 1.4 rad tilt limit
+        default:
+          s.valid = false;
+          break;
       }
     }
     return s;

@@ -11,9 +11,7 @@ namespace {
 
 using testing::LoopTest;
 
-bool motors_stopped(const hal::EscCommand& c) {
-  return !c.armed && c.raw == std::array<std::int16_t, 4>{0, 0, 0, 0};
-}
+bool motors_stopped(const hal::EscCommand& c) { return !c.armed && c.raw == std::array<std::int16_t, 4>{0, 0, 0, 0}; }
 
 TEST_F(LoopTest, DisarmedLoopWritesTheSafeCommandEveryStep) {
   for (int i = 0; i < 20; ++i) {
@@ -76,7 +74,9 @@ TEST_F(LoopTest, EveryRefusalIsCountedUnderItsOwnReason) {
   EXPECT_EQ(c.count(ArmRefusal::kThrustTooHigh), 2U);
   EXPECT_EQ(c.count(ArmRefusal::kNoFreshState), 1U);
   EXPECT_EQ(c.count(ArmRefusal::kNone), 0U);
-  EXPECT_EQ(c.count(ArmRefusal::kStateRejected) + c.count(ArmRefusal::kInFailsafe) + c.count(ArmRefusal::kThrottleNotLow), 0U);
+  EXPECT_EQ(
+      c.count(ArmRefusal::kStateRejected) + c.count(ArmRefusal::kInFailsafe) + c.count(ArmRefusal::kThrottleNotLow),
+      0U);
 }
 
 TEST_F(LoopTest, ArmsWithFreshStateAndLowThrustAndCommandsTheMotors) {

@@ -25,8 +25,8 @@ TEST(SensorMessages, ImuRoundTripFlipsYAndZAndUsesTheIntegrals) {
   s.gyro_rad_s = {0.1F, -0.2F, 0.3F};
   s.accel_m_s2 = {0.5F, -0.25F, 9.80665F};
   const dronecan::RawImu m = to_raw_imu(s);
-  EXPECT_FLOAT_EQ(m.rate_gyro_latest[1], 0.2F);            // left -> right
-  EXPECT_FLOAT_EQ(m.accelerometer_latest[2], -9.80665F);   // up -> down: -g at rest
+  EXPECT_FLOAT_EQ(m.rate_gyro_latest[1], 0.2F);           // left -> right
+  EXPECT_FLOAT_EQ(m.accelerometer_latest[2], -9.80665F);  // up -> down: -g at rest
   EXPECT_FLOAT_EQ(m.accelerometer_integral[2], -9.80665F * 0.0025F);
   // Through the wire (the float16 "latest" fields lose precision, the float32 integrals do not).
   std::array<std::uint8_t, dronecan::RawImu::kMaxPayloadBytes> buf{};
@@ -60,10 +60,10 @@ TEST(SensorMessages, GnssThroughTheTangentPlaneKeepsMillimetres) {
   s.speed_accuracy_m_s = 0.05F;
   const dronecan::GnssFix2 m = to_fix2(s, plane);
   EXPECT_EQ(m.status, dronecan::GnssFix2::kStatus3dFix);
-  EXPECT_GT(m.latitude_deg_1e8, 4739774200LL);   // north of the origin
-  EXPECT_GT(m.longitude_deg_1e8, 854559400LL);   // west is negative y: y < 0 is east
-  EXPECT_FLOAT_EQ(m.ned_velocity[1], -2.0F);     // west -> east
-  EXPECT_FLOAT_EQ(m.ned_velocity[2], 0.5F);      // up -> down
+  EXPECT_GT(m.latitude_deg_1e8, 4739774200LL);  // north of the origin
+  EXPECT_GT(m.longitude_deg_1e8, 854559400LL);  // west is negative y: y < 0 is east
+  EXPECT_FLOAT_EQ(m.ned_velocity[1], -2.0F);    // west -> east
+  EXPECT_FLOAT_EQ(m.ned_velocity[2], 0.5F);     // up -> down
   std::array<std::uint8_t, dronecan::GnssFix2::kMaxPayloadBytes> buf{};
   const dronecan::EncodeResult e = encode(m, buf);
   ASSERT_TRUE(e.ok());

@@ -19,7 +19,8 @@ TEST(TimeHistogram, QuantilesAreWithinOneBinOfTheTruth) {
   }
   std::sort(values.begin(), values.end());
   for (double q : {0.5, 0.9, 0.99}) {
-    const auto truth = static_cast<double>(values[static_cast<std::size_t>(q * static_cast<double>(values.size() - 1))]);
+    const auto truth =
+        static_cast<double>(values[static_cast<std::size_t>(q * static_cast<double>(values.size() - 1))]);
     const auto est = static_cast<double>(h.quantile_ns(q));
     EXPECT_GE(est, truth) << q;
     EXPECT_LE(est, truth * 1.13 + 1.0) << q;  // bins are at most 1/8 octave (9%) wide

@@ -50,9 +50,9 @@ std::string slurp(const fs::path& p) {
 }
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("windhover_compare_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                        "_" + name);
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("windhover_compare_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" + name);
   fs::remove_all(dir);
   return dir;
 }

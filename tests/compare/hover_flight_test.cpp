@@ -36,9 +36,8 @@ const std::vector<RunResult>& hover_flights() {
 
 const RunResult& flight(const std::string& airframe, const std::string& controller) {
   const auto& all = hover_flights();
-  const auto it = std::find_if(all.begin(), all.end(), [&](const RunResult& r) {
-    return r.airframe == airframe && r.controller == controller;
-  });
+  const auto it = std::find_if(
+      all.begin(), all.end(), [&](const RunResult& r) { return r.airframe == airframe && r.controller == controller; });
   EXPECT_NE(it, all.end());
   return *it;
 }

@@ -34,9 +34,9 @@ TEST(CompareOptions, DefaultsAreTheWholeMatrix) {
 
 TEST(CompareOptions, ParsesEveryOption) {
   const CompareOptions o = parse_compare_options(
-      {"--out", "d", "--runs", "50", "--seed", "42", "--controllers", "pid,asmc-dob", "--scenarios", "step,hover",
-       "--airframes", "os4", "--rates", "1000,native", "--duration-s", "2.5", "--shard", "3/8", "--jobs", "4",
-       "--progress", "--no-plots"});
+      {"--out",       "d",          "--runs",      "50",  "--seed",     "42",          "--controllers", "pid,asmc-dob",
+       "--scenarios", "step,hover", "--airframes", "os4", "--rates",    "1000,native", "--duration-s",  "2.5",
+       "--shard",     "3/8",        "--jobs",      "4",   "--progress", "--no-plots"});
   EXPECT_EQ(o.campaign.runs, 50U);
   EXPECT_EQ(o.campaign.seed, 42U);
   EXPECT_EQ(o.campaign.controllers, (std::vector<ControllerKind>{ControllerKind::kPid, ControllerKind::kAsmcDob}));

@@ -195,7 +195,7 @@ TEST(PidCascade, RateIntegratorStaysWithinItsLimit) {
 TEST(PidCascade, VerticalVelocityIntegratorHoldsAtFullThrust) {
   PidCascade pid = configured();
   Setpoint far_up = hold_here();
-  far_up.z.pos = 100.0F;                   // v_sp clamped to 3 m/s up: a_sp = 7*3 = 21 m/s^2
+  far_up.z.pos = 100.0F;  // v_sp clamped to 3 m/s up: a_sp = 7*3 = 21 m/s^2
   VehicleState s = hovering();
   for (int k = 0; k < 500; ++k) {
     (void)pid.step(s, far_up);

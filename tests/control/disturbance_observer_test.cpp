@@ -54,7 +54,7 @@ struct ForwardEulerObserver {
 };
 
 TEST(DisturbanceObserver, StableWhereForwardEulerDiverges) {
-  constexpr float kDt = 1e-3F;  // 1 kHz
+  constexpr float kDt = 1e-3F;      // 1 kHz
   constexpr float kJSmall = 5e-3F;  // w_d*dt = b*dt/J = 3 > 2
   ASSERT_GT(kB * kDt / kJSmall, 2.0F);
   DisturbanceObserver exact;

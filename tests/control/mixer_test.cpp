@@ -9,8 +9,8 @@
 namespace windhover::control {
 namespace {
 
-constexpr float kTorqueTol = 1e-4F;   // N*m, float rounding of B*B^-1 at these magnitudes
-constexpr float kThrustTol = 1e-3F;   // N
+constexpr float kTorqueTol = 1e-4F;  // N*m, float rounding of B*B^-1 at these magnitudes
+constexpr float kThrustTol = 1e-3F;  // N
 
 class MixerTest : public ::testing::Test {
  protected:

@@ -31,7 +31,7 @@ TEST(AttitudeReference, TiltLimitBoundsTheTotalTiltAndKeepsDirection) {
   const TiltDemand d = attitude_from_horizontal(3.0F, -4.0F, 0.7F, tilt_max);
   EXPECT_TRUE(d.tilt_limited);
   const ThrustDirection dir = thrust_direction(d.roll_rad, d.pitch_rad, 0.7F);
-  EXPECT_NEAR(std::acos(dir.b4), tilt_max, 1e-4F);             // total tilt = the limit
+  EXPECT_NEAR(std::acos(dir.b4), tilt_max, 1e-4F);                          // total tilt = the limit
   EXPECT_NEAR(std::atan2(dir.b6, dir.b5), std::atan2(-4.0F, 3.0F), 1e-4F);  // same direction
 }
 

@@ -11,10 +11,11 @@ namespace windhover::estimation::test {
 namespace {
 
 void expect_goals(const char* name, const Scored& r) {
-  std::printf("%s: roll %.3f pitch %.3f yaw %.3f deg RMS, velocity %.4f m/s RMS, position %.3f m RMS "
-              "(GNSS error %.3f m RMS)\n",
-              name, r.errors.roll_deg(), r.errors.pitch_deg(), r.errors.yaw_deg(), r.errors.velocity_m_s(),
-              r.errors.position_m(), r.gnss_error_rms_m);
+  std::printf(
+      "%s: roll %.3f pitch %.3f yaw %.3f deg RMS, velocity %.4f m/s RMS, position %.3f m RMS "
+      "(GNSS error %.3f m RMS)\n",
+      name, r.errors.roll_deg(), r.errors.pitch_deg(), r.errors.yaw_deg(), r.errors.velocity_m_s(),
+      r.errors.position_m(), r.gnss_error_rms_m);
   ASSERT_TRUE(r.aligned);
   ASSERT_GT(r.errors.n, 1000U);
   EXPECT_LE(r.errors.roll_deg(), 0.5);
@@ -89,7 +90,7 @@ TEST(EskfAccuracy, LearnsInjectedBiases) {
   sc.trajectory.path = Path::kFigureEight;
   sc.trajectory.start_s = 2.0;
   sc.setup.gyro_bias_rad_s = Vec3d(0.5, -0.4, 0.3) * kDegToRad;  // ICM-42688-P: +-0.5 dps class
-  sc.setup.accel_bias_m_s2 = Vec3d(0.15, -0.1, 0.12);              // ~15 mg
+  sc.setup.accel_bias_m_s2 = Vec3d(0.15, -0.1, 0.12);            // ~15 mg
   sc.seed = 15;
   Eskf eskf;
   const Scored r = fly(sc, 90.0, 30.0, eskf);
@@ -101,8 +102,8 @@ TEST(EskfAccuracy, LearnsInjectedBiases) {
               static_cast<double>(bg(1)), static_cast<double>(bg(2)));
   std::printf("accel bias true (%.4f %.4f %.4f) est (%.4f %.4f %.4f) m/s^2; roll %.3f pitch %.3f deg RMS\n",
               sc.setup.accel_bias_m_s2(0), sc.setup.accel_bias_m_s2(1), sc.setup.accel_bias_m_s2(2),
-              static_cast<double>(ba(0)), static_cast<double>(ba(1)), static_cast<double>(ba(2)),
-              r.errors.roll_deg(), r.errors.pitch_deg());
+              static_cast<double>(ba(0)), static_cast<double>(ba(1)), static_cast<double>(ba(2)), r.errors.roll_deg(),
+              r.errors.pitch_deg());
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(static_cast<double>(bg(i)), sc.setup.gyro_bias_rad_s(i), 0.03 * std::abs(sc.setup.gyro_bias_rad_s(i)))
         << "gyro axis " << i;

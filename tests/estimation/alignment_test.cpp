@@ -73,7 +73,7 @@ TEST(EskfAlignment, RestartsWhenMoved) {
   feed(0.0F, 100);
   EXPECT_FALSE(eskf.aligned());  // 1.1 s: 0.985 s still
   feed(0.0F, 50);
-  EXPECT_TRUE(eskf.aligned());   // 1.15 s: 1.035 s still
+  EXPECT_TRUE(eskf.aligned());  // 1.15 s: 1.035 s still
 }
 
 }  // namespace

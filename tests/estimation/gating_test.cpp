@@ -27,7 +27,9 @@ struct GlitchFlight {
     s.setup.gnss_latency_s = 0.15;
     return s;
   }
-  double position_error_m() const { return (flight.truth().position_m - eskf.state().position_m.cast<double>()).norm(); }
+  double position_error_m() const {
+    return (flight.truth().position_m - eskf.state().position_m.cast<double>()).norm();
+  }
 };
 
 TEST(EskfGating, ShortGnssJumpIsRejectedAndCounted) {
@@ -85,9 +87,11 @@ TEST(EskfGating, PersistentJumpInvalidatesPositionThenResets) {
   // vertical error, 2.5 m sigma, and sheds it only as later fixes average it out.)
   const Vec3d off = g.flight.truth().position_m + jump - g.eskf.state().position_m.cast<double>();
   const double follow_m = off.head<2>().norm();
-  std::printf("persistent 20 m jump: position invalid after %.2f s, reset after %.2f s, %u rejected; then %.3f m horizontally from "
-              "the jumped GNSS track\n",
-              invalid_at_s, reset_at_s, end.rejected[kPos], follow_m);
+  std::printf(
+      "persistent 20 m jump: position invalid after %.2f s, reset after %.2f s, %u rejected; then %.3f m horizontally "
+      "from "
+      "the jumped GNSS track\n",
+      invalid_at_s, reset_at_s, end.rejected[kPos], follow_m);
   // Invalid 1 s after the last accepted fix (the jump's fix arrives 0.15 s after its measurement,
   // so between 1.0 and 1.4 s after the jump).
   EXPECT_GE(invalid_at_s, 0.9);

@@ -47,8 +47,9 @@ TEST(EskfHealth, HealthyWhenRunningAndStateSampleFilled) {
     EXPECT_NEAR(s.position_m[i], static_cast<float>(t.position_m(k)), 1.0F);
     EXPECT_NEAR(s.velocity_m_s[i], static_cast<float>(t.velocity_m_s(k)), 0.1F);
     // Bias-corrected gyro of the last sample: truth at mid-interval plus white noise (~1.5 mrad/s).
-    EXPECT_NEAR(s.body_rate_rad_s[i], static_cast<float>(r.flight.setup().gyro_bias_rad_s(k)) * 0.0F +
-                                          r.flight.last_imu().gyro_rad_s[i] - r.eskf.state().gyro_bias_rad_s(k),
+    EXPECT_NEAR(s.body_rate_rad_s[i],
+                static_cast<float>(r.flight.setup().gyro_bias_rad_s(k)) * 0.0F + r.flight.last_imu().gyro_rad_s[i] -
+                    r.eskf.state().gyro_bias_rad_s(k),
                 1e-6F);
   }
 }

@@ -25,14 +25,15 @@ TEST_P(EskfLatency, FusingAtMeasurementTimeBeatsArrivalTime) {
   sc.setup.gnss_time_of_fix_at_arrival = true;
   Eskf naive;
   const Scored b = fly(sc, 60.0, 10.0, naive);
-  std::printf("latency %.0f ms: at measurement time: velocity %.4f m/s, position %.3f m, roll %.3f pitch %.3f deg RMS; "
-              "as if at arrival: velocity %.4f m/s, position %.3f m, roll %.3f pitch %.3f deg RMS; GNSS rejected %u vs %u\n",
-              latency_s * 1e3, a.errors.velocity_m_s(), a.errors.position_m(), a.errors.roll_deg(), a.errors.pitch_deg(),
-              b.errors.velocity_m_s(), b.errors.position_m(), b.errors.roll_deg(), b.errors.pitch_deg(),
-              a.health.rejected[static_cast<std::size_t>(Sensor::kGnssVelocity)] +
-                  a.health.rejected[static_cast<std::size_t>(Sensor::kGnssPosition)],
-              b.health.rejected[static_cast<std::size_t>(Sensor::kGnssVelocity)] +
-                  b.health.rejected[static_cast<std::size_t>(Sensor::kGnssPosition)]);
+  std::printf(
+      "latency %.0f ms: at measurement time: velocity %.4f m/s, position %.3f m, roll %.3f pitch %.3f deg RMS; "
+      "as if at arrival: velocity %.4f m/s, position %.3f m, roll %.3f pitch %.3f deg RMS; GNSS rejected %u vs %u\n",
+      latency_s * 1e3, a.errors.velocity_m_s(), a.errors.position_m(), a.errors.roll_deg(), a.errors.pitch_deg(),
+      b.errors.velocity_m_s(), b.errors.position_m(), b.errors.roll_deg(), b.errors.pitch_deg(),
+      a.health.rejected[static_cast<std::size_t>(Sensor::kGnssVelocity)] +
+          a.health.rejected[static_cast<std::size_t>(Sensor::kGnssPosition)],
+      b.health.rejected[static_cast<std::size_t>(Sensor::kGnssVelocity)] +
+          b.health.rejected[static_cast<std::size_t>(Sensor::kGnssPosition)]);
   ASSERT_TRUE(a.aligned);
   ASSERT_TRUE(b.aligned);
   EXPECT_LE(a.errors.velocity_m_s(), 0.1);

@@ -109,10 +109,11 @@ TEST(MagHeading, PredictedJacobianLinearizesAndIgnoresHeadingNoise) {
   ASSERT_TRUE(mag_heading_jacobian_predicted(R, body_noisy, decl, H_noisy));
   ASSERT_TRUE(mag_heading_jacobian(R, body_clean, H_sample_clean));
   ASSERT_TRUE(mag_heading_jacobian(R, body_noisy, H_sample_noisy));
-  EXPECT_GT(std::fabs(mag_heading_rad(body_noisy, e.x(), e.y(), decl) - mag_heading_rad(body_clean, e.x(), e.y(), decl)),
-            0.015F);
-  EXPECT_LT((H_noisy - H_clean).norm(), 1e-3F);            // only V/H, to second order
-  EXPECT_LT((H_clean - H_sample_clean).norm(), 1e-4F);      // the same row without noise
+  EXPECT_GT(
+      std::fabs(mag_heading_rad(body_noisy, e.x(), e.y(), decl) - mag_heading_rad(body_clean, e.x(), e.y(), decl)),
+      0.015F);
+  EXPECT_LT((H_noisy - H_clean).norm(), 1e-3F);                // only V/H, to second order
+  EXPECT_LT((H_clean - H_sample_clean).norm(), 1e-4F);         // the same row without noise
   EXPECT_GT((H_sample_noisy - H_sample_clean).norm(), 0.03F);  // ~ V/H x 0.02 rad
   EXPECT_FALSE(mag_heading_jacobian_predicted(Mat3f::Identity(), Vec3f(0.0F, 0.0F, -0.5F), decl, H));
 }

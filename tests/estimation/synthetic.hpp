@@ -106,9 +106,12 @@ struct Trajectory {
     double phi = 0.0, phi_dot = 0.0, phi_ddot = 0.0;
     phase(t, phi, phi_dot, phi_ddot);
     switch (path) {
-      case Path::kStatic: return yaw0_rad;
-      case Path::kCircle: return yaw0_rad + 0.4 * phi + kPi / 2.0;
-      case Path::kFigureEight: return yaw0_rad + 0.6 * std::sin(0.25 * phi);
+      case Path::kStatic:
+        return yaw0_rad;
+      case Path::kCircle:
+        return yaw0_rad + 0.4 * phi + kPi / 2.0;
+      case Path::kFigureEight:
+        return yaw0_rad + 0.6 * std::sin(0.25 * phi);
     }
     return 0.0;
   }
@@ -116,7 +119,8 @@ struct Trajectory {
   [[nodiscard]] Quatd attitude(double t) const {
     const double psi = yaw(t);
     if (path == Path::kStatic) {
-      return Quatd(Eigen::AngleAxisd(psi, Vec3d::UnitZ())) * Quatd(Eigen::AngleAxisd(static_pitch_rad, Vec3d::UnitY())) *
+      return Quatd(Eigen::AngleAxisd(psi, Vec3d::UnitZ())) *
+             Quatd(Eigen::AngleAxisd(static_pitch_rad, Vec3d::UnitY())) *
              Quatd(Eigen::AngleAxisd(static_roll_rad, Vec3d::UnitX()));
     }
     Vec3d p, v, a;
@@ -176,7 +180,7 @@ struct SensorSetup {
   double origin_altitude_m{400.0};  // ISA height of the local origin: the true baro offset
   double declination_rad{5.0 * kDegToRad};
   double mag_horizontal_gauss{0.2};
-  double mag_vertical_gauss{-0.45};  // z up: a northern-hemisphere field points down
+  double mag_vertical_gauss{-0.45};    // z up: a northern-hemisphere field points down
   Vec3d gnss_offset_m{Vec3d::Zero()};  // added to GNSS positions (glitch tests change it)
 };
 
@@ -228,7 +232,8 @@ class Flight {
     const double accel_sigma = noise_.accel_density_m_s2_sqrt_hz / std::sqrt(dt);
     for (int i = 0; i < 3; ++i) {
       const auto k = static_cast<std::size_t>(i);
-      imu.gyro_rad_s[k] = static_cast<float>(mid.body_rate_rad_s(i) + setup_.gyro_bias_rad_s(i) + gyro_sigma * normal());
+      imu.gyro_rad_s[k] =
+          static_cast<float>(mid.body_rate_rad_s(i) + setup_.gyro_bias_rad_s(i) + gyro_sigma * normal());
       imu.accel_m_s2[k] = static_cast<float>(f(i) + setup_.accel_bias_m_s2(i) + accel_sigma * normal());
     }
     last_imu_ = imu;
@@ -291,8 +296,8 @@ class Flight {
         g.vertical_accuracy_m = static_cast<float>(noise_.gnss_vertical_m);
         g.speed_accuracy_m_s = static_cast<float>(noise_.gnss_speed_m_s);
         hook(true);
-      eskf.add_gnss(g);
-      hook(false);
+        eskf.add_gnss(g);
+        hook(false);
         ++next_gnss_;
       }
     } else {
@@ -319,8 +324,8 @@ class Flight {
         e.yaw_std_rad = static_cast<float>(noise_.ext_yaw_rad);
         e.yaw_valid = true;
         hook(true);
-      eskf.add_ext_position(e);
-      hook(false);
+        eskf.add_ext_position(e);
+        hook(false);
         ++next_ext_;
       }
     }

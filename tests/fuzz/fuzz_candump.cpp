@@ -29,8 +29,8 @@ void check_round_trip(const ParsedLine& parsed) {
   FUZZ_CHECK(f.timestamp_us == parsed.frame.timestamp_us, "frame and line timestamps differ");
   char id[16];
   std::snprintf(id, sizeof id, f.extended ? "%08X" : "%03X", static_cast<unsigned>(f.id));
-  const std::string line = "(" + parsed.frame.timestamp_text + ") " + parsed.frame.interface + " " + id + "#" +
-                           to_hex(f.data.data(), f.dlc);
+  const std::string line =
+      "(" + parsed.frame.timestamp_text + ") " + parsed.frame.interface + " " + id + "#" + to_hex(f.data.data(), f.dlc);
   const ParsedLine again = parse_candump_line(line);
   FUZZ_CHECK(again.kind == LineKind::kDataFrame, "'%s' does not parse back: %s", line.c_str(), again.error.c_str());
   const windhover::hal::CanFrame& g = again.frame.frame;

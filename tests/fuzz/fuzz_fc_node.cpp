@@ -242,7 +242,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             ex.esc_time_us[m.esc_index] = t;
             ex.rotor_speed[m.esc_index] = std::fabs(static_cast<float>(m.rpm)) * (6.28318530717959F / 60.0F);
             ++ex.esc_status;
-          } else if (x.kind == TransferKind::kMessage && sensor_payload_decodes(x.data_type_id, x.payload).has_value()) {
+          } else if (x.kind == TransferKind::kMessage &&
+                     sensor_payload_decodes(x.data_type_id, x.payload).has_value()) {
             // The sensor messages: trusted from the sensor node only (node 20 by default), and
             // counted as undecodable when their payload does not decode.
             if (x.source_node_id != kPlant) {
@@ -268,10 +269,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const bool have = node.latest(s);
         FUZZ_CHECK(have == ex.has_state, "latest() %d, expected %d", have, ex.has_state);
         if (have) {
-          FUZZ_CHECK(s.timestamp_us == ex.state.timestamp_us && s.sequence == ex.state.sequence &&
-                         s.valid == ex.state.valid,
-                     "latest() stamp %llu seq %u, expected %llu seq %u", static_cast<unsigned long long>(s.timestamp_us),
-                     s.sequence, static_cast<unsigned long long>(ex.state.timestamp_us), ex.state.sequence);
+          FUZZ_CHECK(
+              s.timestamp_us == ex.state.timestamp_us && s.sequence == ex.state.sequence && s.valid == ex.state.valid,
+              "latest() stamp %llu seq %u, expected %llu seq %u", static_cast<unsigned long long>(s.timestamp_us),
+              s.sequence, static_cast<unsigned long long>(ex.state.timestamp_us), ex.state.sequence);
           for (std::size_t i = 0; i < 3; ++i) {
             FUZZ_CHECK(same_bits(s.position_m[i], ex.state.position_m[i]) &&
                            same_bits(s.velocity_m_s[i], ex.state.velocity_m_s[i]) &&

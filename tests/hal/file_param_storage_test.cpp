@@ -111,7 +111,7 @@ TEST_F(FileParamStorageTest, KilledDuringSaveLeavesTheOldOrTheNewRecordWhole) {
     const double c1 = fresh.value(*fresh.find("ctrl.roll.c1"));
     ASSERT_TRUE(c1 == 11.0 || c1 == a.value(*a.find("ctrl.roll.c1"))) << c1;
     ++old_or_new[c1 == 11.0 ? 1 : 0];
-    struct stat st{};
+    struct stat st {};
     saves_seen += ::stat((path_ + ".tmp").c_str(), &st) == 0 ? 1 : 0;
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -23,7 +23,8 @@ namespace windhover::hal::posix {
 namespace {
 
 std::string temp_path(const char* name) {
-  return (::testing::TempDir().empty() ? std::string("/tmp/") : ::testing::TempDir()) + name + std::to_string(::getpid());
+  return (::testing::TempDir().empty() ? std::string("/tmp/") : ::testing::TempDir()) + name +
+         std::to_string(::getpid());
 }
 
 std::vector<std::uint8_t> read_file(const std::string& path) {
@@ -44,7 +45,7 @@ std::vector<std::uint8_t> numbered(std::uint32_t seq, std::size_t bytes) {
 
 struct Parsed {
   char type;
-  std::uint32_t seq;        // 'L': the number
+  std::uint32_t seq;         // 'L': the number
   std::uint16_t dropout_ms;  // 'O': the gap
 };
 

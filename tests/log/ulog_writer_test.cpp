@@ -49,12 +49,13 @@ std::vector<std::uint8_t> cat(std::initializer_list<std::vector<std::uint8_t>> p
 }
 
 static_assert(fields_bytes("uint64_t timestamp;") == 8);
-static_assert(fields_bytes("uint64_t timestamp;float[3] x;uint8_t mode;int16_t[4] esc;double d;") == 8 + 12 + 1 + 8 + 8);
-static_assert(fields_bytes("uint64_t timestamp;float x") == 0);          // no final ';'
-static_assert(fields_bytes("float x;uint64_t timestamp;") == 0);         // timestamp not first
-static_assert(fields_bytes("uint64_t time;") == 0);                      // not named timestamp
-static_assert(fields_bytes("uint64_t timestamp;vec3 x;") == 0);          // not a primitive type
-static_assert(fields_bytes("uint64_t timestamp;float[] x;") == 0);       // no count
+static_assert(fields_bytes("uint64_t timestamp;float[3] x;uint8_t mode;int16_t[4] esc;double d;") ==
+              8 + 12 + 1 + 8 + 8);
+static_assert(fields_bytes("uint64_t timestamp;float x") == 0);     // no final ';'
+static_assert(fields_bytes("float x;uint64_t timestamp;") == 0);    // timestamp not first
+static_assert(fields_bytes("uint64_t time;") == 0);                 // not named timestamp
+static_assert(fields_bytes("uint64_t timestamp;vec3 x;") == 0);     // not a primitive type
+static_assert(fields_bytes("uint64_t timestamp;float[] x;") == 0);  // no count
 static_assert(fields_bytes("uint64_t timestamp;float[0] x;") == 0);
 static_assert(fields_bytes("uint64_t timestamp;float[2a] x;") == 0);
 static_assert(fields_bytes("uint64_t timestamp;float ;") == 0);
@@ -108,8 +109,8 @@ TEST(UlogWriter, DataCarriesTheIdAndThePackedFieldsOfExactlyTheFormatsSize) {
   p.put(std::uint64_t{1234}).put(std::array<float, 3>{1.0F, -2.5F, 3.25F}).put(std::uint8_t{7});
   ASSERT_EQ(p.bytes().size(), 21U);
   ASSERT_TRUE(w.data(id, p.bytes()));
-  EXPECT_EQ(sink.messages.back(), message('D', cat({le<std::uint16_t>(0), le<std::uint64_t>(1234), le(1.0F), le(-2.5F),
-                                                    le(3.25F), {7}})));
+  EXPECT_EQ(sink.messages.back(),
+            message('D', cat({le<std::uint16_t>(0), le<std::uint64_t>(1234), le(1.0F), le(-2.5F), le(3.25F), {7}})));
   // One byte short, one byte long, an id never defined: refused, counted, nothing written.
   const std::size_t before = sink.messages.size();
   EXPECT_FALSE(w.data(id, p.bytes().first(20)));
@@ -129,13 +130,16 @@ TEST(UlogWriter, InformationAndParametersAreTypedKeys) {
   ASSERT_TRUE(w.parameter("MC_ROLL_P", 6.5F));
   ASSERT_TRUE(w.parameter("SYS_AUTOSTART", std::int32_t{4001}));
   const std::string key1 = "char[9] sys_name";
-  EXPECT_EQ(sink.messages[0], message('I', cat({{static_cast<std::uint8_t>(key1.size())}, bytes_of(key1), bytes_of("Windhover")})));
+  EXPECT_EQ(sink.messages[0],
+            message('I', cat({{static_cast<std::uint8_t>(key1.size())}, bytes_of(key1), bytes_of("Windhover")})));
   const std::string key2 = "int32_t time_ref_utc";
-  EXPECT_EQ(sink.messages[1], message('I', cat({{static_cast<std::uint8_t>(key2.size())}, bytes_of(key2), le<std::int32_t>(-3600)})));
+  EXPECT_EQ(sink.messages[1],
+            message('I', cat({{static_cast<std::uint8_t>(key2.size())}, bytes_of(key2), le<std::int32_t>(-3600)})));
   const std::string key3 = "float MC_ROLL_P";
   EXPECT_EQ(sink.messages[2], message('P', cat({{static_cast<std::uint8_t>(key3.size())}, bytes_of(key3), le(6.5F)})));
   const std::string key4 = "int32_t SYS_AUTOSTART";
-  EXPECT_EQ(sink.messages[3], message('P', cat({{static_cast<std::uint8_t>(key4.size())}, bytes_of(key4), le<std::int32_t>(4001)})));
+  EXPECT_EQ(sink.messages[3],
+            message('P', cat({{static_cast<std::uint8_t>(key4.size())}, bytes_of(key4), le<std::int32_t>(4001)})));
 }
 
 TEST(UlogWriter, LoggedTextSyncAndDropoutLayouts) {

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <vector>
 
-#include "sil/missions/mission.hpp"
 #include "run_helpers.hpp"
+#include "sil/missions/mission.hpp"
 #include "sil/plant/plant.hpp"
 
 namespace windhover::sil {
@@ -168,8 +168,10 @@ TEST(TunedFlight, StepsSettleOnEveryAxis) {
   const missions::Mission mission = cfg.scenario.mission;
   const auto reference = [mission](control::Axis axis, double t) {
     const control::Setpoint sp = missions::mission_setpoint(mission, static_cast<float>(t));
-    const control::AxisReference& r = axis == control::kX ? sp.x : axis == control::kY ? sp.y
-                                                             : axis == control::kZ ? sp.z : sp.yaw;
+    const control::AxisReference& r = axis == control::kX   ? sp.x
+                                      : axis == control::kY ? sp.y
+                                      : axis == control::kZ ? sp.z
+                                                            : sp.yaw;
     return static_cast<double>(r.pos);
   };
   std::vector<double> t_s;
@@ -205,9 +207,8 @@ TEST(TunedFlight, StepsSettleOnEveryAxis) {
     }
     EXPECT_LT(std::fabs(e[peak]), 0.15 * step.height) << step.name << " at " << t_s[peak] << " s";
     const double settled = std::fabs(e[peak]) * std::exp(-0.8 * slow * (end_s - t_s[peak]));
-    EXPECT_LT(std::fabs(e.back()), settled) << step.name << " does not settle at 0.8 x the design's "
-                                            << slow << " rad/s from " << std::fabs(e[peak]) << " at " << t_s[peak]
-                                            << " s";
+    EXPECT_LT(std::fabs(e.back()), settled) << step.name << " does not settle at 0.8 x the design's " << slow
+                                            << " rad/s from " << std::fabs(e[peak]) << " at " << t_s[peak] << " s";
   }
 }
 

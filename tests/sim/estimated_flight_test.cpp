@@ -78,8 +78,8 @@ TEST(EstimatedFlight, OutdoorFigureEightMeetsTheAccuracyGoals) {
 TEST(EstimatedFlight, StuckOrLostImuIsNeverFlownOn) {
   for (const char* rate : {"400", "1000"}) {
     for (const std::string fault : {"stuck", "lost"}) {
-      const Summary s =
-          fly({"--scenario", "hover", "--rate-hz", rate, "--duration-s", "12", "--sensor-fault", "imu:" + fault + ":8"}, 1);
+      const Summary s = fly(
+          {"--scenario", "hover", "--rate-hz", rate, "--duration-s", "12", "--sensor-fault", "imu:" + fault + ":8"}, 1);
       ASSERT_TRUE(s.diverged) << rate;
       const double limit_s = fault == "stuck" ? 0.1 : 0.05;
       const double period_s = 1.0 / std::stod(rate);
@@ -99,9 +99,9 @@ struct FaultCase {
   const char* spec;
   const char* sensors;
   bool flies_on;
-  double allowance_m;      // flies on: true position RMS at most this much above the fault-free flight's
-  double max_latency_s;    // fails safe: from the fault to the end of the flight
-  const char* reason;      // fails safe: in diverged_reason
+  double allowance_m;    // flies on: true position RMS at most this much above the fault-free flight's
+  double max_latency_s;  // fails safe: from the fault to the end of the flight
+  const char* reason;    // fails safe: in diverged_reason
 };
 
 TEST(EstimatedFlight, SensorFaultsAreAbsorbedOrFailSafeInTime) {
@@ -149,7 +149,8 @@ TEST(EstimatedFlight, SensorFaultsAreAbsorbedOrFailSafeInTime) {
   const double outdoor = fly({"--scenario", "hover", "--rate-hz", "400"}, 1).position_rms_m;
   const double indoor = fly({"--scenario", "hover", "--rate-hz", "400", "--sensors", "indoor"}, 1).position_rms_m;
   for (const FaultCase& c : cases) {
-    const Summary s = fly({"--scenario", "hover", "--rate-hz", "400", "--sensors", c.sensors, "--sensor-fault", c.spec}, 1);
+    const Summary s =
+        fly({"--scenario", "hover", "--rate-hz", "400", "--sensors", c.sensors, "--sensor-fault", c.spec}, 1);
     if (c.flies_on) {
       EXPECT_FALSE(s.diverged) << c.spec << ": " << s.diverged_reason;
       const double baseline = std::string(c.sensors) == "indoor" ? indoor : outdoor;

@@ -74,7 +74,7 @@ TEST(RawSensors, ImuReportsMeanRateAndSpecificForceOfTheInterval) {
 
 TEST(RawSensors, ImuNoiseMatchesTheDatasheetDensity) {
   RawSensorParams p = quiet();
-  p.imu.gyro_noise_density_rad_s_sqrt_hz = 4.887e-5;   // DS-000347
+  p.imu.gyro_noise_density_rad_s_sqrt_hz = 4.887e-5;  // DS-000347
   p.imu.accel_noise_density_m_s2_sqrt_hz = 6.865e-4;
   RawSensorModel m(p, kG, 7);
   const PlantState x = at({0, 0, 0});
@@ -151,7 +151,7 @@ TEST(RawSensors, MagnetometerReadsTheWorldFieldInTheBody) {
   RawSensorModel m(p, kG, 1);
   const Eigen::Vector3d w = m.world_field_gauss();
   EXPECT_NEAR(w.norm(), 0.50, 1e-12);
-  EXPECT_LT(w.z(), 0.0);                                  // pointing down (z up)
+  EXPECT_LT(w.z(), 0.0);                                                           // pointing down (z up)
   EXPECT_NEAR(-std::atan2(w.y(), w.x()), 3.0 * 3.141592653589793 / 180.0, 1e-12);  // declination east (east is -y)
   const Eigen::Vector3d euler(0.2, -0.1, 1.0);
   const PlantState x = at(euler);

@@ -156,8 +156,8 @@ TEST(SimOptions, OwnAirframeWithoutGainsSaysWhichGainsToPass) {
   EXPECT_NE(message.find("named after the airframe ('my_quad')"), std::string::npos) << message;
   EXPECT_NE(message.find("pass --gains NAME (iris, os4, paper) or --gains FILE.json"), std::string::npos) << message;
   // With the gains named it flies.
-  const RunConfig cfg =
-      make_run_config(parse_sim_options({"--out", "d", "--scenario", "hover", "--airframe", own.string(), "--gains", "iris"}));
+  const RunConfig cfg = make_run_config(
+      parse_sim_options({"--out", "d", "--scenario", "hover", "--airframe", own.string(), "--gains", "iris"}));
   EXPECT_EQ(cfg.airframe_name, "my_quad");
   EXPECT_EQ(cfg.gains_name, "iris");
   // A gain set the user names and that is missing keeps the plain message.

@@ -108,7 +108,7 @@ int parse(int argc, char** argv, Config& config) {
       return 2;
     }
     if (!ok) {
-      const char* allowed = arg == "--timeout-ms"                  ? "a whole number of milliseconds, at least 1"
+      const char* allowed = arg == "--timeout-ms"                   ? "a whole number of milliseconds, at least 1"
                             : (arg == "--id" || arg == "--echo-id") ? "a 29-bit hexadecimal CAN id, 0 to 1FFFFFFF"
                                                                     : "a whole number, at least 0";
       std::fprintf(stderr, "windhover-canping: bad value '%s' for %s: expected %s\n", argv[i], arg.c_str(), allowed);

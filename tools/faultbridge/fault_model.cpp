@@ -42,9 +42,8 @@ bool FaultModel::matches(Direction from, const hal::CanFrame& frame, std::uint64
   if (selector_.source_node_id >= 0 && source_node_of(frame.id) != selector_.source_node_id) {
     return false;
   }
-  if (!selector_.data_type_ids.empty() &&
-      std::find(selector_.data_type_ids.begin(), selector_.data_type_ids.end(), data_type_id_of(frame.id)) ==
-          selector_.data_type_ids.end()) {
+  if (!selector_.data_type_ids.empty() && std::find(selector_.data_type_ids.begin(), selector_.data_type_ids.end(),
+                                                    data_type_id_of(frame.id)) == selector_.data_type_ids.end()) {
     return false;
   }
   return true;
@@ -81,7 +80,7 @@ void FaultModel::on_frame(Direction from, const hal::CanFrame& frame, std::uint6
   ++s.counters.received;
   if (!matches(from, frame, t_us)) {
     emit(s, frame, t_us, out);  // at once, but behind anything delayed before it
-    if (s.held) {  // the frame a reordered one waits for
+    if (s.held) {               // the frame a reordered one waits for
       emit(s, s.held->frame, t_us, out);
       s.held.reset();
     }
@@ -93,7 +92,8 @@ void FaultModel::on_frame(Direction from, const hal::CanFrame& frame, std::uint6
   for (double& x : u) {
     x = uniform(s.rng);
   }
-  const std::uint64_t jittered_us = release_us + static_cast<std::uint64_t>(u[7] * static_cast<double>(spec_.jitter_us));
+  const std::uint64_t jittered_us =
+      release_us + static_cast<std::uint64_t>(u[7] * static_cast<double>(spec_.jitter_us));
 
   // Loss: per frame, or decided at a transfer's first frame for all of it.
   const bool start = frame.dlc >= 1 && (frame.data[frame.dlc - 1U] & 0x80U) != 0U;

@@ -250,11 +250,16 @@ nlohmann::json to_json(const DirectionCounters& c) {
   for (std::size_t k = 0; k < c.corrupted.size(); ++k) {
     corrupted[kCorruptKindNames[k]] = c.corrupted[k];
   }
-  return {{"received", c.received},     {"matched", c.matched},
-          {"forwarded", c.forwarded},   {"lost", c.lost},
-          {"lost_in_bursts", c.lost_in_bursts}, {"bursts", c.bursts},
-          {"transfers_lost", c.transfers_lost}, {"duplicated", c.duplicated},
-          {"reordered", c.reordered},   {"corrupted", corrupted}};
+  return {{"received", c.received},
+          {"matched", c.matched},
+          {"forwarded", c.forwarded},
+          {"lost", c.lost},
+          {"lost_in_bursts", c.lost_in_bursts},
+          {"bursts", c.bursts},
+          {"transfers_lost", c.transfers_lost},
+          {"duplicated", c.duplicated},
+          {"reordered", c.reordered},
+          {"corrupted", corrupted}};
 }
 
 std::string describe(const char* name, const DirectionCounters& c) {
@@ -402,7 +407,8 @@ int main(int argc, char** argv) {
   if (!o.events_file.empty()) {
     events = std::fopen(o.events_file.c_str(), "w");
     if (events == nullptr) {
-      std::fprintf(stderr, "windhover-faultbridge: cannot create %s: %s\n", o.events_file.c_str(), std::strerror(errno));
+      std::fprintf(stderr, "windhover-faultbridge: cannot create %s: %s\n", o.events_file.c_str(),
+                   std::strerror(errno));
       return 2;
     }
   }
@@ -421,7 +427,8 @@ int main(int argc, char** argv) {
   const DirectionCounters& ab = bridge.model().counters(Direction::kAToB);
   const DirectionCounters& ba = bridge.model().counters(Direction::kBToA);
   if (!o.quiet) {
-    std::fprintf(stderr, "windhover-faultbridge: stopped\n%s%s  send failures: a2b %llu, b2a %llu; dropped as not "
+    std::fprintf(stderr,
+                 "windhover-faultbridge: stopped\n%s%s  send failures: a2b %llu, b2a %llu; dropped as not "
                  "extended data frames: %s %llu, %s %llu\n",
                  describe("a2b", ab).c_str(), describe("b2a", ba).c_str(),
                  static_cast<unsigned long long>(bridge.send_failures(0)),
@@ -430,14 +437,15 @@ int main(int argc, char** argv) {
                  static_cast<unsigned long long>(b.counters().rx_malformed));
   }
   if (!o.stats_file.empty()) {
-    nlohmann::json j = {{"a", o.a},
-                        {"b", o.b},
-                        {"seed", o.seed},
-                        {"a2b", to_json(ab)},
-                        {"b2a", to_json(ba)},
-                        {"send_failures", {{"a2b", bridge.send_failures(0)}, {"b2a", bridge.send_failures(1)}}},
-                        {"not_extended_dropped", {{"a", a.counters().rx_malformed}, {"b", b.counters().rx_malformed}}},
-                        {"rx_kernel_dropped", {{"a", a.counters().rx_kernel_dropped}, {"b", b.counters().rx_kernel_dropped}}}};
+    nlohmann::json j = {
+        {"a", o.a},
+        {"b", o.b},
+        {"seed", o.seed},
+        {"a2b", to_json(ab)},
+        {"b2a", to_json(ba)},
+        {"send_failures", {{"a2b", bridge.send_failures(0)}, {"b2a", bridge.send_failures(1)}}},
+        {"not_extended_dropped", {{"a", a.counters().rx_malformed}, {"b", b.counters().rx_malformed}}},
+        {"rx_kernel_dropped", {{"a", a.counters().rx_kernel_dropped}, {"b", b.counters().rx_kernel_dropped}}}};
     const std::string tmp = o.stats_file + ".partial";
     {
       std::ofstream s(tmp);

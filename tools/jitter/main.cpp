@@ -50,7 +50,8 @@ struct Percentiles {
 };
 
 Percentiles percentiles(const app::TimingStats& s) {
-  return {static_cast<double>(s.histogram.quantile_ns(0.5)) / 1e3, static_cast<double>(s.histogram.quantile_ns(0.9)) / 1e3,
+  return {static_cast<double>(s.histogram.quantile_ns(0.5)) / 1e3,
+          static_cast<double>(s.histogram.quantile_ns(0.9)) / 1e3,
           static_cast<double>(s.histogram.quantile_ns(0.99)) / 1e3, static_cast<double>(s.max_ns) / 1e3};
 }
 
@@ -74,7 +75,9 @@ app::TimingStats bare_loop(double rate_hz, double seconds) {
 }
 
 int usage(const char* why) {
-  std::fprintf(stderr, "windhover-jitter: %s\nusage: windhover-jitter [--seconds S (0.1..600)] [--rates HZ,HZ,... (100..8000)]\n", why);
+  std::fprintf(
+      stderr,
+      "windhover-jitter: %s\nusage: windhover-jitter [--seconds S (0.1..600)] [--rates HZ,HZ,... (100..8000)]\n", why);
   return 2;
 }
 
@@ -86,9 +89,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::printf("usage: windhover-jitter [--seconds S] [--rates 400,1000,2000,4000,8000]\n"
-                  "Runs the flight loop on the Linux clock at each rate for S seconds, then a bare clock_nanosleep loop\n"
-                  "at the same rate, and prints the period-error percentiles of both and their ratio.\n");
+      std::printf(
+          "usage: windhover-jitter [--seconds S] [--rates 400,1000,2000,4000,8000]\n"
+          "Runs the flight loop on the Linux clock at each rate for S seconds, then a bare clock_nanosleep loop\n"
+          "at the same rate, and prints the period-error percentiles of both and their ratio.\n");
       return 0;
     }
     if (a != "--seconds" && a != "--rates") {
@@ -138,9 +142,14 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  std::printf("\nperiod error = how late each step started after its absolute deadline (us); %.1f s per rate\n", seconds);
-  std::printf("| rate Hz | loop p50 | loop p90 | loop p99 | loop max | bare p50 | bare p90 | bare p99 | bare max | p99 ratio | exec p50 | overruns |\n");
-  std::printf("|--------:|---------:|---------:|---------:|---------:|---------:|---------:|---------:|---------:|----------:|---------:|---------:|\n");
+  std::printf("\nperiod error = how late each step started after its absolute deadline (us); %.1f s per rate\n",
+              seconds);
+  std::printf(
+      "| rate Hz | loop p50 | loop p90 | loop p99 | loop max | bare p50 | bare p90 | bare p99 | bare max | p99 ratio | "
+      "exec p50 | overruns |\n");
+  std::printf(
+      "|--------:|---------:|---------:|---------:|---------:|---------:|---------:|---------:|---------:|----------:|-"
+      "--------:|---------:|\n");
   for (double rate : rates) {
     static JitterBoard board;
     static app::FlightLoop<JitterBoard, missions::MissionPlayer> loop(
@@ -160,8 +169,9 @@ int main(int argc, char** argv) {
     const Percentiles l = percentiles(loop.supervisor().period_error());
     const app::TimingStats bare = bare_loop(rate, seconds);
     const Percentiles b = percentiles(bare);
-    std::printf("| %7.0f | %8.1f | %8.1f | %8.1f | %8.1f | %8.1f | %8.1f | %8.1f | %8.1f | %9.2f | %8.2f | %8llu |\n", rate, l.p50_us,
-                l.p90_us, l.p99_us, l.max_us, b.p50_us, b.p90_us, b.p99_us, b.max_us, b.p99_us > 0 ? l.p99_us / b.p99_us : 0.0,
+    std::printf("| %7.0f | %8.1f | %8.1f | %8.1f | %8.1f | %8.1f | %8.1f | %8.1f | %8.1f | %9.2f | %8.2f | %8llu |\n",
+                rate, l.p50_us, l.p90_us, l.p99_us, l.max_us, b.p50_us, b.p90_us, b.p99_us, b.max_us,
+                b.p99_us > 0 ? l.p99_us / b.p99_us : 0.0,
                 static_cast<double>(loop.supervisor().execution().histogram.quantile_ns(0.5)) / 1e3,
                 static_cast<unsigned long long>(loop.supervisor().overruns()));
   }

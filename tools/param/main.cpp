@@ -27,8 +27,8 @@
 #include "firmware/protocol/messages/restart_node.hpp"
 #include "firmware/protocol/receiver.hpp"
 #include "firmware/protocol/transfer.hpp"
-#include "hal/linux/socketcan_port.hpp"
 #include "hal/linux/option_values.hpp"
+#include "hal/linux/socketcan_port.hpp"
 
 namespace {
 
@@ -111,10 +111,13 @@ Options parse(const std::vector<std::string>& args, bool& help) {
   const std::string& c = o.command[0];
   const std::size_t want = c == "get" ? 2 : c == "set" ? 3 : 1;
   if (c != "list" && c != "get" && c != "set" && c != "save" && c != "erase" && c != "restart" && c != "stats") {
-    throw UsageError("unknown command '" + c + "'; commands: list, get NAME, set NAME VALUE, save, erase, restart, stats");
+    throw UsageError("unknown command '" + c +
+                     "'; commands: list, get NAME, set NAME VALUE, save, erase, restart, stats");
   }
   if (o.command.size() != want) {
-    throw UsageError(c == "get" ? "get needs one NAME" : c == "set" ? "set needs NAME and VALUE" : c + " takes no arguments");
+    throw UsageError(c == "get"   ? "get needs one NAME"
+                     : c == "set" ? "set needs NAME and VALUE"
+                                  : c + " takes no arguments");
   }
   if (c != "list" && c != "save" && c != "erase" && c != "restart" && c != "stats" &&
       o.command[1].size() > dronecan::ParamGetSetRequest::kMaxNameLength) {
@@ -145,8 +148,9 @@ class Client {
     // of this tool differ unless they start within one slot (the retry covers that).
     timespec ts{};
     ::clock_gettime(CLOCK_REALTIME, &ts);
-    tid_ = static_cast<std::uint8_t>((static_cast<std::uint64_t>(ts.tv_sec) * 1000U +
-                                      static_cast<std::uint64_t>(ts.tv_nsec) / 1'000'000U) / 63U % 32U);
+    tid_ = static_cast<std::uint8_t>(
+        (static_cast<std::uint64_t>(ts.tv_sec) * 1000U + static_cast<std::uint64_t>(ts.tv_nsec) / 1'000'000U) / 63U %
+        32U);
   }
   hal::posix::CanOpenResult open() {
     const hal::posix::CanOpenResult r = can_.open(o_.iface.c_str());
@@ -190,8 +194,8 @@ class Client {
         }
         const dronecan::RxResult rx = receiver_.receive(f, now);
         if (rx.status != dronecan::RxStatus::kDelivered || rx.transfer.data_type_id != Response::kDataTypeId ||
-            rx.transfer.kind != dronecan::TransferKind::kServiceResponse ||
-            rx.transfer.source_node_id != o_.node || rx.transfer.transfer_id != tid) {
+            rx.transfer.kind != dronecan::TransferKind::kServiceResponse || rx.transfer.source_node_id != o_.node ||
+            rx.transfer.transfer_id != tid) {
           continue;
         }
         return decode(rx.transfer.payload, response) == dronecan::CodecError::kNone;
@@ -236,8 +240,7 @@ std::string text_of(const dronecan::ParamValue& v) {
       return b;
     case dronecan::ParamValue::Tag::kBooleanValue:
       return v.boolean_value != 0 ? "true" : "false";
-    case dronecan::ParamValue::Tag::kStringValue:
-    {
+    case dronecan::ParamValue::Tag::kStringValue: {
       std::string quoted(1, '"');
       quoted.append(v.string_value.view());
       quoted.push_back('"');
@@ -277,7 +280,8 @@ void print(const dronecan::ParamGetSetResponse& r) {
 }
 
 // VALUE as the parameter's type (from a get): a number for real and integer, true/false for a flag.
-std::optional<dronecan::ParamValue> parse_value(const std::string& text, dronecan::ParamValue::Tag tag, std::string& why) {
+std::optional<dronecan::ParamValue> parse_value(const std::string& text, dronecan::ParamValue::Tag tag,
+                                                std::string& why) {
   if (tag == dronecan::ParamValue::Tag::kBooleanValue) {
     if (text == "true" || text == "1") return dronecan::ParamValue::of_boolean(true);
     if (text == "false" || text == "0") return dronecan::ParamValue::of_boolean(false);
@@ -372,7 +376,9 @@ int run(const Options& o, Client& c) {
       return no_answer(o, "ExecuteOpcode");
     }
     if (!r.ok) {
-      static constexpr const char* kWhy[] = {"", "the vehicle is not disarmed", "unknown opcode",
+      static constexpr const char* kWhy[] = {"",
+                                             "the vehicle is not disarmed",
+                                             "unknown opcode",
                                              "another save or erase is in progress",
                                              "the storage failed (the node's log says why)",
                                              "the node persists nothing (started without --param-file)"};

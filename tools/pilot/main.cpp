@@ -22,9 +22,9 @@
 #include "firmware/protocol/messages/vehicle_state.hpp"
 #include "firmware/protocol/receiver.hpp"
 #include "hal/linux/host_identity.hpp"
+#include "hal/linux/option_values.hpp"
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
-#include "hal/linux/option_values.hpp"
 #include "tools/pilot/pilot_script.hpp"
 #include "windhover/build_revision.hpp"
 
@@ -71,8 +71,7 @@ std::string usage() {
          "  --plant-node-id N     lockstep: the plant (default 20)\n"
          "  --state-rate-hz HZ    lockstep: the plant's step rate, 100 to 8000 (default 400)\n"
          "  --plant-timeout-s S   lockstep: exit when the plant has been silent this long, 0.1 to 600 (default 2)\n" +
-         hal::posix::unique_id_option_help() +
-         "  --help                this text\n";
+         hal::posix::unique_id_option_help() + "  --help                this text\n";
 }
 
 double number(const std::string& option, const std::string& text, double min, double max) {

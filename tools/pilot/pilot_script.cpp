@@ -47,8 +47,9 @@ std::vector<ScriptStep> parse_script(const std::string& text, const std::string&
       fail(name, line, "the first line must be at time 0 (it says what is sent from the start), not " + word);
     }
     if (!steps.empty() && !(step.time_s > steps.back().time_s)) {
-      fail(name, line, "the time " + word + " s does not come after the previous line's (line " +
-                           std::to_string(steps.back().line) + ")");
+      fail(name, line,
+           "the time " + word + " s does not come after the previous line's (line " +
+               std::to_string(steps.back().line) + ")");
     }
     std::vector<std::string> rest;
     while (words >> word) {
@@ -61,7 +62,9 @@ std::vector<ScriptStep> parse_script(const std::string& text, const std::string&
       if (rest.size() != 1) {
         fail(name, line, "'" + rest[0] + "' takes nothing after it");
       }
-      step.kind = rest[0] == "failsafe" ? StepKind::kFailsafe : rest[0] == "silent" ? StepKind::kSilent : StepKind::kEnd;
+      step.kind = rest[0] == "failsafe" ? StepKind::kFailsafe
+                  : rest[0] == "silent" ? StepKind::kSilent
+                                        : StepKind::kEnd;
       if (step.kind == StepKind::kFailsafe) {
         const ScriptStep* last = nullptr;
         for (const ScriptStep& s : steps) {
@@ -83,8 +86,9 @@ std::vector<ScriptStep> parse_script(const std::string& text, const std::string&
         errno = 0;
         const long v = std::strtol(rest[i].c_str(), &e, 10);
         if (*e != '\0' || errno == ERANGE || v < 0 || v > 4095) {
-          fail(name, line, "channel " + std::to_string(i + 1) + " = '" + rest[i] +
-                               "' is not a whole number of microseconds in [0, 4095] (or failsafe, silent, end)");
+          fail(name, line,
+               "channel " + std::to_string(i + 1) + " = '" + rest[i] +
+                   "' is not a whole number of microseconds in [0, 4095] (or failsafe, silent, end)");
         }
         step.channels.push_back(static_cast<std::uint16_t>(v));
       }

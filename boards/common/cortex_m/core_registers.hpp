@@ -14,24 +14,24 @@ using Reg32 = volatile std::uint32_t;
 
 // SCB, 0xE000ED00 (ARMv7-M B3.2.2).
 struct ScbRegisters {
-  Reg32 CPUID;  // 0x00
-  Reg32 ICSR;   // 0x04
-  Reg32 VTOR;   // 0x08 vector table offset
-  Reg32 AIRCR;  // 0x0C
-  Reg32 SCR;    // 0x10
-  Reg32 CCR;    // 0x14 configuration and control: IC bit 17, DC bit 16
-  Reg32 SHPR[3];  // 0x18..0x20 system handler priorities
-  Reg32 SHCSR;  // 0x24
-  Reg32 CFSR;   // 0x28 configurable fault status
-  Reg32 HFSR;   // 0x2C
-  Reg32 DFSR;   // 0x30
-  Reg32 MMFAR;  // 0x34
-  Reg32 BFAR;   // 0x38
-  Reg32 AFSR;   // 0x3C
+  Reg32 CPUID;          // 0x00
+  Reg32 ICSR;           // 0x04
+  Reg32 VTOR;           // 0x08 vector table offset
+  Reg32 AIRCR;          // 0x0C
+  Reg32 SCR;            // 0x10
+  Reg32 CCR;            // 0x14 configuration and control: IC bit 17, DC bit 16
+  Reg32 SHPR[3];        // 0x18..0x20 system handler priorities
+  Reg32 SHCSR;          // 0x24
+  Reg32 CFSR;           // 0x28 configurable fault status
+  Reg32 HFSR;           // 0x2C
+  Reg32 DFSR;           // 0x30
+  Reg32 MMFAR;          // 0x34
+  Reg32 BFAR;           // 0x38
+  Reg32 AFSR;           // 0x3C
   Reg32 reserved0[18];  // 0x40..0x84 feature registers
-  Reg32 CPACR;  // 0x88 coprocessor access control: CP10 bits 21:20, CP11 bits 23:22
+  Reg32 CPACR;          // 0x88 coprocessor access control: CP10 bits 21:20, CP11 bits 23:22
   Reg32 reserved1[93];  // 0x8C..0x1FC
-  Reg32 STIR;   // 0x200 (0xE000EF00)
+  Reg32 STIR;           // 0x200 (0xE000EF00)
   Reg32 reserved2[15];
   Reg32 MVFR0;  // 0x240
   Reg32 MVFR1;
@@ -55,8 +55,8 @@ static_assert(offsetof(ScbRegisters, ICIALLU) == 0x250);
 static_assert(offsetof(ScbRegisters, DCISW) == 0x260);
 
 inline constexpr std::uintptr_t kScbAddress = 0xE000ED00U;
-inline constexpr std::uint32_t kScbCcrDcBit = 1U << 16;  // data cache enable
-inline constexpr std::uint32_t kScbCcrIcBit = 1U << 17;  // instruction cache enable
+inline constexpr std::uint32_t kScbCcrDcBit = 1U << 16;          // data cache enable
+inline constexpr std::uint32_t kScbCcrIcBit = 1U << 17;          // instruction cache enable
 inline constexpr std::uint32_t kCpacrCp10Cp11Full = 0xFU << 20;  // full access to the FPU (CP10, CP11)
 
 // Cache size identification (ARMv7-M B4.8): CCSIDR at 0xE000ED80, CSSELR at 0xE000ED84.
@@ -65,9 +65,9 @@ inline constexpr std::uintptr_t kCsselrAddress = 0xE000ED84U;
 
 // SysTick, 0xE000E010 (ARMv7-M B3.3.2): a 24-bit down counter.
 struct SysTickRegisters {
-  Reg32 CSR;    // control and status: ENABLE bit 0, TICKINT bit 1, CLKSOURCE bit 2, COUNTFLAG bit 16
-  Reg32 RVR;    // reload value, 24 bits
-  Reg32 CVR;    // current value (write clears)
+  Reg32 CSR;  // control and status: ENABLE bit 0, TICKINT bit 1, CLKSOURCE bit 2, COUNTFLAG bit 16
+  Reg32 RVR;  // reload value, 24 bits
+  Reg32 CVR;  // current value (write clears)
   Reg32 CALIB;
 };
 static_assert(sizeof(SysTickRegisters) == 0x10);

@@ -122,14 +122,14 @@ app::FcNodeConfig node_config() {
 h7::FlightNode g_node(g_can, node_config());
 
 // The IMU and the estimator: used when the board flies on its estimate (constructed either way).
-h7::SpiPort g_imu_spi{h7::SpiMmio{cm::at<h7::SpiRegisters>(h7::kSpi1Address),
-                                  cm::at<h7::GpioRegisters>(h7::gpio_address(static_cast<unsigned>(
-                                      Board::kImuPins.chip_select.port))),
-                                  Board::kImuPins.chip_select.number}};
+h7::SpiPort g_imu_spi{
+    h7::SpiMmio{cm::at<h7::SpiRegisters>(h7::kSpi1Address),
+                cm::at<h7::GpioRegisters>(h7::gpio_address(static_cast<unsigned>(Board::kImuPins.chip_select.port))),
+                Board::kImuPins.chip_select.number}};
 h7::CycleDelay g_delay{{}, Board::kClockPlan.cpu_hz};
 h7::Imu g_imu(g_imu_spi, g_delay);
-h7::DataReadyLine g_imu_ready(cm::at<h7::ExtiRegisters>(h7::kExtiAddress), cm::at<h7::SyscfgRegisters>(h7::kSyscfgAddress),
-                              Board::kImuPins.data_ready);
+h7::DataReadyLine g_imu_ready(cm::at<h7::ExtiRegisters>(h7::kExtiAddress),
+                              cm::at<h7::SyscfgRegisters>(h7::kSyscfgAddress), Board::kImuPins.data_ready);
 windhover::estimation::Eskf g_filter;
 h7::BoardEstimator g_estimator(g_filter, g_imu, g_node.sensors().baro, g_node.sensors().mag, g_node.sensors().gnss,
                                g_node.sensors().ext);
@@ -188,8 +188,8 @@ void start_pins_and_peripherals() {
                                                   h7::Signal::kTim1Ch4};
     for (std::size_t i = 0; i < 4; ++i) {
       const h7::Pin pin = Board::kPwmPins[i];
-      h7::configure_alternate(cm::at<h7::GpioRegisters>(h7::gpio_address(static_cast<unsigned>(pin.port))),
-                              pin.number, h7::alternate_function(pin, kChannels[i]), false);
+      h7::configure_alternate(cm::at<h7::GpioRegisters>(h7::gpio_address(static_cast<unsigned>(pin.port))), pin.number,
+                              h7::alternate_function(pin, kChannels[i]), false);
     }
   }
 }

@@ -16,11 +16,11 @@ namespace windhover::boards::stm32h743 {
 
 struct ClockRequest {
   std::uint32_t hse_hz{8'000'000U};
-  std::uint32_t pll1_m{2};   // DIVM1: reference = hse / m (1..63)
-  std::uint32_t pll1_n{240}; // DIVN1: VCO = reference * n (4..512)
-  std::uint32_t pll1_p{2};   // DIVP1: sys_ck = VCO / p (even, 2..128)
-  std::uint32_t pll1_q{12};  // DIVQ1: pll1_q_ck = VCO / q (1..128) -> FDCAN kernel clock
-  bool hse_bypass{false};    // true: an external clock on OSC_IN instead of a crystal
+  std::uint32_t pll1_m{2};    // DIVM1: reference = hse / m (1..63)
+  std::uint32_t pll1_n{240};  // DIVN1: VCO = reference * n (4..512)
+  std::uint32_t pll1_p{2};    // DIVP1: sys_ck = VCO / p (even, 2..128)
+  std::uint32_t pll1_q{12};   // DIVQ1: pll1_q_ck = VCO / q (1..128) -> FDCAN kernel clock
+  bool hse_bypass{false};     // true: an external clock on OSC_IN instead of a crystal
 };
 
 enum class ClockError : std::uint8_t {
@@ -37,14 +37,14 @@ struct ClockPlan {
   ClockError error{ClockError::kNone};
   std::uint32_t reference_hz{0};
   std::uint32_t vco_hz{0};
-  std::uint32_t cpu_hz{0};       // sys_ck / D1CPRE (1)
-  std::uint32_t ahb_hz{0};       // / HPRE (2): AXI, AHB1..4; max 240 MHz
-  std::uint32_t apb_hz{0};       // every APB / 2; max 120 MHz
-  std::uint32_t timer_hz{0};     // APB1/APB2 timer kernel clock: 2 x APB when the APB prescaler is not 1
+  std::uint32_t cpu_hz{0};    // sys_ck / D1CPRE (1)
+  std::uint32_t ahb_hz{0};    // / HPRE (2): AXI, AHB1..4; max 240 MHz
+  std::uint32_t apb_hz{0};    // every APB / 2; max 120 MHz
+  std::uint32_t timer_hz{0};  // APB1/APB2 timer kernel clock: 2 x APB when the APB prescaler is not 1
   std::uint32_t fdcan_kernel_hz{0};
-  bool overdrive{false};         // VOS0 (SYSCFG_PWRCR.ODEN): needed above 400 MHz
-  std::uint32_t flash_latency{0};      // FLASH_ACR.LATENCY wait states (RM0433 table 17)
-  std::uint32_t flash_wrhighfreq{0};   // FLASH_ACR.WRHIGHFREQ
+  bool overdrive{false};              // VOS0 (SYSCFG_PWRCR.ODEN): needed above 400 MHz
+  std::uint32_t flash_latency{0};     // FLASH_ACR.LATENCY wait states (RM0433 table 17)
+  std::uint32_t flash_wrhighfreq{0};  // FLASH_ACR.WRHIGHFREQ
   // Register values
   std::uint32_t pllckselr{0};
   std::uint32_t pllcfgr{0};
@@ -71,8 +71,10 @@ struct ClockPlan {
     return p;
   }
   // PLL1RGE: 0 = 1-2 MHz, 1 = 2-4 MHz, 2 = 4-8 MHz, 3 = 8-16 MHz.
-  p.pll_input_range = p.reference_hz < 2'000'000U ? 0U : p.reference_hz < 4'000'000U ? 1U
-                                                  : p.reference_hz < 8'000'000U ? 2U : 3U;
+  p.pll_input_range = p.reference_hz < 2'000'000U   ? 0U
+                      : p.reference_hz < 4'000'000U ? 1U
+                      : p.reference_hz < 8'000'000U ? 2U
+                                                    : 3U;
   const std::uint64_t vco = static_cast<std::uint64_t>(p.reference_hz) * r.pll1_n;
   if (vco < 192'000'000U || vco > 960'000'000U) {
     p.error = ClockError::kVcoOutOfRange;

@@ -37,7 +37,8 @@ struct NominalBitTiming {
 // (DroneCAN / CiA 301: 87.5 %), using the smallest prescaler that fits (most quanta per bit, the
 // finest placement of the sample point); SJW = phase 2 (the widest resynchronization). nullopt
 // when no prescaler divides the kernel clock into a whole number of quanta per bit in 8..385.
-[[nodiscard]] constexpr std::optional<NominalBitTiming> nominal_bit_timing(std::uint32_t kernel_hz, std::uint32_t bitrate,
+[[nodiscard]] constexpr std::optional<NominalBitTiming> nominal_bit_timing(std::uint32_t kernel_hz,
+                                                                           std::uint32_t bitrate,
                                                                            std::uint32_t sample_point_permille = 875U) {
   if (bitrate == 0U || kernel_hz == 0U) {
     return std::nullopt;
@@ -75,7 +76,7 @@ inline constexpr std::uint32_t kExtendedFilterWords = 2U;
 inline constexpr std::uint32_t kStandardFilterWords = 1U;
 
 struct MessageRamRequest {
-  std::uint32_t base_word{0};  // where this instance's part starts (FDCAN2 after FDCAN1's)
+  std::uint32_t base_word{0};          // where this instance's part starts (FDCAN2 after FDCAN1's)
   std::uint32_t standard_filters{0};   // 0..128
   std::uint32_t extended_filters{0};   // 0..64
   std::uint32_t rx_fifo0_elements{0};  // 0..64
@@ -95,8 +96,7 @@ struct MessageRamLayout {
 // no Rx FIFO 1, no Rx buffers, no Tx event FIFO), checked against the 2560 words of the RAM.
 [[nodiscard]] constexpr MessageRamLayout layout_message_ram(const MessageRamRequest& r) {
   MessageRamLayout l;
-  if (r.standard_filters > 128U || r.extended_filters > 64U || r.rx_fifo0_elements > 64U ||
-      r.tx_fifo_elements > 32U) {
+  if (r.standard_filters > 128U || r.extended_filters > 64U || r.rx_fifo0_elements > 64U || r.tx_fifo_elements > 32U) {
     return l;
   }
   l.standard_filter_word = r.base_word;
@@ -136,8 +136,8 @@ struct ElementWords {
 
 [[nodiscard]] constexpr ElementWords tx_element(const hal::CanFrame& frame) {
   ElementWords e;
-  e.words[0] = frame.extended ? (fdcan::kElementXtd | fdcan::kElementExtendedId(frame.id))
-                              : fdcan::kElementStandardId(frame.id);
+  e.words[0] =
+      frame.extended ? (fdcan::kElementXtd | fdcan::kElementExtendedId(frame.id)) : fdcan::kElementStandardId(frame.id);
   e.words[1] = fdcan::kTxT1Dlc(frame.dlc);
   for (std::size_t i = 0; i < hal::CanFrame::kMaxDataBytes; ++i) {
     e.words[2 + i / 4] |= static_cast<std::uint32_t>(frame.data[i]) << (8U * (i % 4U));  // byte 0 lowest

@@ -55,7 +55,7 @@ FdcanStartError FdcanPort::start(const FdcanConfig& config, std::uint32_t spin_l
                fdcan::kTxbcTfqs(config.ram.tx_fifo_elements);  // TFQM = 0: FIFO, in order
   regs_.TXESC = fdcan::kTxescTbds(0U);
   regs_.TXEFC = 0U;
-  regs_.IE = 0U;   // polled
+  regs_.IE = 0U;           // polled
   regs_.IR = 0xFFFFFFFFU;  // clear every flag (write 1 to clear)
 
   // Leave initialization: the core joins the bus after 11 recessive bits (CCE clears itself).

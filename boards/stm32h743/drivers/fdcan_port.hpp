@@ -28,9 +28,9 @@ struct FdcanConfig {
 
 enum class FdcanStartError : std::uint8_t {
   kNone = 0,
-  kBadLayout,         // the requested sections do not fit the message RAM
-  kTooManyFilters,    // more filters than ram.extended_filters
-  kInitTimeout,       // CCCR.INIT never read back as requested
+  kBadLayout,       // the requested sections do not fit the message RAM
+  kTooManyFilters,  // more filters than ram.extended_filters
+  kInitTimeout,     // CCCR.INIT never read back as requested
 };
 
 struct FdcanBusStatus {
@@ -44,8 +44,7 @@ struct FdcanBusStatus {
 
 class FdcanPort {
  public:
-  FdcanPort(FdcanRegisters& registers, volatile std::uint32_t* message_ram)
-      : regs_(registers), ram_(message_ram) {}
+  FdcanPort(FdcanRegisters& registers, volatile std::uint32_t* message_ram) : regs_(registers), ram_(message_ram) {}
 
   // RM0433 56.4.1 "Operating modes" / software initialization: INIT, CCE, configure, leave INIT.
   [[nodiscard]] FdcanStartError start(const FdcanConfig& config, std::uint32_t spin_limit);

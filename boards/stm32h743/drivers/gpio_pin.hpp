@@ -28,15 +28,24 @@ struct PinFunction {
 };
 
 inline constexpr std::array<PinFunction, 18> kPinFunctions{{
-    {{Port::kA, 11}, Signal::kFdcan1Rx, 9}, {{Port::kA, 12}, Signal::kFdcan1Tx, 9},
-    {{Port::kB, 8}, Signal::kFdcan1Rx, 9},  {{Port::kB, 9}, Signal::kFdcan1Tx, 9},
-    {{Port::kD, 0}, Signal::kFdcan1Rx, 9},  {{Port::kD, 1}, Signal::kFdcan1Tx, 9},
-    {{Port::kB, 5}, Signal::kFdcan2Rx, 9},  {{Port::kB, 6}, Signal::kFdcan2Tx, 9},
-    {{Port::kB, 12}, Signal::kFdcan2Rx, 9}, {{Port::kB, 13}, Signal::kFdcan2Tx, 9},
-    {{Port::kA, 8}, Signal::kTim1Ch1, 1},   {{Port::kA, 9}, Signal::kTim1Ch2, 1},
-    {{Port::kA, 10}, Signal::kTim1Ch3, 1},  {{Port::kA, 11}, Signal::kTim1Ch4, 1},
-    {{Port::kE, 9}, Signal::kTim1Ch1, 1},   {{Port::kE, 11}, Signal::kTim1Ch2, 1},
-    {{Port::kE, 13}, Signal::kTim1Ch3, 1},  {{Port::kE, 14}, Signal::kTim1Ch4, 1},
+    {{Port::kA, 11}, Signal::kFdcan1Rx, 9},
+    {{Port::kA, 12}, Signal::kFdcan1Tx, 9},
+    {{Port::kB, 8}, Signal::kFdcan1Rx, 9},
+    {{Port::kB, 9}, Signal::kFdcan1Tx, 9},
+    {{Port::kD, 0}, Signal::kFdcan1Rx, 9},
+    {{Port::kD, 1}, Signal::kFdcan1Tx, 9},
+    {{Port::kB, 5}, Signal::kFdcan2Rx, 9},
+    {{Port::kB, 6}, Signal::kFdcan2Tx, 9},
+    {{Port::kB, 12}, Signal::kFdcan2Rx, 9},
+    {{Port::kB, 13}, Signal::kFdcan2Tx, 9},
+    {{Port::kA, 8}, Signal::kTim1Ch1, 1},
+    {{Port::kA, 9}, Signal::kTim1Ch2, 1},
+    {{Port::kA, 10}, Signal::kTim1Ch3, 1},
+    {{Port::kA, 11}, Signal::kTim1Ch4, 1},
+    {{Port::kE, 9}, Signal::kTim1Ch1, 1},
+    {{Port::kE, 11}, Signal::kTim1Ch2, 1},
+    {{Port::kE, 13}, Signal::kTim1Ch3, 1},
+    {{Port::kE, 14}, Signal::kTim1Ch4, 1},
 }};
 
 [[nodiscard]] constexpr bool pin_supports(Pin pin, Signal signal) {

@@ -50,28 +50,50 @@ bool valid_rotation(const AxisRotation& r) {
 const char* icm42688_register_name(std::uint8_t address) {
   using namespace icm42688;
   switch (address) {
-    case kDeviceConfig: return "DEVICE_CONFIG";
-    case kIntConfig: return "INT_CONFIG";
-    case kFifoConfig: return "FIFO_CONFIG";
-    case kIntStatus: return "INT_STATUS";
-    case kFifoCountH: return "FIFO_COUNTH";
-    case kFifoCountL: return "FIFO_COUNTL";
-    case kFifoData: return "FIFO_DATA";
-    case kSignalPathReset: return "SIGNAL_PATH_RESET";
-    case kIntfConfig0: return "INTF_CONFIG0";
-    case kPwrMgmt0: return "PWR_MGMT0";
-    case kGyroConfig0: return "GYRO_CONFIG0";
-    case kAccelConfig0: return "ACCEL_CONFIG0";
-    case kGyroAccelConfig0: return "GYRO_ACCEL_CONFIG0";
-    case kFifoConfig1: return "FIFO_CONFIG1";
-    case kFifoConfig2: return "FIFO_CONFIG2";
-    case kFifoConfig3: return "FIFO_CONFIG3";
-    case kIntConfig0: return "INT_CONFIG0";
-    case kIntConfig1: return "INT_CONFIG1";
-    case kIntSource0: return "INT_SOURCE0";
-    case kWhoAmI: return "WHO_AM_I";
-    case kRegBankSel: return "REG_BANK_SEL";
-    default: return "?";
+    case kDeviceConfig:
+      return "DEVICE_CONFIG";
+    case kIntConfig:
+      return "INT_CONFIG";
+    case kFifoConfig:
+      return "FIFO_CONFIG";
+    case kIntStatus:
+      return "INT_STATUS";
+    case kFifoCountH:
+      return "FIFO_COUNTH";
+    case kFifoCountL:
+      return "FIFO_COUNTL";
+    case kFifoData:
+      return "FIFO_DATA";
+    case kSignalPathReset:
+      return "SIGNAL_PATH_RESET";
+    case kIntfConfig0:
+      return "INTF_CONFIG0";
+    case kPwrMgmt0:
+      return "PWR_MGMT0";
+    case kGyroConfig0:
+      return "GYRO_CONFIG0";
+    case kAccelConfig0:
+      return "ACCEL_CONFIG0";
+    case kGyroAccelConfig0:
+      return "GYRO_ACCEL_CONFIG0";
+    case kFifoConfig1:
+      return "FIFO_CONFIG1";
+    case kFifoConfig2:
+      return "FIFO_CONFIG2";
+    case kFifoConfig3:
+      return "FIFO_CONFIG3";
+    case kIntConfig0:
+      return "INT_CONFIG0";
+    case kIntConfig1:
+      return "INT_CONFIG1";
+    case kIntSource0:
+      return "INT_SOURCE0";
+    case kWhoAmI:
+      return "WHO_AM_I";
+    case kRegBankSel:
+      return "REG_BANK_SEL";
+    default:
+      return "?";
   }
 }
 
@@ -85,8 +107,8 @@ std::array<Icm42688Write, kIcm42688ConfigWrites> icm42688_config_writes(const Ic
       {kIntfConfig0, u8(kFifoCountRecords | kFifoCountBigEndian | kSensorDataBigEndian | kUiSifsI2cDisabled)},
       {kGyroConfig0, u8((kGyroFs2000Dps << kFsSelShift) | odr)},
       {kAccelConfig0, u8((kAccelFs16G << kFsSelShift) | odr)},
-      {kGyroAccelConfig0, u8((static_cast<unsigned>(c.accel_filter) << kAccelFiltShift) |
-                             static_cast<unsigned>(c.gyro_filter))},
+      {kGyroAccelConfig0,
+       u8((static_cast<unsigned>(c.accel_filter) << kAccelFiltShift) | static_cast<unsigned>(c.gyro_filter))},
       // Packet 3: accel + gyro + temperature (+ the timestamp the packet always carries).
       {kFifoConfig1, u8(kFifoWmGtTh | kFifoTempEn | kFifoGyroEn | kFifoAccelEn)},
       {kFifoConfig2, u8(wm & 0xFFU)},
@@ -99,8 +121,8 @@ std::array<Icm42688Write, kIcm42688ConfigWrites> icm42688_config_writes(const Ic
   }};
 }
 
-PacketStatus decode_packet3(std::span<const std::uint8_t, icm42688::kPacket3Bytes> packet,
-                            const AxisRotation& rotation, hal::ImuSample& out) {
+PacketStatus decode_packet3(std::span<const std::uint8_t, icm42688::kPacket3Bytes> packet, const AxisRotation& rotation,
+                            hal::ImuSample& out) {
   using namespace icm42688;
   const std::uint8_t header = packet[0];
   if ((header & kHeaderMsg) != 0U) {

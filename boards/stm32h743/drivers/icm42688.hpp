@@ -44,7 +44,9 @@ concept SpiTransport = requires(T& spi, std::span<const std::uint8_t> tx, std::s
 };
 
 template <typename T>
-concept MicrosecondDelay = requires(T& delay, std::uint32_t us) { delay.delay_us(us); };
+concept MicrosecondDelay = requires(T& delay, std::uint32_t us) {
+  delay.delay_us(us);
+};
 
 enum class Icm42688Odr : std::uint8_t { k1kHz, k2kHz, k4kHz, k8kHz };
 
@@ -64,19 +66,27 @@ enum class Icm42688UiFilter : std::uint8_t {
 
 [[nodiscard]] constexpr std::uint8_t odr_code(Icm42688Odr odr) {
   switch (odr) {
-    case Icm42688Odr::k2kHz: return 5U;
-    case Icm42688Odr::k4kHz: return 4U;
-    case Icm42688Odr::k8kHz: return 3U;
-    case Icm42688Odr::k1kHz: break;
+    case Icm42688Odr::k2kHz:
+      return 5U;
+    case Icm42688Odr::k4kHz:
+      return 4U;
+    case Icm42688Odr::k8kHz:
+      return 3U;
+    case Icm42688Odr::k1kHz:
+      break;
   }
   return 6U;
 }
 [[nodiscard]] constexpr std::uint32_t odr_period_us(Icm42688Odr odr) {
   switch (odr) {
-    case Icm42688Odr::k2kHz: return 500U;
-    case Icm42688Odr::k4kHz: return 250U;
-    case Icm42688Odr::k8kHz: return 125U;
-    case Icm42688Odr::k1kHz: break;
+    case Icm42688Odr::k2kHz:
+      return 500U;
+    case Icm42688Odr::k4kHz:
+      return 250U;
+    case Icm42688Odr::k8kHz:
+      return 125U;
+    case Icm42688Odr::k1kHz:
+      break;
   }
   return 1000U;
 }
@@ -85,7 +95,7 @@ enum class Icm42688UiFilter : std::uint8_t {
 // permutation matrix (one +-1 per row and column), as PX4's SENS_BOARD_ROT / rotation enum.
 using AxisRotation = std::array<std::array<std::int8_t, 3>, 3>;
 inline constexpr AxisRotation kRotationIdentity{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
-inline constexpr AxisRotation kRotationYaw90{{{0, -1, 0}, {1, 0, 0}, {0, 0, 1}}};    // chip x = body y
+inline constexpr AxisRotation kRotationYaw90{{{0, -1, 0}, {1, 0, 0}, {0, 0, 1}}};  // chip x = body y
 inline constexpr AxisRotation kRotationYaw180{{{-1, 0, 0}, {0, -1, 0}, {0, 0, 1}}};
 inline constexpr AxisRotation kRotationYaw270{{{0, 1, 0}, {-1, 0, 0}, {0, 0, 1}}};
 inline constexpr AxisRotation kRotationRoll180{{{1, 0, 0}, {0, -1, 0}, {0, 0, -1}}};  // chip upside down
@@ -102,15 +112,15 @@ struct Icm42688Config {
 
 enum class Icm42688StartError : std::uint8_t {
   kNone = 0,
-  kBadConfig,   // rotation not a signed permutation, or watermark 0 or beyond a burst
-  kSpi,         // a transfer failed
-  kWhoAmI,      // WHO_AM_I is not 0x47: `read` has what it was
-  kReadBack,    // a configuration register did not read back: `reg` names it
+  kBadConfig,  // rotation not a signed permutation, or watermark 0 or beyond a burst
+  kSpi,        // a transfer failed
+  kWhoAmI,     // WHO_AM_I is not 0x47: `read` has what it was
+  kReadBack,   // a configuration register did not read back: `reg` names it
 };
 
 struct Icm42688StartResult {
   Icm42688StartError error{Icm42688StartError::kNone};
-  std::uint8_t reg{0};       // the register concerned (kWhoAmI, kReadBack, kSpi)
+  std::uint8_t reg{0};  // the register concerned (kWhoAmI, kReadBack, kSpi)
   std::uint8_t expected{0};
   std::uint8_t read{0};
   [[nodiscard]] bool ok() const { return error == Icm42688StartError::kNone; }
@@ -135,16 +145,16 @@ enum class PacketStatus : std::uint8_t { kOk, kEmpty, kBadHeader, kInvalidSample
                                           const AxisRotation& rotation, hal::ImuSample& out);
 
 struct Icm42688Counters {
-  std::uint32_t samples{0};               // samples queued
-  std::uint32_t fifo_full{0};             // INT_STATUS FIFO_FULL seen (records lost in the chip)
-  std::uint32_t burst_overflow{0};        // records beyond one burst, flushed unread
-  std::uint32_t bad_packets{0};           // wrong header, FIFO-empty marker or -32768 sample
+  std::uint32_t samples{0};         // samples queued
+  std::uint32_t fifo_full{0};       // INT_STATUS FIFO_FULL seen (records lost in the chip)
+  std::uint32_t burst_overflow{0};  // records beyond one burst, flushed unread
+  std::uint32_t bad_packets{0};     // wrong header, FIFO-empty marker or -32768 sample
   std::uint32_t spi_errors{0};
-  std::uint32_t empty_fifo{0};            // data-ready with a FIFO count of 0
-  std::uint32_t who_am_i_mismatches{0};   // periodic check read something else than 0x47
-  std::uint32_t chip_resets{0};           // RESET_DONE seen, or PWR_MGMT0 lost, after start
-  std::uint32_t ring_overflows{0};        // oldest queued sample dropped for a new one
-  std::uint32_t starts{0};                // successful start() calls
+  std::uint32_t empty_fifo{0};           // data-ready with a FIFO count of 0
+  std::uint32_t who_am_i_mismatches{0};  // periodic check read something else than 0x47
+  std::uint32_t chip_resets{0};          // RESET_DONE seen, or PWR_MGMT0 lost, after start
+  std::uint32_t ring_overflows{0};       // oldest queued sample dropped for a new one
+  std::uint32_t starts{0};               // successful start() calls
 };
 
 template <SpiTransport Spi, MicrosecondDelay Delay, std::size_t kRingSize = 32, std::size_t kMaxBurst = 16>
@@ -324,9 +334,7 @@ class Icm42688 {
     return true;
   }
 
-  [[nodiscard]] bool healthy() const {
-    return started_ && !fault_latched_ && consecutive_failures_ < kUnhealthyAfter;
-  }
+  [[nodiscard]] bool healthy() const { return started_ && !fault_latched_ && consecutive_failures_ < kUnhealthyAfter; }
   [[nodiscard]] bool started() const { return started_; }
   [[nodiscard]] const Icm42688Counters& counters() const { return counters_; }
   [[nodiscard]] std::size_t queued() const { return count_; }

@@ -25,8 +25,8 @@ struct PwmConfig {
 };
 
 struct PwmTiming {
-  std::uint32_t prescaler{0};       // PSC: counter clock = timer clock / (PSC + 1)
-  std::uint32_t period_counts{0};   // ARR + 1
+  std::uint32_t prescaler{0};      // PSC: counter clock = timer clock / (PSC + 1)
+  std::uint32_t period_counts{0};  // ARR + 1
   std::uint32_t counts_per_us{0};
 };
 

@@ -11,31 +11,31 @@
 namespace windhover::boards::stm32h743 {
 
 struct FdcanRegisters {
-  Reg32 CREL;    // 0x000 core release
-  Reg32 ENDN;    // 0x004 endian (reads 0x87654321)
+  Reg32 CREL;  // 0x000 core release
+  Reg32 ENDN;  // 0x004 endian (reads 0x87654321)
   Reg32 reserved0;
-  Reg32 DBTP;    // 0x00C data bit timing (CAN FD only)
-  Reg32 TEST;    // 0x010
-  Reg32 RWD;     // 0x014
-  Reg32 CCCR;    // 0x018 CC control (56.5.6)
-  Reg32 NBTP;    // 0x01C nominal bit timing and prescaler (56.5.7)
-  Reg32 TSCC;    // 0x020 timestamp counter configuration
-  Reg32 TSCV;    // 0x024
-  Reg32 TOCC;    // 0x028
-  Reg32 TOCV;    // 0x02C
+  Reg32 DBTP;  // 0x00C data bit timing (CAN FD only)
+  Reg32 TEST;  // 0x010
+  Reg32 RWD;   // 0x014
+  Reg32 CCCR;  // 0x018 CC control (56.5.6)
+  Reg32 NBTP;  // 0x01C nominal bit timing and prescaler (56.5.7)
+  Reg32 TSCC;  // 0x020 timestamp counter configuration
+  Reg32 TSCV;  // 0x024
+  Reg32 TOCC;  // 0x028
+  Reg32 TOCV;  // 0x02C
   Reg32 reserved1[4];
-  Reg32 ECR;     // 0x040 error counters (56.5.13)
-  Reg32 PSR;     // 0x044 protocol status (56.5.14)
-  Reg32 TDCR;    // 0x048
+  Reg32 ECR;   // 0x040 error counters (56.5.13)
+  Reg32 PSR;   // 0x044 protocol status (56.5.14)
+  Reg32 TDCR;  // 0x048
   Reg32 reserved2;
-  Reg32 IR;      // 0x050 interrupt flags, write 1 to clear (56.5.17)
-  Reg32 IE;      // 0x054
-  Reg32 ILS;     // 0x058
-  Reg32 ILE;     // 0x05C
+  Reg32 IR;   // 0x050 interrupt flags, write 1 to clear (56.5.17)
+  Reg32 IE;   // 0x054
+  Reg32 ILS;  // 0x058
+  Reg32 ILE;  // 0x05C
   Reg32 reserved3[8];
-  Reg32 GFC;     // 0x080 global filter configuration (56.5.21)
-  Reg32 SIDFC;   // 0x084 standard ID filter configuration (56.5.22)
-  Reg32 XIDFC;   // 0x088 extended ID filter configuration (56.5.23)
+  Reg32 GFC;    // 0x080 global filter configuration (56.5.21)
+  Reg32 SIDFC;  // 0x084 standard ID filter configuration (56.5.22)
+  Reg32 XIDFC;  // 0x088 extended ID filter configuration (56.5.23)
   Reg32 reserved4;
   Reg32 XIDAM;   // 0x090 extended ID AND mask (56.5.24)
   Reg32 HPMS;    // 0x094
@@ -60,9 +60,9 @@ struct FdcanRegisters {
   Reg32 TXBTIE;  // 0x0E0
   Reg32 TXBCIE;  // 0x0E4
   Reg32 reserved5[2];
-  Reg32 TXEFC;   // 0x0F0 Tx event FIFO configuration
-  Reg32 TXEFS;   // 0x0F4
-  Reg32 TXEFA;   // 0x0F8
+  Reg32 TXEFC;  // 0x0F0 Tx event FIFO configuration
+  Reg32 TXEFS;  // 0x0F4
+  Reg32 TXEFA;  // 0x0F8
 };
 static_assert(offsetof(FdcanRegisters, CCCR) == 0x018);
 static_assert(offsetof(FdcanRegisters, NBTP) == 0x01C);
@@ -91,17 +91,17 @@ inline constexpr std::uint32_t kCccrFdoe = bit(8);  // FD operation enable
 inline constexpr std::uint32_t kCccrBrse = bit(9);  // bit rate switching enable
 inline constexpr std::uint32_t kCccrTxp = bit(14);  // transmit pause
 // NBTP: every field holds its value minus one
-inline constexpr Field kNbtpNtseg2{0, 7};   // 1..128 tq after the sample point
-inline constexpr Field kNbtpNtseg1{8, 8};   // 2..256 tq before it (prop + phase 1)
-inline constexpr Field kNbtpNbrp{16, 9};    // prescaler 1..512
-inline constexpr Field kNbtpNsjw{25, 7};    // resynchronization jump width 1..128 tq
+inline constexpr Field kNbtpNtseg2{0, 7};  // 1..128 tq after the sample point
+inline constexpr Field kNbtpNtseg1{8, 8};  // 2..256 tq before it (prop + phase 1)
+inline constexpr Field kNbtpNbrp{16, 9};   // prescaler 1..512
+inline constexpr Field kNbtpNsjw{25, 7};   // resynchronization jump width 1..128 tq
 // ECR
-inline constexpr Field kEcrTec{0, 8};        // transmit error counter
-inline constexpr Field kEcrRec{8, 7};        // receive error counter
+inline constexpr Field kEcrTec{0, 8};             // transmit error counter
+inline constexpr Field kEcrRec{8, 7};             // receive error counter
 inline constexpr std::uint32_t kEcrRp = bit(15);  // receive error passive
-inline constexpr Field kEcrCel{16, 8};       // CAN error logging (counts to 255, cleared on read)
+inline constexpr Field kEcrCel{16, 8};            // CAN error logging (counts to 255, cleared on read)
 // PSR
-inline constexpr Field kPsrLec{0, 3};        // last error code: 0 none, 7 no change
+inline constexpr Field kPsrLec{0, 3};            // last error code: 0 none, 7 no change
 inline constexpr std::uint32_t kPsrEp = bit(5);  // error passive
 inline constexpr std::uint32_t kPsrEw = bit(6);  // warning
 inline constexpr std::uint32_t kPsrBo = bit(7);  // bus off
@@ -115,16 +115,16 @@ inline constexpr std::uint32_t kIrBo = bit(25);   // bus off status changed
 // GFC: what happens to frames no filter element matches
 inline constexpr std::uint32_t kGfcRrfe = bit(0);  // reject remote frames, extended
 inline constexpr std::uint32_t kGfcRrfs = bit(1);  // reject remote frames, standard
-inline constexpr Field kGfcAnfe{2, 2};  // non-matching extended: 0 = FIFO 0, 1 = FIFO 1, 2/3 = reject
-inline constexpr Field kGfcAnfs{4, 2};  // non-matching standard
+inline constexpr Field kGfcAnfe{2, 2};             // non-matching extended: 0 = FIFO 0, 1 = FIFO 1, 2/3 = reject
+inline constexpr Field kGfcAnfs{4, 2};             // non-matching standard
 inline constexpr std::uint32_t kGfcAcceptFifo0 = 0U;
 inline constexpr std::uint32_t kGfcReject = 2U;
 // SIDFC / XIDFC / RXF0C / TXBC: start addresses are word offsets in the message RAM in bits 15:2
 inline constexpr Field kStartAddress{2, 14};
-inline constexpr Field kSidfcLss{16, 8};   // standard filter elements 0..128
-inline constexpr Field kXidfcLse{16, 8};   // extended filter elements 0..64
+inline constexpr Field kSidfcLss{16, 8};  // standard filter elements 0..128
+inline constexpr Field kXidfcLse{16, 8};  // extended filter elements 0..64
 inline constexpr Field kXidamEidm{0, 29};
-inline constexpr Field kRxf0cF0s{16, 7};   // Rx FIFO 0 elements 0..64
+inline constexpr Field kRxf0cF0s{16, 7};  // Rx FIFO 0 elements 0..64
 inline constexpr Field kRxf0cF0wm{24, 7};
 inline constexpr std::uint32_t kRxf0cF0om = bit(31);  // 0 = blocking (new frames lost when full)
 // RXF0S
@@ -138,13 +138,13 @@ inline constexpr Field kRxf0aF0ai{0, 6};
 inline constexpr Field kRxescF0ds{0, 3};
 inline constexpr Field kTxescTbds{0, 3};
 // TXBC
-inline constexpr Field kTxbcNdtb{16, 6};  // dedicated Tx buffers
-inline constexpr Field kTxbcTfqs{24, 6};  // Tx FIFO/queue elements 0..32
+inline constexpr Field kTxbcNdtb{16, 6};             // dedicated Tx buffers
+inline constexpr Field kTxbcTfqs{24, 6};             // Tx FIFO/queue elements 0..32
 inline constexpr std::uint32_t kTxbcTfqm = bit(30);  // 0 = FIFO
 // TXFQS
-inline constexpr Field kTxfqsTffl{0, 6};   // Tx FIFO free level
-inline constexpr Field kTxfqsTfgi{8, 5};   // get index
-inline constexpr Field kTxfqsTfqpi{16, 5}; // put index
+inline constexpr Field kTxfqsTffl{0, 6};              // Tx FIFO free level
+inline constexpr Field kTxfqsTfgi{8, 5};              // get index
+inline constexpr Field kTxfqsTfqpi{16, 5};            // put index
 inline constexpr std::uint32_t kTxfqsTfqf = bit(21);  // Tx FIFO full
 
 // Message RAM elements (RM0433 56.4.17-56.4.22)
@@ -175,7 +175,7 @@ inline constexpr Field kSfeSfid2{0, 11};
 // Extended filter element (two words F0, F1)
 inline constexpr Field kXfeF0Efec{29, 3};  // 0 disable, 1 FIFO 0, 2 FIFO 1, 3 reject, ...
 inline constexpr Field kXfeF0Efid1{0, 29};
-inline constexpr Field kXfeF1Eft{30, 2};   // 0 range with XIDAM, 1 dual, 2 classic (id/mask), 3 range
+inline constexpr Field kXfeF1Eft{30, 2};  // 0 range with XIDAM, 1 dual, 2 classic (id/mask), 3 range
 inline constexpr Field kXfeF1Efid2{0, 29};
 inline constexpr std::uint32_t kFilterConfigFifo0 = 1U;
 inline constexpr std::uint32_t kFilterConfigReject = 3U;

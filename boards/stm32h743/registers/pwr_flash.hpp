@@ -15,13 +15,13 @@
 namespace windhover::boards::stm32h743 {
 
 struct PwrRegisters {
-  Reg32 CR1;    // 0x00
-  Reg32 CSR1;   // 0x04 ACTVOSRDY bit 13
-  Reg32 CR2;    // 0x08
-  Reg32 CR3;    // 0x0C supply configuration: BYPASS bit 0, LDOEN bit 1, SCUEN bit 2
-  Reg32 CPUCR;  // 0x10
+  Reg32 CR1;        // 0x00
+  Reg32 CSR1;       // 0x04 ACTVOSRDY bit 13
+  Reg32 CR2;        // 0x08
+  Reg32 CR3;        // 0x0C supply configuration: BYPASS bit 0, LDOEN bit 1, SCUEN bit 2
+  Reg32 CPUCR;      // 0x10
   Reg32 reserved0;  // 0x14
-  Reg32 D3CR;   // 0x18 VOS bits 15:14, VOSRDY bit 13
+  Reg32 D3CR;       // 0x18 VOS bits 15:14, VOSRDY bit 13
 };
 static_assert(offsetof(PwrRegisters, CR3) == 0x0C);
 static_assert(offsetof(PwrRegisters, D3CR) == 0x18);

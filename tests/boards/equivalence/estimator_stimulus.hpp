@@ -254,12 +254,18 @@ enum class EstimatorReplayError : std::uint8_t {
 
 [[nodiscard]] inline const char* to_string(EstimatorReplayError e) {
   switch (e) {
-    case EstimatorReplayError::kNone: return "none";
-    case EstimatorReplayError::kTruncated: return "estimator stimulus file truncated";
-    case EstimatorReplayError::kBadMagic: return "not an estimator stimulus file (bad magic)";
-    case EstimatorReplayError::kVersionMismatch: return "estimator stimulus format version mismatch";
-    case EstimatorReplayError::kFieldListMismatch: return "EskfConfig fields differ from this build's (re-record)";
-    case EstimatorReplayError::kConfigRejected: return "recorded configuration rejected by Eskf::configure";
+    case EstimatorReplayError::kNone:
+      return "none";
+    case EstimatorReplayError::kTruncated:
+      return "estimator stimulus file truncated";
+    case EstimatorReplayError::kBadMagic:
+      return "not an estimator stimulus file (bad magic)";
+    case EstimatorReplayError::kVersionMismatch:
+      return "estimator stimulus format version mismatch";
+    case EstimatorReplayError::kFieldListMismatch:
+      return "EskfConfig fields differ from this build's (re-record)";
+    case EstimatorReplayError::kConfigRejected:
+      return "recorded configuration rejected by Eskf::configure";
   }
   return "?";
 }
@@ -359,20 +365,20 @@ class EstimatorStimulusReader {
 // while a miscompilation, an ABI slip (double promotion, flush-to-zero) or a dropped term moves
 // the estimate by the order of sigma or more.
 enum class EstimateQuantity : std::uint8_t {
-  kPosition,      // m; normalized: max over the axes of |d| / sigma
-  kVelocity,      // m/s
-  kAttitude,      // rad (angle of q_host^-1 q_target); normalized per local axis
-  kGyroBias,      // rad/s
-  kAccelBias,     // m/s^2
-  kBaroOffset,    // m
-  kCovariance,    // relative difference of diag(P), max over the 16 entries
-  kDiscrete,      // mode, accepted and rejected counts (must be equal)
+  kPosition,    // m; normalized: max over the axes of |d| / sigma
+  kVelocity,    // m/s
+  kAttitude,    // rad (angle of q_host^-1 q_target); normalized per local axis
+  kGyroBias,    // rad/s
+  kAccelBias,   // m/s^2
+  kBaroOffset,  // m
+  kCovariance,  // relative difference of diag(P), max over the 16 entries
+  kDiscrete,    // mode, accepted and rejected counts (must be equal)
   kCount
 };
 inline constexpr std::size_t kEstimateQuantities = static_cast<std::size_t>(EstimateQuantity::kCount);
 inline constexpr std::array<const char*, kEstimateQuantities> kEstimateQuantityNames{
-    "position_m", "velocity_m_s", "attitude_rad", "gyro_bias_rad_s", "accel_bias_m_s2", "baro_offset_m",
-    "P_diag_rel", "mode+gate_counts"};
+    "position_m",      "velocity_m_s",  "attitude_rad", "gyro_bias_rad_s",
+    "accel_bias_m_s2", "baro_offset_m", "P_diag_rel",   "mode+gate_counts"};
 inline constexpr float kNormalizedTolerance = 0.1F;        // |d_i| / sigma_i
 inline constexpr float kCovarianceRelTolerance = 2.0e-2F;  // |dP_ii| / P_ii
 
@@ -388,9 +394,12 @@ struct QuantityStats {
 
 [[nodiscard]] inline float tolerance(EstimateQuantity q) {
   switch (q) {
-    case EstimateQuantity::kCovariance: return kCovarianceRelTolerance;
-    case EstimateQuantity::kDiscrete: return 0.0F;
-    default: return kNormalizedTolerance;
+    case EstimateQuantity::kCovariance:
+      return kCovarianceRelTolerance;
+    case EstimateQuantity::kDiscrete:
+      return 0.0F;
+    default:
+      return kNormalizedTolerance;
   }
 }
 
@@ -502,7 +511,6 @@ class EstimatorComparison {
       ++s.failures;
     }
   }
-
 
   std::array<QuantityStats, kEstimateQuantities> stats_{};
   std::uint32_t steps_{0};

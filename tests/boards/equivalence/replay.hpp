@@ -26,12 +26,18 @@ enum class ReplayError : std::uint8_t {
 
 [[nodiscard]] inline const char* to_string(ReplayError e) {
   switch (e) {
-    case ReplayError::kNone: return "none";
-    case ReplayError::kTruncated: return "stimulus file truncated";
-    case ReplayError::kBadMagic: return "not a stimulus file (bad magic)";
-    case ReplayError::kVersionMismatch: return "stimulus format version mismatch";
-    case ReplayError::kFieldListMismatch: return "config field lists differ from this build's (re-record)";
-    case ReplayError::kConfigRejected: return "recorded configuration rejected by Cascade::configure";
+    case ReplayError::kNone:
+      return "none";
+    case ReplayError::kTruncated:
+      return "stimulus file truncated";
+    case ReplayError::kBadMagic:
+      return "not a stimulus file (bad magic)";
+    case ReplayError::kVersionMismatch:
+      return "stimulus format version mismatch";
+    case ReplayError::kFieldListMismatch:
+      return "config field lists differ from this build's (re-record)";
+    case ReplayError::kConfigRejected:
+      return "recorded configuration rejected by Cascade::configure";
   }
   return "?";
 }

@@ -1,9 +1,9 @@
 // The recorded stimulus of the cross-target equivalence test: the nominal model, the gains and N
 // control steps of (VehicleState, Setpoint) inputs with the outputs the host build of
 // control::Cascade gave for them, and the ESC commands the host build of the whole flight loop
-// (app::FlightLoop, loop_replay.hpp) gave for the same states. Written by windhover-record-stimulus (host), replayed by the
-// host test and by the Cortex-M7 image in qemu (boards/mps2-an500), which compare their outputs
-// with the recorded ones (equivalence.hpp).
+// (app::FlightLoop, loop_replay.hpp) gave for the same states. Written by windhover-record-stimulus (host), replayed by
+// the host test and by the Cortex-M7 image in qemu (boards/mps2-an500), which compare their outputs with the recorded
+// ones (equivalence.hpp).
 //
 // File layout, all 32-bit little-endian words (both ends are little-endian IEEE-754 machines):
 //   header        StimulusHeader (7 words)
@@ -48,14 +48,35 @@ static_assert(sizeof(StimulusHeader) == 28);
 inline constexpr std::size_t kInputFloats = 3 * 4 + 4 + 1 + 4 * 3;
 // Outputs of one step, in this order.
 enum class Output : std::uint8_t {
-  kDemandRoll, kDemandPitch, kDemandYaw, kDemandThrust,          // CascadeOutput::demand
-  kAchievedRoll, kAchievedPitch, kAchievedYaw, kAchievedThrust,  // mixer.achieved
-  kRotorSpeed1, kRotorSpeed2, kRotorSpeed3, kRotorSpeed4,        // mixer.rotor_speed_rad_s
-  kThrottle1, kThrottle2, kThrottle3, kThrottle4,                // throttle
-  kEscRaw1, kEscRaw2, kEscRaw3, kEscRaw4,                        // esc_raw (exact integers)
-  kSatRoll, kSatPitch, kSatYaw, kSatThrust,                      // mixer.saturation (0/1)
-  kLoopEscRaw1, kLoopEscRaw2, kLoopEscRaw3, kLoopEscRaw4,        // FlightLoop's EscCommand.raw
-  kLoopArmed,                                                    // FlightLoop's EscCommand.armed
+  kDemandRoll,
+  kDemandPitch,
+  kDemandYaw,
+  kDemandThrust,  // CascadeOutput::demand
+  kAchievedRoll,
+  kAchievedPitch,
+  kAchievedYaw,
+  kAchievedThrust,  // mixer.achieved
+  kRotorSpeed1,
+  kRotorSpeed2,
+  kRotorSpeed3,
+  kRotorSpeed4,  // mixer.rotor_speed_rad_s
+  kThrottle1,
+  kThrottle2,
+  kThrottle3,
+  kThrottle4,  // throttle
+  kEscRaw1,
+  kEscRaw2,
+  kEscRaw3,
+  kEscRaw4,  // esc_raw (exact integers)
+  kSatRoll,
+  kSatPitch,
+  kSatYaw,
+  kSatThrust,  // mixer.saturation (0/1)
+  kLoopEscRaw1,
+  kLoopEscRaw2,
+  kLoopEscRaw3,
+  kLoopEscRaw4,  // FlightLoop's EscCommand.raw
+  kLoopArmed,    // FlightLoop's EscCommand.armed
   kCount
 };
 inline constexpr std::size_t kOutputFloats = static_cast<std::size_t>(Output::kCount);
@@ -63,13 +84,12 @@ inline constexpr std::size_t kRecordFloats = kInputFloats + kOutputFloats;
 inline constexpr std::size_t kRecordBytes = kRecordFloats * sizeof(float);
 
 inline constexpr std::array<const char*, kOutputFloats> kOutputNames{
-    "demand.roll_Nm", "demand.pitch_Nm", "demand.yaw_Nm", "demand.thrust_N",
-    "achieved.roll_Nm", "achieved.pitch_Nm", "achieved.yaw_Nm", "achieved.thrust_N",
-    "rotor_speed_1", "rotor_speed_2", "rotor_speed_3", "rotor_speed_4",
-    "throttle_1", "throttle_2", "throttle_3", "throttle_4",
-    "esc_raw_1", "esc_raw_2", "esc_raw_3", "esc_raw_4",
-    "saturated.roll", "saturated.pitch", "saturated.yaw", "saturated.thrust",
-    "loop.esc_raw_1", "loop.esc_raw_2", "loop.esc_raw_3", "loop.esc_raw_4", "loop.armed"};
+    "demand.roll_Nm",    "demand.pitch_Nm", "demand.yaw_Nm",     "demand.thrust_N",  "achieved.roll_Nm",
+    "achieved.pitch_Nm", "achieved.yaw_Nm", "achieved.thrust_N", "rotor_speed_1",    "rotor_speed_2",
+    "rotor_speed_3",     "rotor_speed_4",   "throttle_1",        "throttle_2",       "throttle_3",
+    "throttle_4",        "esc_raw_1",       "esc_raw_2",         "esc_raw_3",        "esc_raw_4",
+    "saturated.roll",    "saturated.pitch", "saturated.yaw",     "saturated.thrust", "loop.esc_raw_1",
+    "loop.esc_raw_2",    "loop.esc_raw_3",  "loop.esc_raw_4",    "loop.armed"};
 
 using OutputValues = std::array<float, kOutputFloats>;
 

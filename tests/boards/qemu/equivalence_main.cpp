@@ -43,10 +43,20 @@ Cascade g_cascade;
 eq::LoopReplay g_loop;
 
 void print_times(mps2::Console& out, const char* what, const StepTimes& t) {
-  out.text("instructions per ").text(what).text(": mean ").u64(t.mean_instructions()).text(", min ")
-      .u64(t.min_instructions()).text(", max ")
-      .u64(t.max_instructions()).text(" (budget ")
-      .u64(WINDHOVER_STEP_BUDGET_INSTRUCTIONS).text(", resolution ").u64(kInstructionsPerTick).text(")").end_line();
+  out.text("instructions per ")
+      .text(what)
+      .text(": mean ")
+      .u64(t.mean_instructions())
+      .text(", min ")
+      .u64(t.min_instructions())
+      .text(", max ")
+      .u64(t.max_instructions())
+      .text(" (budget ")
+      .u64(WINDHOVER_STEP_BUDGET_INSTRUCTIONS)
+      .text(", resolution ")
+      .u64(kInstructionsPerTick)
+      .text(")")
+      .end_line();
 }
 
 }  // namespace
@@ -62,8 +72,9 @@ int main() {
     mps2::exit(2);
   }
 
-  if (!g_loop.configure(reader.nominal(), reader.config(), reader.header().rate_hz,
-                        static_cast<windhover::missions::Mission>(reader.header().mission))
+  if (!g_loop
+           .configure(reader.nominal(), reader.config(), reader.header().rate_hz,
+                      static_cast<windhover::missions::Mission>(reader.header().mission))
            .ok()) {
     out.text("equivalence: the flight loop rejected the recorded configuration").end_line();
     mps2::exit(2);
@@ -102,24 +113,47 @@ int main() {
     mps2::exit(2);
   }
 
-  out.text("equivalence: ").u64(step)
-      .text(" steps of control::Cascade::step and app::FlightLoop::step on Cortex-M7 (qemu mps2-an500)").end_line();
-  out.text("output").pad_to(20).text("max_abs_diff").pad_to(34).text("max_rel_diff").pad_to(48).text("steps_differing")
-      .pad_to(66).text("outside_tolerance").end_line();
+  out.text("equivalence: ")
+      .u64(step)
+      .text(" steps of control::Cascade::step and app::FlightLoop::step on Cortex-M7 (qemu mps2-an500)")
+      .end_line();
+  out.text("output")
+      .pad_to(20)
+      .text("max_abs_diff")
+      .pad_to(34)
+      .text("max_rel_diff")
+      .pad_to(48)
+      .text("steps_differing")
+      .pad_to(66)
+      .text("outside_tolerance")
+      .end_line();
   for (std::size_t i = 0; i < eq::kOutputFloats; ++i) {
     const eq::OutputStats& s = comparison.stats(static_cast<eq::Output>(i));
-    out.text(eq::kOutputNames[i]).pad_to(20).sci(s.max_abs_diff).pad_to(34).sci(s.max_rel_diff).pad_to(48)
-        .u64(s.differing_steps).pad_to(66).u64(s.failures);
+    out.text(eq::kOutputNames[i])
+        .pad_to(20)
+        .sci(s.max_abs_diff)
+        .pad_to(34)
+        .sci(s.max_rel_diff)
+        .pad_to(48)
+        .u64(s.differing_steps)
+        .pad_to(66)
+        .u64(s.failures);
     if (s.failures > 0U) {
       out.text(" (first at step ").u64(s.first_failure_step).text(")");
     }
     out.end_line();
   }
 
-  out.text("timer calibration: ").u64(calibration.counted_instructions).text(" counted for ")
-      .u64(2U * qemu::TimerCalibration::kSpinIterations).text(" executed instructions").end_line();
-  out.text("timer read overhead: ").u64(static_cast<std::uint64_t>(calibration.overhead_ticks) * kInstructionsPerTick)
-      .text(" instructions (not subtracted)").end_line();
+  out.text("timer calibration: ")
+      .u64(calibration.counted_instructions)
+      .text(" counted for ")
+      .u64(2U * qemu::TimerCalibration::kSpinIterations)
+      .text(" executed instructions")
+      .end_line();
+  out.text("timer read overhead: ")
+      .u64(static_cast<std::uint64_t>(calibration.overhead_ticks) * kInstructionsPerTick)
+      .text(" instructions (not subtracted)")
+      .end_line();
   out.text("DWT CYCCNT: ").text(dwt_counts ? "counts" : "does not count under qemu (not emulated)").end_line();
   print_times(out, "Cascade::step", cascade_times);
   print_times(out, "FlightLoop::step (memory HAL, telemetry every 10th step)", loop_times);
@@ -134,7 +168,10 @@ int main() {
   if (!within_budget) {
     out.text("FAIL: mean instructions per step above the budget").end_line();
   }
-  out.text(passed ? "PASS" : "FAIL").text(": ").u64(comparison.total_failures()).text(" values outside tolerance")
+  out.text(passed ? "PASS" : "FAIL")
+      .text(": ")
+      .u64(comparison.total_failures())
+      .text(" values outside tolerance")
       .end_line();
   mps2::exit(passed ? 0 : 1);
 }

@@ -59,9 +59,20 @@ est::Eskf g_eskf;
 eq::EstimatorRecord g_record;
 
 void print_times(mps2::Console& out, const char* what, const StepTimes& t) {
-  out.text("instructions per ").text(what).text(": mean ").u64(t.mean_instructions()).text(", min ")
-      .u64(t.min_instructions()).text(", max ").u64(t.max_instructions()).text(" (").u64(t.count)
-      .text(" calls, resolution ").u64(kInstructionsPerTick).text(")").end_line();
+  out.text("instructions per ")
+      .text(what)
+      .text(": mean ")
+      .u64(t.mean_instructions())
+      .text(", min ")
+      .u64(t.min_instructions())
+      .text(", max ")
+      .u64(t.max_instructions())
+      .text(" (")
+      .u64(t.count)
+      .text(" calls, resolution ")
+      .u64(kInstructionsPerTick)
+      .text(")")
+      .end_line();
 }
 
 bool finite(const est::NominalState& x) {
@@ -89,8 +100,8 @@ int main() {
   calibration.run();
 
   eq::EstimatorComparison comparison;
-  StepTimes imu_times;        // add_imu, running (prediction)
-  StepTimes align_times;      // add_imu while aligning
+  StepTimes imu_times;    // add_imu, running (prediction)
+  StepTimes align_times;  // add_imu while aligning
   StepTimes baro_times;
   StepTimes mag_times;
   StepTimes gnss_times;
@@ -164,24 +175,54 @@ int main() {
     mps2::exit(2);
   }
 
-  out.text("estimator: ").u64(step).text(" steps of 1 ms through estimation::Eskf on Cortex-M7 (qemu mps2-an500), ")
-      .u64(comparison.compared_steps()).text(" compared with the host's estimate after alignment").end_line();
-  out.text("quantity").pad_to(20).text("max_abs_diff").pad_to(34).text("max_diff/sigma").pad_to(50)
-      .text("(tolerance)").pad_to(64).text("at_step").pad_to(74).text("steps_differing").pad_to(92)
-      .text("outside_tolerance").end_line();
+  out.text("estimator: ")
+      .u64(step)
+      .text(" steps of 1 ms through estimation::Eskf on Cortex-M7 (qemu mps2-an500), ")
+      .u64(comparison.compared_steps())
+      .text(" compared with the host's estimate after alignment")
+      .end_line();
+  out.text("quantity")
+      .pad_to(20)
+      .text("max_abs_diff")
+      .pad_to(34)
+      .text("max_diff/sigma")
+      .pad_to(50)
+      .text("(tolerance)")
+      .pad_to(64)
+      .text("at_step")
+      .pad_to(74)
+      .text("steps_differing")
+      .pad_to(92)
+      .text("outside_tolerance")
+      .end_line();
   for (std::size_t i = 0; i < eq::kEstimateQuantities; ++i) {
     const auto q = static_cast<eq::EstimateQuantity>(i);
     const eq::QuantityStats& s = comparison.stats(q);
-    out.text(eq::kEstimateQuantityNames[i]).pad_to(20).sci(s.max_diff).pad_to(34).sci(s.max_normalized)
-        .text(" [").u64(s.index_of_max).text("]").pad_to(50).sci(eq::tolerance(q)).pad_to(64).u64(s.step_of_max)
-        .pad_to(74).u64(s.differing_steps).pad_to(92).u64(s.failures);
+    out.text(eq::kEstimateQuantityNames[i])
+        .pad_to(20)
+        .sci(s.max_diff)
+        .pad_to(34)
+        .sci(s.max_normalized)
+        .text(" [")
+        .u64(s.index_of_max)
+        .text("]")
+        .pad_to(50)
+        .sci(eq::tolerance(q))
+        .pad_to(64)
+        .u64(s.step_of_max)
+        .pad_to(74)
+        .u64(s.differing_steps)
+        .pad_to(92)
+        .u64(s.failures);
     if (s.failures > 0U) {
       out.text(" (first at step ").u64(s.first_failure_step).text(")");
     }
     out.end_line();
   }
-  out.text("(max_diff/sigma: |target - host| / sqrt(P_ii of the host), [i] its error-state index; P_diag_rel: "
-           "|dP_ii| / P_ii)").end_line();
+  out.text(
+         "(max_diff/sigma: |target - host| / sqrt(P_ii of the host), [i] its error-state index; P_diag_rel: "
+         "|dP_ii| / P_ii)")
+      .end_line();
 
   const double n = scored > 0U ? static_cast<double>(scored) : 1.0;
   const double position_rms = scored > 0U ? std::sqrt(position_sq / n) : static_cast<double>(INFINITY);
@@ -189,17 +230,36 @@ int main() {
       scored > 0U ? std::sqrt(attitude_sq / n) * static_cast<double>(kRadToDeg) : static_cast<double>(INFINITY);
   const est::Health health = g_eskf.health(g_eskf.time_us());
   const std::uint32_t gnss_accepted = health.accepted[static_cast<std::size_t>(est::Sensor::kGnssPosition)];
-  out.text("against the truth from 6 s (").u64(scored).text(" steps): position RMS ").fixed(position_rms, 3)
-      .text(" m (bound ").fixed(static_cast<double>(kMaxPositionRmsM), 1).text("), attitude RMS ")
-      .fixed(attitude_rms_deg, 3).text(" deg (bound ").fixed(static_cast<double>(kMaxAttitudeRmsDeg), 1)
-      .text("); state finite: ").text(all_finite ? "yes" : "NO").text("; aligned: ")
-      .text(g_eskf.aligned() ? "yes" : "NO").text("; valid state samples ").u64(valid_samples)
-      .text("; GNSS positions accepted ").u64(gnss_accepted).end_line();
+  out.text("against the truth from 6 s (")
+      .u64(scored)
+      .text(" steps): position RMS ")
+      .fixed(position_rms, 3)
+      .text(" m (bound ")
+      .fixed(static_cast<double>(kMaxPositionRmsM), 1)
+      .text("), attitude RMS ")
+      .fixed(attitude_rms_deg, 3)
+      .text(" deg (bound ")
+      .fixed(static_cast<double>(kMaxAttitudeRmsDeg), 1)
+      .text("); state finite: ")
+      .text(all_finite ? "yes" : "NO")
+      .text("; aligned: ")
+      .text(g_eskf.aligned() ? "yes" : "NO")
+      .text("; valid state samples ")
+      .u64(valid_samples)
+      .text("; GNSS positions accepted ")
+      .u64(gnss_accepted)
+      .end_line();
 
-  out.text("timer calibration: ").u64(calibration.counted_instructions).text(" counted for ")
-      .u64(2U * qemu::TimerCalibration::kSpinIterations).text(" executed instructions").end_line();
-  out.text("timer read overhead: ").u64(static_cast<std::uint64_t>(calibration.overhead_ticks) * kInstructionsPerTick)
-      .text(" instructions per read (not subtracted; a step spans six reads)").end_line();
+  out.text("timer calibration: ")
+      .u64(calibration.counted_instructions)
+      .text(" counted for ")
+      .u64(2U * qemu::TimerCalibration::kSpinIterations)
+      .text(" executed instructions")
+      .end_line();
+  out.text("timer read overhead: ")
+      .u64(static_cast<std::uint64_t>(calibration.overhead_ticks) * kInstructionsPerTick)
+      .text(" instructions per read (not subtracted; a step spans six reads)")
+      .end_line();
   out.text("sizeof(Eskf): ").u64(sizeof(est::Eskf)).text(" bytes").end_line();
   print_times(out, "add_imu (prediction)", imu_times);
   print_times(out, "add_imu (aligning)", align_times);
@@ -209,8 +269,11 @@ int main() {
   print_times(out, "state_sample", sample_times);
   print_times(out, "1 ms step (add_imu, due add_baro/add_mag/add_gnss, state_sample)", step_times);
   print_times(out, "1 ms step with a GNSS sample", gnss_step_times);
-  out.text("step budget: mean ").u64(WINDHOVER_ESTIMATOR_STEP_BUDGET_INSTRUCTIONS).text(", worst ")
-      .u64(WINDHOVER_ESTIMATOR_WORST_STEP_BUDGET_INSTRUCTIONS).text(" instructions (1 ms at 480 MHz: 480000 cycles)")
+  out.text("step budget: mean ")
+      .u64(WINDHOVER_ESTIMATOR_STEP_BUDGET_INSTRUCTIONS)
+      .text(", worst ")
+      .u64(WINDHOVER_ESTIMATOR_WORST_STEP_BUDGET_INSTRUCTIONS)
+      .text(" instructions (1 ms at 480 MHz: 480000 cycles)")
       .end_line();
 
   const bool calibrated = calibration.calibrated();
@@ -231,7 +294,10 @@ int main() {
   if (!accurate) {
     out.text("FAIL: the estimate is not finite, not aligned or too far from the truth").end_line();
   }
-  out.text(passed ? "PASS" : "FAIL").text(": ").u64(comparison.total_failures()).text(" values outside tolerance")
+  out.text(passed ? "PASS" : "FAIL")
+      .text(": ")
+      .u64(comparison.total_failures())
+      .text(" values outside tolerance")
       .end_line();
   mps2::exit(passed ? 0 : 1);
 }

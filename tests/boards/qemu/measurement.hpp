@@ -59,7 +59,8 @@ inline int open_stimulus(mps2::Console& out, const char* program) {
   std::array<char, 512> cmdline{};
   const char* path = stimulus_path(cmdline);
   if (path == nullptr) {
-    out.text(program).text(": no stimulus file on the command line (-semihosting-config arg=app.elf,arg=FILE)")
+    out.text(program)
+        .text(": no stimulus file on the command line (-semihosting-config arg=app.elf,arg=FILE)")
         .end_line();
     mps2::exit(2);
   }

@@ -18,9 +18,9 @@ TEST(Stm32ClockTree, BoardRequestGives480MHzCpuAnd80MHzFdcanKernelClock) {
   EXPECT_EQ(p.timer_hz, 240'000'000U);
   EXPECT_EQ(p.fdcan_kernel_hz, 80'000'000U);
   EXPECT_TRUE(p.overdrive);
-  EXPECT_EQ(p.flash_latency, 4U);     // RM0433 table 17: 240 MHz AXI at VOS0
+  EXPECT_EQ(p.flash_latency, 4U);  // RM0433 table 17: 240 MHz AXI at VOS0
   EXPECT_EQ(p.flash_wrhighfreq, 2U);
-  EXPECT_EQ(p.pll_input_range, 2U);   // 4-8 MHz
+  EXPECT_EQ(p.pll_input_range, 2U);  // 4-8 MHz
   EXPECT_EQ(rcc::kPll1divrDivn1.get(p.pll1divr), 239U);
   EXPECT_EQ(rcc::kPll1divrDivp1.get(p.pll1divr), 1U);
   EXPECT_EQ(rcc::kPll1divrDivq1.get(p.pll1divr), 11U);
@@ -38,7 +38,7 @@ struct BadRequest {
 TEST(Stm32ClockTree, RequestsOutsideTheLimitsAreRefused) {
   const BadRequest cases[] = {
       {{3'000'000U, 1U, 240U, 2U, 12U, false}, ClockError::kHseOutOfRange},
-      {{8'000'000U, 2U, 240U, 3U, 12U, false}, ClockError::kDividerOutOfRange},    // odd DIVP1
+      {{8'000'000U, 2U, 240U, 3U, 12U, false}, ClockError::kDividerOutOfRange},  // odd DIVP1
       {{8'000'000U, 0U, 240U, 2U, 12U, false}, ClockError::kDividerOutOfRange},
       {{8'000'000U, 16U, 240U, 2U, 12U, false}, ClockError::kReferenceOutOfRange},  // 0.5 MHz
       {{8'000'000U, 2U, 300U, 2U, 12U, false}, ClockError::kVcoOutOfRange},         // 1200 MHz
@@ -57,11 +57,11 @@ TEST(Stm32ClockTree, FlashWaitStatesFollowTheAxiClock) {
     std::uint32_t wrhighfreq;
   };
   // 4 MHz reference: cpu = 4 MHz * n / p, AXI = cpu / 2.
-  const Case cases[] = {{70U, 2U, 0U, 0U},     // AXI 70 MHz
-                        {140U, 2U, 1U, 1U},    // 140
-                        {200U, 2U, 2U, 2U},    // 200
-                        {220U, 2U, 3U, 2U},    // 220
-                        {240U, 2U, 4U, 2U}};   // 240
+  const Case cases[] = {{70U, 2U, 0U, 0U},    // AXI 70 MHz
+                        {140U, 2U, 1U, 1U},   // 140
+                        {200U, 2U, 2U, 2U},   // 200
+                        {220U, 2U, 3U, 2U},   // 220
+                        {240U, 2U, 4U, 2U}};  // 240
   for (const Case& c : cases) {
     const ClockPlan p = plan_clock({8'000'000U, 2U, c.n, c.p, 12U, false});
     ASSERT_TRUE(p.ok()) << c.n;

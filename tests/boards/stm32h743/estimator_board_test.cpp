@@ -84,7 +84,7 @@ class StandingVehicle {
   Icm42688Model::Record imu() {
     Icm42688Model::Record r;
     for (std::size_t i = 0; i < 3; ++i) {
-      r.gyro[i] = static_cast<std::int16_t>(lsb_(rng_));             // 0.061 deg/s per LSB
+      r.gyro[i] = static_cast<std::int16_t>(lsb_(rng_));                         // 0.061 deg/s per LSB
       r.accel[i] = static_cast<std::int16_t>((i == 2 ? 2048 : 0) + lsb_(rng_));  // 2048 LSB/g
     }
     return r;
@@ -181,8 +181,8 @@ class EstimatorBoard : public ::testing::Test {
       // The receiver at 50 Hz: sticks centred, throttle down, position hold, the arm switch as set.
       dronecan::RcInput rc;
       const std::uint16_t arm_us = arm_switch_ ? 2000U : 1000U;
-      for (const std::uint16_t us : {std::uint16_t{1500}, std::uint16_t{1500}, std::uint16_t{1000}, std::uint16_t{1500}, arm_us,
-                                     std::uint16_t{1000}}) {
+      for (const std::uint16_t us : {std::uint16_t{1500}, std::uint16_t{1500}, std::uint16_t{1000}, std::uint16_t{1500},
+                                     arm_us, std::uint16_t{1000}}) {
         (void)rc.rcin.push_back(us);
       }
       app::test::inject(port_, rc, kRcNode, rc_tid_, t);
@@ -213,9 +213,10 @@ class EstimatorBoard : public ::testing::Test {
     return c;
   }());
   estimation::Eskf filter_{};
-  Estimator estimator_{filter_, imu_, node_->sensors().baro, node_->sensors().mag, node_->sensors().gnss,
-                       node_->sensors().ext};
-  TestBoard board_{{}, StateInput{node_.get(), &imu_, &ready_, &estimator_}, {}, {}, {}, node_.get(), NodePilot{node_.get()}};
+  Estimator estimator_{
+      filter_, imu_, node_->sensors().baro, node_->sensors().mag, node_->sensors().gnss, node_->sensors().ext};
+  TestBoard board_{
+      {}, StateInput{node_.get(), &imu_, &ready_, &estimator_}, {}, {}, {}, node_.get(), NodePilot{node_.get()}};
   using Loop = app::FlightLoop<TestBoard, app::PointHold>;  // the image's (boards/stm32h743/app/main.cpp)
   std::unique_ptr<Loop> loop_owner_ = std::make_unique<Loop>(board_);
   Loop& loop_ = *loop_owner_;
@@ -241,8 +242,7 @@ TEST_F(EstimatorBoard, ArmsOnItsOwnSensorsOnceTheEstimateIsFlyableAndHoldsWhereI
       refusals_before = loop_.safety().counters().arm_refusals;
     }
   }
-  ASSERT_NE(armed_at_step, 0U) << "never armed; last refusal "
-                               << app::to_string(loop_.safety().last_refusal());
+  ASSERT_NE(armed_at_step, 0U) << "never armed; last refusal " << app::to_string(loop_.safety().last_refusal());
   // The switch's edges were refused while the filter aligned (1 s) and waited for its first fix;
   // armed within 3 s of power-on, on an edge. Arming before the estimate had position, velocity
   // and height would be the bug this catches.

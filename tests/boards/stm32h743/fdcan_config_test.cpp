@@ -35,7 +35,7 @@ TEST(Stm32FdcanBitTiming, EveryDroneCanRateFromCommonKernelClocks) {
       {80'000'000U, 250'000U, 2U, 160U, 875U},  // 320 quanta would need tseg1 = 279 > 256
       {80'000'000U, 125'000U, 4U, 160U, 875U},
       {25'000'000U, 1'000'000U, 1U, 25U, 880U},  // 22/25: the closest a 25-quantum bit gets
-      {8'000'000U, 1'000'000U, 1U, 8U, 750U},  // phase 2 is at least 2 quanta (ISO 11898-1)
+      {8'000'000U, 1'000'000U, 1U, 8U, 750U},    // phase 2 is at least 2 quanta (ISO 11898-1)
   };
   for (const TimingCase& c : cases) {
     const auto t = nominal_bit_timing(c.kernel_hz, c.bitrate);
@@ -43,7 +43,8 @@ TEST(Stm32FdcanBitTiming, EveryDroneCanRateFromCommonKernelClocks) {
     EXPECT_EQ(t->prescaler, c.prescaler) << c.kernel_hz << " " << c.bitrate;
     EXPECT_EQ(t->tq_per_bit(), c.tq) << c.kernel_hz << " " << c.bitrate;
     EXPECT_EQ(t->sample_point_permille(), c.sample_point_permille) << c.kernel_hz << " " << c.bitrate;
-    EXPECT_EQ(static_cast<std::uint64_t>(c.kernel_hz), static_cast<std::uint64_t>(t->prescaler) * t->tq_per_bit() * c.bitrate);
+    EXPECT_EQ(static_cast<std::uint64_t>(c.kernel_hz),
+              static_cast<std::uint64_t>(t->prescaler) * t->tq_per_bit() * c.bitrate);
     EXPECT_LE(t->sjw_tq, t->tseg2_tq);
   }
 }
@@ -59,7 +60,7 @@ TEST(Stm32FdcanMessageRam, BoardLayoutPacksFiltersRxFifoAndTxBuffers) {
   ASSERT_TRUE(l.ok);
   EXPECT_EQ(l.standard_filter_word, 0U);
   EXPECT_EQ(l.extended_filter_word, 0U);
-  EXPECT_EQ(l.rx_fifo0_word, 16U);        // 8 x 2 words
+  EXPECT_EQ(l.rx_fifo0_word, 16U);          // 8 x 2 words
   EXPECT_EQ(l.tx_buffer_word, 16U + 128U);  // 32 x 4 words
   EXPECT_EQ(l.end_word, 144U + 64U);        // 16 x 4 words
   // A second instance placed after the first.
@@ -123,8 +124,7 @@ TEST(Stm32FdcanElements, TxElementCarriesIdDlcAndLittleEndianData) {
 }
 
 TEST(Stm32FdcanElements, RxElementBecomesAFrameAndRemoteOrFdElementsAreNot) {
-  std::array<std::uint32_t, 4> words{fdcan::kElementXtd | 0x0C7D0614U, (8U << 16) | 0x1234U, 0x04030201U,
-                                     0x08070605U};
+  std::array<std::uint32_t, 4> words{fdcan::kElementXtd | 0x0C7D0614U, (8U << 16) | 0x1234U, 0x04030201U, 0x08070605U};
   hal::CanFrame f;
   ASSERT_EQ(rx_frame(words, f), RxElementKind::kClassic);
   EXPECT_TRUE(f.extended);

@@ -104,9 +104,7 @@ class Icm42688Model {
     ++resets;
   }
 
-  [[nodiscard]] std::uint8_t peek(std::uint8_t address, std::uint8_t bank = 0) const {
-    return bank_[bank][address];
-  }
+  [[nodiscard]] std::uint8_t peek(std::uint8_t address, std::uint8_t bank = 0) const { return bank_[bank][address]; }
   [[nodiscard]] std::uint8_t bank() const { return bank_[0][reg::kRegBankSel] & 0x07U; }
 
   // Faults
@@ -166,7 +164,8 @@ class Icm42688Model {
       return bank_[b][address];
     }
     switch (address) {
-      case reg::kWhoAmI: return who_am_i;
+      case reg::kWhoAmI:
+        return who_am_i;
       case reg::kIntStatus: {
         const std::uint8_t v = bank_[0][reg::kIntStatus];
         bank_[0][reg::kIntStatus] = 0U;  // clear on read
@@ -182,7 +181,7 @@ class Icm42688Model {
       case reg::kFifoData: {
         if (fifo_.empty()) {
           // Empty: the "FIFO empty" header and -32768 in every field.
-          const std::uint8_t v = empty_pattern_index_ == 0U ? reg::kHeaderMsg
+          const std::uint8_t v = empty_pattern_index_ == 0U          ? reg::kHeaderMsg
                                  : (empty_pattern_index_ % 2U) == 1U ? 0x80U
                                                                      : 0x00U;
           empty_pattern_index_ = (empty_pattern_index_ + 1U) % reg::kPacket3Bytes;
@@ -192,8 +191,10 @@ class Icm42688Model {
         fifo_.pop_front();
         return v;
       }
-      case reg::kSignalPathReset: return 0U;  // self-clearing bits
-      default: return bank_[0][address];
+      case reg::kSignalPathReset:
+        return 0U;  // self-clearing bits
+      default:
+        return bank_[0][address];
     }
   }
 

@@ -82,18 +82,18 @@ TEST(Stm32Icm42688, StartWritesTheConfigurationInOrderWithTheDatasheetWaits) {
   EXPECT_LE(w[pwr + 1].time_us, w[pwr].time_us + 45'000U + 100U);
   // The register file as configured.
   const auto& c = rig.chip;
-  EXPECT_EQ(c.peek(reg::kIntfConfig0), 0x73U);        // records, big endian, I2C off
-  EXPECT_EQ(c.peek(reg::kGyroConfig0), 0x06U);        // +-2000 dps, 1 kHz
-  EXPECT_EQ(c.peek(reg::kAccelConfig0), 0x06U);       // +-16 g, 1 kHz
-  EXPECT_EQ(c.peek(reg::kGyroAccelConfig0), 0x11U);   // UI filter max(400 Hz, ODR)/4 for both
-  EXPECT_EQ(c.peek(reg::kFifoConfig1), 0x27U);        // WM_GT_TH, temp, gyro, accel: packet 3
+  EXPECT_EQ(c.peek(reg::kIntfConfig0), 0x73U);       // records, big endian, I2C off
+  EXPECT_EQ(c.peek(reg::kGyroConfig0), 0x06U);       // +-2000 dps, 1 kHz
+  EXPECT_EQ(c.peek(reg::kAccelConfig0), 0x06U);      // +-16 g, 1 kHz
+  EXPECT_EQ(c.peek(reg::kGyroAccelConfig0), 0x11U);  // UI filter max(400 Hz, ODR)/4 for both
+  EXPECT_EQ(c.peek(reg::kFifoConfig1), 0x27U);       // WM_GT_TH, temp, gyro, accel: packet 3
   EXPECT_EQ(c.peek(reg::kFifoConfig2), 1U);
   EXPECT_EQ(c.peek(reg::kFifoConfig3), 0U);
-  EXPECT_EQ(c.peek(reg::kFifoConfig), 0x40U);         // stream
-  EXPECT_EQ(c.peek(reg::kIntConfig), 0x03U);          // INT1 push-pull, active high, pulsed
+  EXPECT_EQ(c.peek(reg::kFifoConfig), 0x40U);  // stream
+  EXPECT_EQ(c.peek(reg::kIntConfig), 0x03U);   // INT1 push-pull, active high, pulsed
   EXPECT_EQ(c.peek(reg::kIntConfig0), 0x08U);
-  EXPECT_EQ(c.peek(reg::kIntConfig1), 0x60U);         // 8 us pulse, async reset cleared
-  EXPECT_EQ(c.peek(reg::kIntSource0), 0x04U);         // FIFO threshold on INT1 only
+  EXPECT_EQ(c.peek(reg::kIntConfig1), 0x60U);  // 8 us pulse, async reset cleared
+  EXPECT_EQ(c.peek(reg::kIntSource0), 0x04U);  // FIFO threshold on INT1 only
   EXPECT_EQ(c.peek(reg::kPwrMgmt0), 0x0FU);
   EXPECT_EQ(rig.chip.fifo_flushes, 1U);
   EXPECT_EQ(rig.delay.total_us, 1000U + 45'000U);
@@ -233,7 +233,7 @@ TEST(Stm32Icm42688, TheBoardRotationMapsChipAxesToTheBodyFrame) {
   };
   const std::array<Case, 4> cases{{
       {kRotationIdentity, {100, 200, 300}, {-400, 500, 2048}},
-      {kRotationYaw90, {-200, 100, 300}, {-500, -400, 2048}},   // body x = -chip y, body y = chip x
+      {kRotationYaw90, {-200, 100, 300}, {-500, -400, 2048}},  // body x = -chip y, body y = chip x
       {kRotationYaw180, {-100, -200, 300}, {400, -500, 2048}},
       {kRotationRoll180, {100, -200, -300}, {-400, -500, -2048}},
   }};

@@ -65,7 +65,7 @@ TEST(Stm32Pwm, StartConfiguresFourPreloadedPwmChannelsWithTheDisarmedPulse) {
   EXPECT_EQ(tim.ARR, 59999U);
   EXPECT_EQ(tim.CCMR1, 0x6868U);  // OC1M = OC2M = 0b0110 (PWM mode 1), OC1PE = OC2PE = 1
   EXPECT_EQ(tim.CCMR2, 0x6868U);
-  EXPECT_EQ(tim.CCER, 0x1111U);   // CC1E..CC4E, active high
+  EXPECT_EQ(tim.CCER, 0x1111U);  // CC1E..CC4E, active high
   EXPECT_NE(tim.BDTR & tim::kBdtrMoe, 0U);
   EXPECT_EQ(tim.CR1, tim::kCr1Arpe | tim::kCr1Cen);
   EXPECT_EQ(tim.EGR, tim::kEgrUg);
