@@ -21,7 +21,7 @@ namespace windhover::hal::posix {
 namespace {
 
 constexpr std::int64_t kNsPerUs = 1000;
-constexpr std::int64_t kNsPerS = 1000 * 1000 * 1000;
+constexpr std::int64_t kNsPerS = 1'000'000'000;
 
 std::int64_t to_ns(const timespec& t) {
   return static_cast<std::int64_t>(t.tv_sec) * kNsPerS + static_cast<std::int64_t>(t.tv_nsec);
@@ -471,10 +471,9 @@ bool SocketCan::refill() {
         ++counters_.rx_bus_errors;
         continue;
       }
-      const bool malformed = (message.msg_flags & MSG_TRUNC) != 0 ||
-                             length != static_cast<ssize_t>(CAN_MTU) ||  // CAN FD or short
-                             (r.can_id & CAN_RTR_FLAG) != 0 || (r.can_id & CAN_EFF_FLAG) == 0 ||
-                             r.len > CanFrame::kMaxDataBytes;
+      const bool malformed =
+          (message.msg_flags & MSG_TRUNC) != 0 || length != static_cast<ssize_t>(CAN_MTU) ||  // CAN FD or short
+          (r.can_id & CAN_RTR_FLAG) != 0 || (r.can_id & CAN_EFF_FLAG) == 0 || r.len > CanFrame::kMaxDataBytes;
       if (malformed) {
         ++counters_.rx_malformed;
         continue;
