@@ -39,9 +39,9 @@ struct NodeState {
 // ... or the on-board estimator on the node's sensor queues, with the ESC telemetry's rotor speeds.
 // The estimator reads the queues through NodeSensors, which keeps each step's samples for the
 // ULog file (windhover-replay runs the estimator again on them: docs/ulog.md, "Replay").
-using NodeEstimator = app::EstimatedState<decltype(NodeSensors::imu), decltype(NodeSensors::baro),
-                                          decltype(NodeSensors::mag), decltype(NodeSensors::gnss),
-                                          decltype(NodeSensors::ext)>;
+using NodeEstimator =
+    app::EstimatedState<decltype(NodeSensors::imu), decltype(NodeSensors::baro), decltype(NodeSensors::mag),
+                        decltype(NodeSensors::gnss), decltype(NodeSensors::ext)>;
 struct EstimatorState {
   Node* node;
   NodeEstimator* estimator;

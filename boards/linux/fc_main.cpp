@@ -26,13 +26,13 @@
 
 #include "boards/linux/fc_board.hpp"
 #include "boards/linux/fc_options.hpp"
+#include "boards/linux/fc_step_columns.hpp"
+#include "boards/linux/fc_ulog.hpp"
 #include "firmware/app/dna_server.hpp"
 #include "firmware/app/dna_table.hpp"
 #include "firmware/app/flight_loop.hpp"
 #include "firmware/app/param_record.hpp"
 #include "firmware/app/params.hpp"
-#include "boards/linux/fc_step_columns.hpp"
-#include "boards/linux/fc_ulog.hpp"
 #include "hal/linux/file_param_storage.hpp"
 #include "hal/linux/host_identity.hpp"
 #include "hal/linux/realtime.hpp"
@@ -49,12 +49,14 @@ volatile bool g_stop = false;
 extern "C" void on_signal(int /*signal*/) { g_stop = true; }
 
 void print_record(const app::TelemetryRecord& r, std::FILE* out) {
-  std::fprintf(out, "t=%.3f s step=%llu mode=%s pos=(%.3f %.3f %.3f) esc=[%d %d %d %d] rejected=%llu failsafes=%llu overruns=%llu\n",
-               static_cast<double>(r.time_us) * 1e-6, static_cast<unsigned long long>(r.step), app::to_string(r.mode),
-               static_cast<double>(r.position_m[0]), static_cast<double>(r.position_m[1]),
-               static_cast<double>(r.position_m[2]), r.esc_raw[0], r.esc_raw[1], r.esc_raw[2], r.esc_raw[3],
-               static_cast<unsigned long long>(r.safety.rejected_samples),
-               static_cast<unsigned long long>(r.safety.failsafes), static_cast<unsigned long long>(r.overruns));
+  std::fprintf(
+      out,
+      "t=%.3f s step=%llu mode=%s pos=(%.3f %.3f %.3f) esc=[%d %d %d %d] rejected=%llu failsafes=%llu overruns=%llu\n",
+      static_cast<double>(r.time_us) * 1e-6, static_cast<unsigned long long>(r.step), app::to_string(r.mode),
+      static_cast<double>(r.position_m[0]), static_cast<double>(r.position_m[1]), static_cast<double>(r.position_m[2]),
+      r.esc_raw[0], r.esc_raw[1], r.esc_raw[2], r.esc_raw[3],
+      static_cast<unsigned long long>(r.safety.rejected_samples), static_cast<unsigned long long>(r.safety.failsafes),
+      static_cast<unsigned long long>(r.overruns));
 }
 
 // With a pilot: one line per transition (armed/disarmed/failsafe, the pilot mode, the RC link),
@@ -88,7 +90,8 @@ class PilotEvents {
     }
     arm_switch_ = arm_switch;
     if (refusals != refusals_) {
-      std::fprintf(stderr, "windhover-fc: pilot t=%.3f s arm refused: %s\n", t, app::to_string(loop.safety().last_refusal()));
+      std::fprintf(stderr, "windhover-fc: pilot t=%.3f s arm refused: %s\n", t,
+                   app::to_string(loop.safety().last_refusal()));
     }
     if (landed != landed_) {
       std::fprintf(stderr, "windhover-fc: pilot t=%.3f s landed: disarming\n", t);
@@ -249,7 +252,8 @@ class DnaService {
       grants_ = server_->grants();
       const app::DnaGrant& g = server_->last_grant();
       std::fprintf(stderr, "windhover-fc: dna: node id %d %s unique_id %s\n", g.node_id,
-                   g.known ? "given again to the known" : "allocated to", hal::posix::unique_id_hex(g.unique_id).c_str());
+                   g.known ? "given again to the known" : "allocated to",
+                   hal::posix::unique_id_hex(g.unique_id).c_str());
     }
     if (!server_->table_changed() || now_us < retry_at_us_) {
       return;
@@ -413,7 +417,8 @@ bool load_param_file(app::ParamTable& params, hal::posix::FileParamStorage& stor
   const app::ParamLoadResult r = app::load_params(params, storage, counters);
   const char* path = storage.path().c_str();
   if (r.storage == hal::StorageResult::kEmpty) {
-    std::fprintf(stderr, "windhover-fc: parameters: %s does not exist yet, flying the defaults (SAVE writes it)\n", path);
+    std::fprintf(stderr, "windhover-fc: parameters: %s does not exist yet, flying the defaults (SAVE writes it)\n",
+                 path);
   } else if (r.storage != hal::StorageResult::kOk) {
     std::fprintf(stderr, "windhover-fc: parameters: cannot read %s (%s: %s); flying the defaults\n", path,
                  hal::to_string(r.storage), storage.describe_error().c_str());
@@ -449,7 +454,7 @@ bool load_dna_file(app::DnaServer& server, hal::posix::FileParamStorage& storage
                  storage.folder().c_str(), std::strerror(errno));
     return false;
   }
-  struct stat st{};
+  struct stat st {};
   if (::stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
     std::fprintf(stderr, "windhover-fc: --dna-table %s is a folder; give the path of a file in it (e.g. %s/dna.bin)\n",
                  path, path);
@@ -458,12 +463,16 @@ bool load_dna_file(app::DnaServer& server, hal::posix::FileParamStorage& storage
   app::DnaTable table;
   const app::DnaLoadResult r = app::load_dna_table(table, storage);
   if (r.storage == hal::StorageResult::kEmpty) {
-    std::fprintf(stderr, "windhover-fc: dna: %s does not exist yet, starting with an empty table (the first allocation writes it)\n", path);
+    std::fprintf(
+        stderr,
+        "windhover-fc: dna: %s does not exist yet, starting with an empty table (the first allocation writes it)\n",
+        path);
   } else if (r.storage != hal::StorageResult::kOk) {
     std::fprintf(stderr, "windhover-fc: dna: cannot read %s (%s: %s); starting with an empty table\n", path,
                  hal::to_string(r.storage), storage.describe_error().c_str());
   } else if (r.record != app::DnaRecordStatus::kOk) {
-    std::fprintf(stderr, "windhover-fc: dna: %s is %s; starting with an empty table (the next allocation replaces the file)\n",
+    std::fprintf(stderr,
+                 "windhover-fc: dna: %s is %s; starting with an empty table (the next allocation replaces the file)\n",
                  path, app::to_string(r.record));
   } else {
     std::fprintf(stderr, "windhover-fc: dna: table loaded from %s: %s\n", path, entries(table.size()).c_str());
@@ -520,7 +529,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   } else {
-    std::fprintf(stderr, "windhover-fc: no --param-file: parameters set over the bus last until exit (SAVE is refused)\n");
+    std::fprintf(stderr,
+                 "windhover-fc: no --param-file: parameters set over the bus last until exit (SAVE is refused)\n");
   }
   static app::DnaServer dna_server(static_cast<std::uint8_t>(o.node_id));
   std::optional<hal::posix::FileParamStorage> dna_storage;
@@ -580,13 +590,17 @@ int main(int argc, char** argv) {
   DnaService dna(dna_storage ? &dna_server : nullptr, dna_storage ? &*dna_storage : nullptr);
   if (dna_storage) {
     node.attach_allocator(dna_server);
-    std::fprintf(stderr, "windhover-fc: dynamic node ID allocator on (docs/dna.md), table %s\n", dna_storage->path().c_str());
+    std::fprintf(stderr, "windhover-fc: dynamic node ID allocator on (docs/dna.md), table %s\n",
+                 dna_storage->path().c_str());
   }
-  std::fprintf(stderr, "windhover-fc: node %d on %s, airframe %s, gains %s, %s at %.0f Hz, RawCommand at %.0f Hz, mission %s\n",
+  std::fprintf(stderr,
+               "windhover-fc: node %d on %s, airframe %s, gains %s, %s at %.0f Hz, RawCommand at %.0f Hz, mission %s\n",
                o.node_id, o.iface.c_str(), o.airframe.c_str(), o.gains.c_str(), o.lockstep ? "lockstep" : "real time",
                o.rate_hz, static_cast<double>(node_config.esc_rate_hz), mission_name(o.mission));
   if (o.pilot_rc) {
-    std::fprintf(stderr, "windhover-fc: pilot on RCInput from node %d (RC loss: %s after %.2f s), mission %s on the mode switch's high position\n",
+    std::fprintf(stderr,
+                 "windhover-fc: pilot on RCInput from node %d (RC loss: %s after %.2f s), mission %s on the mode "
+                 "switch's high position\n",
                  o.rc_node_id, o.rc_loss == app::RcLossAction::kLand ? "land" : "hold", o.rc_loss_timeout_s,
                  mission_name(o.mission));
   }
@@ -612,12 +626,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "windhover-fc: flying on the on-board estimate (sensors from node %d, GNSS origin %s)\n",
                  o.sensor_node_id, o.gnss_origin ? "given" : "the first 3-D fix");
     if (o.lockstep) {
-      return restart_if_asked(
-          fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), state, params, &filter, store, log_file, dna),
-          node, argv);
+      return restart_if_asked(fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), state, params, &filter,
+                                  store, log_file, dna),
+                              node, argv);
     }
-    return restart_if_asked(fly(o, can, node, hal::posix::MonotonicClock{}, state, params, &filter, store, log_file, dna),
-                            node, argv);
+    return restart_if_asked(
+        fly(o, can, node, hal::posix::MonotonicClock{}, state, params, &filter, store, log_file, dna), node, argv);
   }
   if (o.lockstep) {
     return restart_if_asked(fly(o, can, node, LockstepClock(&can, &node, o.plant_timeout_ms), NodeState{&node}, params,
@@ -625,5 +639,6 @@ int main(int argc, char** argv) {
                             node, argv);
   }
   return restart_if_asked(
-      fly(o, can, node, hal::posix::MonotonicClock{}, NodeState{&node}, params, nullptr, store, log_file, dna), node, argv);
+      fly(o, can, node, hal::posix::MonotonicClock{}, NodeState{&node}, params, nullptr, store, log_file, dna), node,
+      argv);
 }

@@ -9,9 +9,9 @@
 
 #include "boards/linux/fc_board.hpp"
 #include "firmware/app/gnss_local.hpp"
+#include "firmware/app/node_unique_id.hpp"
 #include "firmware/app/params.hpp"
 #include "firmware/app/pilot.hpp"
-#include "firmware/app/node_unique_id.hpp"
 #include "firmware/app/setpoint_source.hpp"
 #include "firmware/control/controller_config.hpp"
 #include "firmware/control/vehicle_params.hpp"
@@ -73,7 +73,8 @@ struct FcOptions {
 [[nodiscard]] const char* mission_name(missions::Mission m);
 
 // Looks the airframe and gains up in the compiled-in sets; prints what is wrong and false if not.
-[[nodiscard]] bool load_compiled(FcOptions& o, control::VehicleParams<float>& airframe, control::ControllerConfig& gains);
+[[nodiscard]] bool load_compiled(FcOptions& o, control::VehicleParams<float>& airframe,
+                                 control::ControllerConfig& gains);
 
 // The parameter table's defaults (docs/parameters.md, "Table"): the compiled-in airframe and gains,
 // the command line's loop settings, the estimator's defaults with the site's gravity and

@@ -43,7 +43,8 @@ class FcUlog {
   // topics' definitions (their fields from the column lists, visited on `loop`). nullptr and
   // error on failure.
   template <typename Loop>
-  static std::unique_ptr<FcUlog> open(const std::string& path, const std::vector<std::pair<std::string, std::string>>& info,
+  static std::unique_ptr<FcUlog> open(const std::string& path,
+                                      const std::vector<std::pair<std::string, std::string>>& info,
                                       const app::ParamTable& params, const Loop& loop, std::string& error) {
     auto sink = hal::posix::UlogFileSink::open(path, kRingBytes, error);
     if (!sink) return nullptr;
@@ -59,8 +60,8 @@ class FcUlog {
     FieldList state;
     for_each_state_column(hal::StateSample{}, state);
     log->state_topic_ = w.add_topic("windhover_fc_state", state.fields);
-    log->timing_topic_ = w.add_topic("windhover_fc_timing",
-                                     "uint64_t timestamp;uint32_t execution_ns;uint32_t overruns;uint32_t rate_violations;");
+    log->timing_topic_ = w.add_topic(
+        "windhover_fc_timing", "uint64_t timestamp;uint32_t execution_ns;uint32_t overruns;uint32_t rate_violations;");
     FieldList input;
     const StepInputs none{};
     for_each_input_field(none, input);

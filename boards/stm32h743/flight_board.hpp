@@ -124,9 +124,9 @@ struct DroppingTelemetry {
   }
 };
 
-using EscOutputOf = std::conditional_t<
-    Board::kEscProtocol == EscProtocol::kDroneCan, NodeEscOutput,
-    std::conditional_t<Board::kEscProtocol == EscProtocol::kPwm, PwmEscOutput, DshotEscOutput>>;
+using EscOutputOf =
+    std::conditional_t<Board::kEscProtocol == EscProtocol::kDroneCan, NodeEscOutput,
+                       std::conditional_t<Board::kEscProtocol == EscProtocol::kPwm, PwmEscOutput, DshotEscOutput>>;
 using StateInputOf =
     std::conditional_t<Board::kStateSource == StateSource::kEstimate, EstimatorStateInput, NodeStateInput>;
 

@@ -74,7 +74,8 @@ std::string plant_usage() {
          "CAN options:\n"
          "  --iface NAME          CAN interface (default vcan0)\n"
          "  --node-id N           this node's id, 1 to 127 (default 20); auto or auto:N: asks the bus's\n"
-         "                        allocator for one, preferring N (default 20), for up to --arm-timeout-s (docs/dna.md)\n"
+         "                        allocator for one, preferring N (default 20), for up to --arm-timeout-s "
+         "(docs/dna.md)\n"
          "  --fc-node-id N        the flight controller whose RawCommand and ArmingStatus are obeyed (default 10)\n" +
          hal::posix::unique_id_option_help() +
          "  --lockstep            one plant step per RawCommand (windhover-fc --lockstep)\n"
@@ -337,10 +338,11 @@ class PlantNode {
 };
 
 void write_log_header(std::FILE* f) {
-  std::fprintf(f,
-               "seq,t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,roll_rad,pitch_rad,yaw_rad,droll_rad_s,dpitch_rad_s,dyaw_rad_s,"
-               "U1_Nm,U2_Nm,U3_Nm,U4_N,F1_Nm,F2_Nm,F3_Nm,F4_N,F5_N,F6_N,omega1,omega2,omega3,omega4,"
-               "throttle1,throttle2,throttle3,throttle4\n");
+  std::fprintf(
+      f,
+      "seq,t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,roll_rad,pitch_rad,yaw_rad,droll_rad_s,dpitch_rad_s,dyaw_rad_s,"
+      "U1_Nm,U2_Nm,U3_Nm,U4_N,F1_Nm,F2_Nm,F3_Nm,F4_N,F5_N,F6_N,omega1,omega2,omega3,omega4,"
+      "throttle1,throttle2,throttle3,throttle4\n");
 }
 
 // Rows between flushes: a row is under 600 bytes, so 512 of them stay well inside the 1 MiB stdio
@@ -409,7 +411,8 @@ std::FILE* open_log(const std::string& path, bool& failed) {
   }
   std::FILE* log = std::fopen(path.c_str(), "w");
   if (log == nullptr) {
-    std::fprintf(stderr, "windhover-plant: cannot create the log %s: %s; check that its folder exists and is writable\n",
+    std::fprintf(stderr,
+                 "windhover-plant: cannot create the log %s: %s; check that its folder exists and is writable\n",
                  path.c_str(), std::strerror(errno));
     failed = true;
     return nullptr;
@@ -471,7 +474,7 @@ class Flight {
         wall_.sleep_until_ns(deadline_ns_);
         (void)node_.service(bus_time_us(k_));
       }
-      node_.between_steps(sensors_.get());  // the step boundary: accepted parameters, SAVE/ERASE
+      node_.between_steps(sensors_.get());                   // the step boundary: accepted parameters, SAVE/ERASE
       g_stop = g_stop || param_server_.restart_requested();  // RestartNode: this step, then re-execute
       started_ = started_ || node_.escs().armed();
       if (!started_) {
@@ -624,21 +627,20 @@ class Flight {
 
 void print_exit_line(const Flight& flight, PlantNode& node) {
   const EscCounters& e = node.escs().counters();
-  std::fprintf(stderr,
-               "windhover-plant: %llu steps (%.2f s)%s; RawCommand %llu (%llu short, %llu negative), command timeouts %llu, "
-               "untrusted %llu, undecodable %llu; frames sent %llu, dropped %llu; dronecan rx delivered %u, rejected %u\n",
-               static_cast<unsigned long long>(flight.steps_flown()),
-               static_cast<double>(flight.steps_flown()) * flight.dt_s(),
-               flight.fc_lost()       ? ", stopped: no RawCommand from the controller"
-               : flight.never_armed() ? ", stopped: the controller never armed the ESCs"
-                                      : "",
-               static_cast<unsigned long long>(e.commands),
-               static_cast<unsigned long long>(e.short_commands), static_cast<unsigned long long>(e.negative_commands),
-               static_cast<unsigned long long>(e.timeouts), static_cast<unsigned long long>(node.untrusted()),
-               static_cast<unsigned long long>(node.undecodable()),
-               static_cast<unsigned long long>(node.tx_counters().frames),
-               static_cast<unsigned long long>(node.tx_counters().dropped_frames), node.rx_counters().delivered(),
-               node.rx_counters().total_rejections());
+  std::fprintf(
+      stderr,
+      "windhover-plant: %llu steps (%.2f s)%s; RawCommand %llu (%llu short, %llu negative), command timeouts %llu, "
+      "untrusted %llu, undecodable %llu; frames sent %llu, dropped %llu; dronecan rx delivered %u, rejected %u\n",
+      static_cast<unsigned long long>(flight.steps_flown()), static_cast<double>(flight.steps_flown()) * flight.dt_s(),
+      flight.fc_lost()       ? ", stopped: no RawCommand from the controller"
+      : flight.never_armed() ? ", stopped: the controller never armed the ESCs"
+                             : "",
+      static_cast<unsigned long long>(e.commands), static_cast<unsigned long long>(e.short_commands),
+      static_cast<unsigned long long>(e.negative_commands), static_cast<unsigned long long>(e.timeouts),
+      static_cast<unsigned long long>(node.untrusted()), static_cast<unsigned long long>(node.undecodable()),
+      static_cast<unsigned long long>(node.tx_counters().frames),
+      static_cast<unsigned long long>(node.tx_counters().dropped_frames), node.rx_counters().delivered(),
+      node.rx_counters().total_rejections());
 }
 
 // RestartNode (docs/parameters.md): the log is closed and the exit line printed; the same binary
@@ -697,11 +699,11 @@ int main(int argc, char** argv) {
 
   PlantHarness vehicle(cfg);
   // With an allocated id the unique_id cannot depend on it: it is hashed with node id 0 (docs/dna.md).
-  const hal::posix::HostUniqueId unique_id =
-      hal::posix::host_unique_id(PlantNode::kName, static_cast<std::uint8_t>(o.node_id_auto ? 0 : o.node_id), o.unique_id);
+  const hal::posix::HostUniqueId unique_id = hal::posix::host_unique_id(
+      PlantNode::kName, static_cast<std::uint8_t>(o.node_id_auto ? 0 : o.node_id), o.unique_id);
   if (o.node_id_auto) {
-    const std::optional<std::uint8_t> id = allocate_plant_node_id(can, unique_id.id, static_cast<std::uint8_t>(o.node_id),
-                                                                  o.arm_timeout_s, g_stop);
+    const std::optional<std::uint8_t> id =
+        allocate_plant_node_id(can, unique_id.id, static_cast<std::uint8_t>(o.node_id), o.arm_timeout_s, g_stop);
     if (!id) {
       return 1;
     }
@@ -710,9 +712,9 @@ int main(int argc, char** argv) {
   auto node = std::make_unique<PlantNode>(can, o, unique_id.id, vehicle.truth());
   node->escs() = EscEmulator(vehicle.truth(), params.active().esc);  // the parameters' ESC settings
   node->attach_params(param_server);
-  std::fprintf(stderr, "windhover-plant: node %d on %s, scenario %s, airframe %s, %s at %.0f Hz for %.1f s\n", o.node_id,
-               o.iface.c_str(), cfg.scenario.name.c_str(), cfg.airframe_name.c_str(), o.lockstep ? "lockstep" : "real time",
-               cfg.rate_hz, cfg.duration_s);
+  std::fprintf(stderr, "windhover-plant: node %d on %s, scenario %s, airframe %s, %s at %.0f Hz for %.1f s\n",
+               o.node_id, o.iface.c_str(), cfg.scenario.name.c_str(), cfg.airframe_name.c_str(),
+               o.lockstep ? "lockstep" : "real time", cfg.rate_hz, cfg.duration_s);
   const app::NodeIdentity& identity = node->identity();
   std::fprintf(stderr, "windhover-plant: GetNodeInfo: %.*s %d.%d, vcs_commit %s, unique_id %s (%s)\n",
                static_cast<int>(identity.name.size()), identity.name.data(), identity.software_major,

@@ -7,8 +7,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -111,9 +111,8 @@ struct Options {
 // The command line; std::nullopt with the exit status when it is done (--help, or a usage error).
 std::optional<Options> parse_options(int argc, char** argv, int& status) {
   Options o;
-  const std::vector<std::string> known{"plant-log", "fc-log",      "out",         "scenario", "airframe",
-                                       "gains",     "rate-hz",     "mode",        "wall-time-s", "log-rate-hz",
-                                       "state-source"};
+  const std::vector<std::string> known{"plant-log", "fc-log", "out",         "scenario",    "airframe",    "gains",
+                                       "rate-hz",   "mode",   "wall-time-s", "log-rate-hz", "state-source"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -178,10 +177,25 @@ struct Columns {
 Columns find_columns(const Table& plant, const std::string& pf, const Table& fc, const std::string& ff) {
   auto p = [&](const char* name) { return plant.column(name, pf); };
   auto f = [&](const char* name) { return fc.column(name, ff); };
-  return Columns{p("seq"),          p("t_s"),          p("x_m"),          p("vx_m_s"),         p("roll_rad"),
-                 p("droll_rad_s"),  p("U1_Nm"),        p("F1_Nm"),        p("omega1"),         f("x_ref_m"),
-                 f("roll_ref_rad"), f("U1_demand_Nm"), f("F1_hat"),       f("theta_hat_roll"), f("eta_hat_roll"),
-                 f("S_roll"),       f("omega1_cmd"),   f("sat_roll"),     f("mission_offset_x_m")};
+  return Columns{p("seq"),
+                 p("t_s"),
+                 p("x_m"),
+                 p("vx_m_s"),
+                 p("roll_rad"),
+                 p("droll_rad_s"),
+                 p("U1_Nm"),
+                 p("F1_Nm"),
+                 p("omega1"),
+                 f("x_ref_m"),
+                 f("roll_ref_rad"),
+                 f("U1_demand_Nm"),
+                 f("F1_hat"),
+                 f("theta_hat_roll"),
+                 f("eta_hat_roll"),
+                 f("S_roll"),
+                 f("omega1_cmd"),
+                 f("sat_roll"),
+                 f("mission_offset_x_m")};
 }
 
 // One joined step: the truth from the plant's row, what the controller computed from its row.
@@ -303,7 +317,8 @@ int report(Options& o, const std::filesystem::path& out_dir, bool out_existed) {
     throw std::runtime_error("cannot create " + log_tmp.string() + ": " + std::strerror(errno));
   }
   std::fprintf(log, "%s\n", log_header().c_str());
-  const auto log_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(o.rate_hz / o.log_rate_hz)));
+  const auto log_every =
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(o.rate_hz / o.log_rate_hz)));
   const Joined j = join_steps(plant, fc, fc_by_seq, k, log_every, metrics, summary, log);
   std::fclose(log);
   std::filesystem::rename(log_tmp, out_dir / "log.csv");

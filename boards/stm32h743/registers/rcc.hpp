@@ -9,39 +9,39 @@
 namespace windhover::boards::stm32h743 {
 
 struct RccRegisters {
-  Reg32 CR;          // 0x000 source control (8.7.2)
-  Reg32 HSICFGR;     // 0x004
-  Reg32 CRRCR;       // 0x008
-  Reg32 CSICFGR;     // 0x00C
-  Reg32 CFGR;        // 0x010 clock configuration (8.7.7)
-  Reg32 reserved0;   // 0x014
-  Reg32 D1CFGR;      // 0x018 domain 1 clock configuration (8.7.8)
-  Reg32 D2CFGR;      // 0x01C domain 2 clock configuration (8.7.9)
-  Reg32 D3CFGR;      // 0x020 domain 3 clock configuration (8.7.10)
-  Reg32 reserved1;   // 0x024
-  Reg32 PLLCKSELR;   // 0x028 PLLs clock source selection (8.7.11)
-  Reg32 PLLCFGR;     // 0x02C PLLs configuration (8.7.12)
-  Reg32 PLL1DIVR;    // 0x030 PLL1 dividers (8.7.13)
-  Reg32 PLL1FRACR;   // 0x034
-  Reg32 PLL2DIVR;    // 0x038
-  Reg32 PLL2FRACR;   // 0x03C
-  Reg32 PLL3DIVR;    // 0x040
-  Reg32 PLL3FRACR;   // 0x044
-  Reg32 reserved2;   // 0x048
-  Reg32 D1CCIPR;     // 0x04C
-  Reg32 D2CCIP1R;    // 0x050 domain 2 kernel clock configuration (8.7.20): FDCANSEL
-  Reg32 D2CCIP2R;    // 0x054
-  Reg32 D3CCIPR;     // 0x058
+  Reg32 CR;             // 0x000 source control (8.7.2)
+  Reg32 HSICFGR;        // 0x004
+  Reg32 CRRCR;          // 0x008
+  Reg32 CSICFGR;        // 0x00C
+  Reg32 CFGR;           // 0x010 clock configuration (8.7.7)
+  Reg32 reserved0;      // 0x014
+  Reg32 D1CFGR;         // 0x018 domain 1 clock configuration (8.7.8)
+  Reg32 D2CFGR;         // 0x01C domain 2 clock configuration (8.7.9)
+  Reg32 D3CFGR;         // 0x020 domain 3 clock configuration (8.7.10)
+  Reg32 reserved1;      // 0x024
+  Reg32 PLLCKSELR;      // 0x028 PLLs clock source selection (8.7.11)
+  Reg32 PLLCFGR;        // 0x02C PLLs configuration (8.7.12)
+  Reg32 PLL1DIVR;       // 0x030 PLL1 dividers (8.7.13)
+  Reg32 PLL1FRACR;      // 0x034
+  Reg32 PLL2DIVR;       // 0x038
+  Reg32 PLL2FRACR;      // 0x03C
+  Reg32 PLL3DIVR;       // 0x040
+  Reg32 PLL3FRACR;      // 0x044
+  Reg32 reserved2;      // 0x048
+  Reg32 D1CCIPR;        // 0x04C
+  Reg32 D2CCIP1R;       // 0x050 domain 2 kernel clock configuration (8.7.20): FDCANSEL
+  Reg32 D2CCIP2R;       // 0x054
+  Reg32 D3CCIPR;        // 0x058
   Reg32 reserved3[30];  // 0x05C..0x0D0
-  Reg32 AHB3ENR;     // 0x0D4
-  Reg32 AHB1ENR;     // 0x0D8 DMA1, DMA2 clocks (8.7.41)
-  Reg32 AHB2ENR;     // 0x0DC
-  Reg32 AHB4ENR;     // 0x0E0 GPIO clocks (8.7.43)
-  Reg32 APB3ENR;     // 0x0E4
-  Reg32 APB1LENR;    // 0x0E8
-  Reg32 APB1HENR;    // 0x0EC FDCAN clock (8.7.47)
-  Reg32 APB2ENR;     // 0x0F0 TIM1 clock (8.7.48)
-  Reg32 APB4ENR;     // 0x0F4 SYSCFG clock (8.7.49)
+  Reg32 AHB3ENR;        // 0x0D4
+  Reg32 AHB1ENR;        // 0x0D8 DMA1, DMA2 clocks (8.7.41)
+  Reg32 AHB2ENR;        // 0x0DC
+  Reg32 AHB4ENR;        // 0x0E0 GPIO clocks (8.7.43)
+  Reg32 APB3ENR;        // 0x0E4
+  Reg32 APB1LENR;       // 0x0E8
+  Reg32 APB1HENR;       // 0x0EC FDCAN clock (8.7.47)
+  Reg32 APB2ENR;        // 0x0F0 TIM1 clock (8.7.48)
+  Reg32 APB4ENR;        // 0x0F4 SYSCFG clock (8.7.49)
 };
 static_assert(offsetof(RccRegisters, CFGR) == 0x010);
 static_assert(offsetof(RccRegisters, D1CFGR) == 0x018);
@@ -67,14 +67,14 @@ inline constexpr Field kCfgrSw{0, 3};   // system clock switch: 3 = pll1_p_ck
 inline constexpr Field kCfgrSws{3, 3};  // system clock switch status
 inline constexpr std::uint32_t kSwPll1 = 3U;
 // RCC_D1CFGR
-inline constexpr Field kD1cfgrHpre{0, 4};     // AHB (rcc_hclk) prescaler: 0b1000 = /2
-inline constexpr Field kD1cfgrD1ppre{4, 3};   // APB3: 0b100 = /2
-inline constexpr Field kD1cfgrD1cpre{8, 4};   // D1 core (sys_ck) prescaler: 0 = /1
+inline constexpr Field kD1cfgrHpre{0, 4};    // AHB (rcc_hclk) prescaler: 0b1000 = /2
+inline constexpr Field kD1cfgrD1ppre{4, 3};  // APB3: 0b100 = /2
+inline constexpr Field kD1cfgrD1cpre{8, 4};  // D1 core (sys_ck) prescaler: 0 = /1
 // RCC_D2CFGR
 inline constexpr Field kD2cfgrD2ppre1{4, 3};  // APB1
 inline constexpr Field kD2cfgrD2ppre2{8, 3};  // APB2
 // RCC_D3CFGR
-inline constexpr Field kD3cfgrD3ppre{4, 3};   // APB4
+inline constexpr Field kD3cfgrD3ppre{4, 3};  // APB4
 inline constexpr std::uint32_t kHpreDiv2 = 0b1000U;
 inline constexpr std::uint32_t kPpreDiv2 = 0b100U;
 // RCC_PLLCKSELR
@@ -84,7 +84,7 @@ inline constexpr std::uint32_t kPllsrcHse = 2U;
 // RCC_PLLCFGR
 inline constexpr std::uint32_t kPllcfgrPll1Fracen = bit(0);
 inline constexpr std::uint32_t kPllcfgrPll1Vcosel = bit(1);  // 0 = wide VCO range (192-960 MHz)
-inline constexpr Field kPllcfgrPll1Rge{2, 2};  // input frequency range: 2 = 4-8 MHz
+inline constexpr Field kPllcfgrPll1Rge{2, 2};                // input frequency range: 2 = 4-8 MHz
 inline constexpr std::uint32_t kPllcfgrDivp1En = bit(16);
 inline constexpr std::uint32_t kPllcfgrDivq1En = bit(17);
 inline constexpr std::uint32_t kPllcfgrDivr1En = bit(18);

@@ -9,23 +9,23 @@
 namespace windhover::boards::stm32h743 {
 
 struct AdvancedTimerRegisters {
-  Reg32 CR1;    // 0x00 CEN bit 0, ARPE bit 7
-  Reg32 CR2;    // 0x04
-  Reg32 SMCR;   // 0x08
-  Reg32 DIER;   // 0x0C DMA/interrupt enable: UDE bit 8
-  Reg32 SR;     // 0x10
-  Reg32 EGR;    // 0x14 UG bit 0
-  Reg32 CCMR1;  // 0x18 channels 1, 2 output compare mode
-  Reg32 CCMR2;  // 0x1C channels 3, 4
-  Reg32 CCER;   // 0x20 capture/compare enable: CCxE at bit 4(x-1)
-  Reg32 CNT;    // 0x24
-  Reg32 PSC;    // 0x28 prescaler: counter clock = timer clock / (PSC + 1)
-  Reg32 ARR;    // 0x2C auto-reload: period = ARR + 1 counts
-  Reg32 RCR;    // 0x30
-  Reg32 CCR[4]; // 0x34..0x40 compare values of channels 1..4
-  Reg32 BDTR;   // 0x44 break and dead-time: MOE bit 15 (main output enable)
-  Reg32 DCR;    // 0x48 DMA control: DBA (base register) bits 4:0, DBL (burst length - 1) bits 12:8
-  Reg32 DMAR;   // 0x4C DMA address for burst: each access goes to register DBA + n of the burst
+  Reg32 CR1;     // 0x00 CEN bit 0, ARPE bit 7
+  Reg32 CR2;     // 0x04
+  Reg32 SMCR;    // 0x08
+  Reg32 DIER;    // 0x0C DMA/interrupt enable: UDE bit 8
+  Reg32 SR;      // 0x10
+  Reg32 EGR;     // 0x14 UG bit 0
+  Reg32 CCMR1;   // 0x18 channels 1, 2 output compare mode
+  Reg32 CCMR2;   // 0x1C channels 3, 4
+  Reg32 CCER;    // 0x20 capture/compare enable: CCxE at bit 4(x-1)
+  Reg32 CNT;     // 0x24
+  Reg32 PSC;     // 0x28 prescaler: counter clock = timer clock / (PSC + 1)
+  Reg32 ARR;     // 0x2C auto-reload: period = ARR + 1 counts
+  Reg32 RCR;     // 0x30
+  Reg32 CCR[4];  // 0x34..0x40 compare values of channels 1..4
+  Reg32 BDTR;    // 0x44 break and dead-time: MOE bit 15 (main output enable)
+  Reg32 DCR;     // 0x48 DMA control: DBA (base register) bits 4:0, DBL (burst length - 1) bits 12:8
+  Reg32 DMAR;    // 0x4C DMA address for burst: each access goes to register DBA + n of the burst
 };
 static_assert(offsetof(AdvancedTimerRegisters, CCMR1) == 0x18);
 static_assert(offsetof(AdvancedTimerRegisters, CCER) == 0x20);
