@@ -30,7 +30,7 @@ using NodeSensors = fc::RecordedSensors<decltype(app::FcSensorQueues::imu), decl
 
 // The state input: the plant's VehicleState as the node received it ...
 struct NodeState {
-  Node* node;
+  Node* node{nullptr};
   void service(std::uint64_t /*now_us*/) {}
   [[nodiscard]] bool latest(hal::StateSample& out) const { return node->latest(out); }
   [[nodiscard]] const NodeSensors* recorded() const { return nullptr; }  // no estimator, no sensors
@@ -43,9 +43,9 @@ using NodeEstimator =
     app::EstimatedState<decltype(NodeSensors::imu), decltype(NodeSensors::baro), decltype(NodeSensors::mag),
                         decltype(NodeSensors::gnss), decltype(NodeSensors::ext)>;
 struct EstimatorState {
-  Node* node;
-  NodeEstimator* estimator;
-  NodeSensors* sensors;
+  Node* node{nullptr};
+  NodeEstimator* estimator{nullptr};
+  NodeSensors* sensors{nullptr};
   void service(std::uint64_t now_us) {
     sensors->begin_step();
     estimator->service(now_us);
@@ -60,12 +60,12 @@ struct EstimatorState {
   }
 };
 struct NodeEsc {
-  Node* node;
+  Node* node{nullptr};
   void write(const hal::EscCommand& c) const { node->write(c); }
 };
 // The pilot input: the RC node's RCInput as the node mapped it (docs/pilot.md).
 struct NodePilot {
-  Node* node;
+  Node* node{nullptr};
   [[nodiscard]] bool latest(hal::PilotSample& out) const { return node->latest_pilot(out); }
 };
 
@@ -150,7 +150,7 @@ struct FcBoard {
   NodeEsc esc;
   fc::RecordingArming<AutoArm> arming;
   hal::posix::StreamTelemetry<app::TelemetryRecord>& telemetry;
-  Node* node;
+  Node* node{nullptr};
   fc::RecordingPilot<NodePilot> pilot;
 
   // The loop calls it right after reading the clock at the step's start.
