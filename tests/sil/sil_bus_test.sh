@@ -400,7 +400,10 @@ switch_t, switch_rx = received("arm switch on")
 armed_fc = at("armed")
 assert switch_rx <= armed_fc <= switch_rx + 2 * PERIOD, f"armed at {armed_fc:.3f} s, the switch arrived at {switch_rx:.3f} s"
 armed = armed_fc - OFF
-assert armed >= 1.0, f"armed at {armed:.3f} s, before the script's switch (1.0 s)"
+# The fc prints its times to 1 ms and steps every 2.5 ms, so a printed time is up to 0.5 ms off
+# (2.0025 s prints as 2.002): a pilot that is not behind at all arms exactly at the switch, which
+# reads 0.5 ms early. An arm one step before the switch is still 2 ms too early.
+assert armed >= 1.0 - 0.0005, f"armed at {armed:.3f} s, before the script's switch (1.0 s)"
 assert at("mode position hold") == armed_fc
 # RC lost 0.5 s (COM_RC_LOSS_T) after the last RCInput arrived, within a step.
 # (the first "rc lost" line may come before the first RCInput: no link yet)
