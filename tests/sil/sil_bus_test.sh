@@ -398,18 +398,21 @@ def received(prefix):
 # Armed on the step that took the switch's RCInput (throttle down, checks passing).
 switch_t, switch_rx = received("arm switch on")
 armed_fc = at("armed")
-assert switch_rx <= armed_fc <= switch_rx + 2 * PERIOD, f"armed at {armed_fc:.3f} s, the switch arrived at {switch_rx:.3f} s"
+# The fc prints its times to 1 ms (PRINTED: a difference of two printed times is up to 1 ms off,
+# a printed time against an exact one up to 0.5 ms); it steps every 2.5 ms, so a step early or
+# late is still caught.
+PRINTED = 0.001
+assert switch_rx - PRINTED <= armed_fc <= switch_rx + 2 * PERIOD + PRINTED, f"armed at {armed_fc:.3f} s, the switch arrived at {switch_rx:.3f} s"
 armed = armed_fc - OFF
-# The fc prints its times to 1 ms and steps every 2.5 ms, so a printed time is up to 0.5 ms off
-# (2.0025 s prints as 2.002): a pilot that is not behind at all arms exactly at the switch, which
-# reads 0.5 ms early. An arm one step before the switch is still 2 ms too early.
-assert armed >= 1.0 - 0.0005, f"armed at {armed:.3f} s, before the script's switch (1.0 s)"
+# (2.0025 s prints as 2.002: a pilot that is not behind at all arms exactly at the switch, which
+# reads 0.5 ms early.)
+assert armed >= 1.0 - PRINTED / 2, f"armed at {armed:.3f} s, before the script's switch (1.0 s)"
 assert at("mode position hold") == armed_fc
 # RC lost 0.5 s (COM_RC_LOSS_T) after the last RCInput arrived, within a step.
 # (the first "rc lost" line may come before the first RCInput: no link yet)
 lost_fc, last_rx = next((t, float(re.search(r"received t=([0-9.]+)", e).group(1))) for t, e in events
                         if e.startswith("rc lost (") and t > armed_fc)
-assert last_rx + 0.5 <= lost_fc <= last_rx + 0.5 + 2 * PERIOD, f"rc lost at {lost_fc:.3f} s, last RCInput {last_rx:.3f} s"
+assert last_rx + 0.5 - PRINTED <= lost_fc <= last_rx + 0.5 + 2 * PERIOD + PRINTED, f"rc lost at {lost_fc:.3f} s, last RCInput {last_rx:.3f} s"
 lost = lost_fc - OFF
 assert lost >= 7.5 - 0.02, f"rc lost at {lost:.3f} s, before the script's silence (7.0 s) + 0.5 s"
 assert abs(at("mode rc-loss land") - lost_fc) < 1e-6
