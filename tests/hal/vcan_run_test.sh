@@ -94,10 +94,17 @@ WINDHOVER_TEST_VALUE='two words $and "quotes"' CI=vcan-run-test \
     echo "cwd=$PWD"
     echo "value=$WINDHOVER_TEST_VALUE ci=$CI iface=$WINDHOVER_VCAN_IFACE run=$WINDHOVER_VCAN_RUN"
     echo "type=$(cat /sys/class/net/vcan0/type)"
-    candump -n 1 -T 5000 vcan0 >candump.txt &
-    sleep 0.5
-    cansend vcan0 1ABCDE01#DEADBEEF
-    wait
+    candump -n 1 -T 10000 vcan0 >candump.txt &
+    cd_pid=$!
+    # candump has no "ready": under qemu'"'"'s TCG, beside a second guest booting, it took more than
+    # 0.5 s to open its socket, and a frame sent before that is not seen. So the frame goes out
+    # every 0.1 s until candump has taken one (-n 1: it exits then), for at most 10 s.
+    for _ in $(seq 1 100); do
+      cansend vcan0 1ABCDE01#DEADBEEF
+      sleep 0.1
+      kill -0 "$cd_pid" 2>/dev/null || break
+    done
+    wait "$cd_pid"
     echo "candump=$(tr -s " " <candump.txt)"
     echo "to stderr" >&2
     exit 3' >"$work/out" 2>"$work/err"
