@@ -79,7 +79,11 @@ windhover_add_gtest(app_param_reference_test
   SOURCES param_reference_test.cpp
   LIBS windhover_param_reference
   LABELS app)
-add_test(NAME app.param_reference_current
-  COMMAND sh ${PROJECT_SOURCE_DIR}/tools/param-reference/check_reference.sh $<TARGET_FILE:windhover-param-reference>
-          ${PROJECT_SOURCE_DIR}/docs/parameters-reference.md ${CMAKE_CURRENT_BINARY_DIR}/parameters-reference.md)
-set_tests_properties(app.param_reference_current PROPERTIES LABELS app TIMEOUT 60)
+# A script that starts the generator: host builds only (a cross build's binary runs only through
+# the crosscompiling emulator, which a shell script does not use).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME app.param_reference_current
+    COMMAND sh ${PROJECT_SOURCE_DIR}/tools/param-reference/check_reference.sh $<TARGET_FILE:windhover-param-reference>
+            ${PROJECT_SOURCE_DIR}/docs/parameters-reference.md ${CMAKE_CURRENT_BINARY_DIR}/parameters-reference.md)
+  set_tests_properties(app.param_reference_current PROPERTIES LABELS app TIMEOUT 60)
+endif()
