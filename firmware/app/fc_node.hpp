@@ -533,7 +533,7 @@ class FcNode {
           n = {ParamKind::kInteger, static_cast<double>(m.value.integer_value)};
           break;
         case dronecan::ParamValue::Tag::kRealValue:
-          n = {ParamKind::kReal, static_cast<double>(m.value.real_value)};
+          n = {ParamKind::kReal, real_from_wire(m.value.real_value, params_->info(*index), params_->value(*index))};
           break;
         case dronecan::ParamValue::Tag::kBooleanValue:
           n = {ParamKind::kBoolean, m.value.boolean_value != 0 ? 1.0 : 0.0};

@@ -113,6 +113,23 @@ struct ParamNumber {
   double value{0.0};
 };
 
+// A real over the bus is a float32 (param.Value's real_value, docs/dronecan.md), and the node
+// answers a parameter's value, default and bounds rounded to float32. A tool that sends one of
+// those back, or a user who types the bound the tool showed, sends that rounding, which can lie
+// just outside [min, max] (1e-6 goes out as 9.99999997e-07) or differ from the value in its last
+// bits. A float equal to the rounding of one of these numbers therefore means that number; any
+// other float is taken as it is. Info is ParamInfo or a node's own table entry with the same fields.
+template <typename Info>
+[[nodiscard]] double real_from_wire(float wire, const Info& p, double current) {
+  const std::array<double, 4> known{current, p.default_value, p.min, p.max};
+  for (const double k : known) {
+    if (wire == static_cast<float>(k)) {
+      return k;
+    }
+  }
+  return static_cast<double>(wire);
+}
+
 // Pending changes, as bits: what the board has to put into force.
 inline constexpr std::uint8_t kStagedLive = 1U;
 inline constexpr std::uint8_t kStagedRebuild = 2U;

@@ -3,8 +3,10 @@
 // Every check reports the key, the value and the allowed range, without allocating.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 namespace windhover::control {
 
@@ -50,7 +52,21 @@ struct RangeCheckVisitor {
 
   template <typename Number>
   void operator()(const char* key, const Number& value, double min, double max) const {
-    check(key, static_cast<double>(value), min, max);
+    if constexpr (std::is_same_v<Number, float>) {
+      check_float(key, value, min, max);
+    } else {
+      check(key, static_cast<double>(value), min, max);
+    }
+  }
+  // A float field cannot hold every bound its list gives: 1e-6 is stored as 9.99999997e-07. The
+  // float nearest a bound is that bound, or a documented minimum set from a file or over the bus
+  // would be refused by the check that documents it.
+  [[gnu::noinline]] void check_float(const char* key, float value, double min, double max) const {
+    const double low = std::min(min, static_cast<double>(static_cast<float>(min)));
+    const double high = std::max(max, static_cast<double>(static_cast<float>(max)));
+    if (first->ok() && !check_range(key, static_cast<double>(value), low, high).ok()) {
+      *first = ConfigIssue::make(key, static_cast<double>(value), min, max);  // the list's range
+    }
   }
   // Out of line: inlined into every field of every list, the comparison and the issue's
   // construction were 19 KiB of the stm32h743 image's flash for four lists.

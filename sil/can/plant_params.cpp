@@ -319,7 +319,7 @@ dronecan::ParamGetSetResponse PlantParamServer::get_set(const dronecan::ParamGet
     if (m.value.tag == dronecan::ParamValue::Tag::kIntegerValue) {
       n = app::ParamNumber{app::ParamKind::kInteger, static_cast<double>(m.value.integer_value)};
     } else if (m.value.tag == dronecan::ParamValue::Tag::kRealValue) {
-      n = app::ParamNumber{app::ParamKind::kReal, static_cast<double>(m.value.real_value)};
+      n = app::ParamNumber{app::ParamKind::kReal, app::real_from_wire(m.value.real_value, p, table_.value(*index))};
     }
     // A refused value leaves the old one, which the answer carries.
     const double before = table_.value(*index);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
@@ -435,6 +436,55 @@ TEST_F(ParamServicesTest, SetAnswersTheValueInForceAndKeepsTheOldOnRefusal) {
   EXPECT_EQ(set("ctrl.x.h", dronecan::ParamValue::of_real(6.0F)).value, dronecan::ParamValue::of_real(4.5F));
   EXPECT_EQ(set("loop.limits.max_speed_m_s", dronecan::ParamValue::of_real(30.0F)).value,
             dronecan::ParamValue::of_real(30.0F));
+}
+
+// The configuration check takes the float nearest a bound as the bound: the estimator's
+// init_gyro_bias_std_rad_s field cannot hold its minimum 1e-6, only 9.99999997e-07. The next float
+// below is refused, and the issue names the list's range, not the float's.
+TEST(ConfigCheck, AFloatFieldAtTheFloatNearestItsBoundIsInRange) {
+  estimation::EskfConfig c;
+  c.init_gyro_bias_std_rad_s = 1e-6F;
+  EXPECT_TRUE(estimation::validate(c).ok());
+  c.init_gyro_bias_std_rad_s = std::nextafter(1e-6F, 0.0F);
+  const control::ConfigIssue issue = estimation::validate(c);
+  ASSERT_FALSE(issue.ok());
+  EXPECT_STREQ(issue.key, "init_gyro_bias_std_rad_s");
+  EXPECT_EQ(issue.min, 1e-6);
+  EXPECT_EQ(issue.max, 0.5);
+}
+
+// Reals go over the bus as float32, and the configuration's real fields are floats. A bound such
+// as est.init_gyro_bias_std_rad_s's minimum 1e-6 is shown as its float, 9.99999997e-07, which is
+// below 1e-6: a tool that sends the shown bound back means the bound, and the float field holding
+// it is in range (the loader's check takes the float nearest a bound as the bound).
+TEST_F(ParamServicesTest, AShownFloat32BoundSentBackIsTheBound) {
+  const auto set = [&](const char* name, float v) {
+    return get_set(*dronecan::ParamGetSetRequest::set_by_name(name, dronecan::ParamValue::of_real(v)));
+  };
+  const char* const name = "est.init_gyro_bias_std_rad_s";
+  const std::size_t bias = index_of(table_, name);
+  ASSERT_EQ(table_.info(bias).min, 1e-6);
+  ASSERT_LT(static_cast<double>(1e-6F), 1e-6);  // the rounding is outside the range
+  ASSERT_EQ(get_set(*dronecan::ParamGetSetRequest::get_by_name(name)).min_value,
+            dronecan::ParamNumericValue::of_real(1e-6F));
+  EXPECT_EQ(set(name, 1e-6F).value, dronecan::ParamValue::of_real(1e-6F));
+  EXPECT_EQ(table_.value(bias), static_cast<double>(1e-6F));  // the float field's nearest value
+  EXPECT_EQ(node_.counters().param_refusals, 0U);
+  // The next float below the shown minimum is a different number, and out of range.
+  set(name, std::nextafter(1e-6F, 0.0F));
+  EXPECT_EQ(node_.counters().param_refusals, 1U);
+  EXPECT_EQ(table_.value(bias), static_cast<double>(1e-6F));
+  // The same at the top: est.imu_dt_max_s's maximum 0.1 is shown as 0.100000001; the float above
+  // that is refused.
+  const std::size_t dt = index_of(table_, "est.imu_dt_max_s");
+  ASSERT_EQ(table_.info(dt).max, 0.1);
+  ASSERT_GT(static_cast<double>(0.1F), 0.1);
+  EXPECT_EQ(set("est.imu_dt_max_s", 0.1F).value, dronecan::ParamValue::of_real(0.1F));
+  EXPECT_EQ(table_.value(dt), static_cast<double>(0.1F));
+  EXPECT_EQ(node_.counters().param_refusals, 1U);
+  set("est.imu_dt_max_s", std::nextafter(0.1F, 1.0F));
+  EXPECT_EQ(table_.value(dt), static_cast<double>(0.1F));
+  EXPECT_EQ(node_.counters().param_refusals, 2U);
 }
 
 TEST_F(ParamServicesTest, OpcodesRestartAndTransportStats) {

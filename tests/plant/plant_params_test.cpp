@@ -344,6 +344,28 @@ TEST_F(PlantParamServicesTest, GetSetByIndexAndNameAndRefusalKeepsTheOldValue) {
   EXPECT_EQ(port_.sent_count(), 0U);
 }
 
+// The plant's settings are doubles, shown over the bus as float32: the shown value, default or
+// bound sent back means that double, to the last bit (the value does not creep by its rounding),
+// and any other float is taken as it is.
+TEST_F(PlantParamServicesTest, AShownFloat32ValueOrBoundSentBackIsThatDouble) {
+  const char* const name = "sensor.imu.gyro_noise_density_rad_s_sqrt_hz";
+  const std::size_t i = *table_.find(name);
+  const auto set = [&](float v) {
+    return get_set(*dronecan::ParamGetSetRequest::set_by_name(name, dronecan::ParamValue::of_real(v)));
+  };
+  ASSERT_NE(static_cast<double>(4.887e-5F), 4.887e-5);
+  EXPECT_EQ(set(4.887e-5F).value, dronecan::ParamValue::of_real(4.887e-5F));
+  EXPECT_EQ(table_.value(i), 4.887e-5);
+  ASSERT_GT(static_cast<double>(0.1F), 0.1);  // the maximum's rounding is above the range
+  EXPECT_EQ(set(0.1F).value, dronecan::ParamValue::of_real(0.1F));
+  EXPECT_EQ(table_.value(i), 0.1);
+  EXPECT_EQ(server_.refusals(), 0U);
+  set(std::nextafter(0.1F, 1.0F));
+  EXPECT_EQ(server_.refusals(), 1U);
+  set(2e-5F);
+  EXPECT_EQ(table_.value(i), static_cast<double>(2e-5F));
+}
+
 TEST_F(PlantParamServicesTest, OpcodesAndRestartRefusedWhileArmedOrWithoutStorage) {
   dronecan::ParamExecuteOpcodeRequest save;
   save.opcode = dronecan::ParamExecuteOpcodeRequest::kOpcodeSave;
