@@ -442,6 +442,26 @@ bool load_param_file(app::ParamTable& params, hal::posix::FileParamStorage& stor
   return true;
 }
 
+// A stored set is the vehicle's configuration and overrides --rate-hz (docs/parameters.md,
+// "Start-up"). The rest of the start-up (the lockstep ESC rate, the start-up line) must then use
+// the rate the loop flies, and the operator must be told that the option was not taken.
+void take_stored_rate(FcOptions& o, float stored_rate_hz, const char* path) {
+  const auto rate_hz = static_cast<double>(stored_rate_hz);
+  if (rate_hz == o.rate_hz) {
+    return;
+  }
+  std::fprintf(stderr,
+               "windhover-fc: loop.rate_hz = %g Hz stored in %s is flown, not --rate-hz %g (set loop.rate_hz over the "
+               "bus, or ERASE the stored set, to change it)\n",
+               rate_hz, path, o.rate_hz);
+  o.rate_hz = rate_hz;
+  if (o.esc_rate_hz > o.rate_hz) {
+    std::fprintf(stderr, "windhover-fc: RawCommand at the loop's %g Hz, not --esc-rate-hz %g: at most once per step\n",
+                 o.rate_hz, o.esc_rate_hz);
+    o.esc_rate_hz = o.rate_hz;
+  }
+}
+
 // At start with --dna-table (docs/dna.md, "Persistence"): the stored table, if the file holds a
 // whole one. A missing file is the first run; a corrupt one is reported (the file and what is
 // wrong) and the allocator starts with an empty table, the file left as it is until the next new
@@ -528,6 +548,7 @@ int main(int argc, char** argv) {
     if (!load_param_file(params, *storage)) {
       return 2;
     }
+    take_stored_rate(o, params.active().loop.rate_hz, storage->path().c_str());
   } else {
     std::fprintf(stderr,
                  "windhover-fc: no --param-file: parameters set over the bus last until exit (SAVE is refused)\n");

@@ -223,7 +223,7 @@ PY
     (cd "$out" && exec candump -l -r 33554432 vcan0 2>"$out/candump.txt") &
     dump=$!
     sleep 0.5
-    start_fc() { "$b/boards/linux/windhover-fc" --no-arm --telemetry-every 0 --param-file "$pf" 2>>"$out/fc.txt" & fc=$!; }
+    start_fc() { "$b/boards/linux/windhover-fc" --no-arm --telemetry-every 0 --param-file "$pf" "$@" 2>>"$out/fc.txt" & fc=$!; }
     wait_fc() {  # until it answers (GetNodeInfo is not needed: a get is enough)
       for _ in $(seq 1 50); do param get ctrl.roll.c1 >/dev/null 2>&1 && return 0; sleep 0.2; done
       cat "$out/fc.txt"; fail "windhover-fc does not answer"
@@ -239,6 +239,14 @@ PY
     start_fc; wait_fc
     param get ctrl.roll.c1 | grep -q "^ctrl.roll.c1 = 12.5 " || fail "after kill -9 and a new start: $(param get ctrl.roll.c1)"
     grep -q "parameters loaded from $pf: 191 parameters, 1 differ" "$out/fc.txt" || { cat "$out/fc.txt"; fail "load message"; }
+    # The stored set overrides --rate-hz, and says so; the start-up line names the rate flown.
+    kill -KILL $fc; wait $fc 2>/dev/null
+    start_fc --rate-hz 500; wait_fc
+    grep -q "loop.rate_hz = 400 Hz stored in $pf is flown, not --rate-hz 500 " "$out/fc.txt" ||
+      { cat "$out/fc.txt"; fail "the stored rate's override was not reported"; }
+    grep "windhover-fc: node .* on " "$out/fc.txt" | tail -n 1 | grep -q " at 400 Hz," || fail "start-up line: not the stored rate"
+    # A bound shown as float32 (1e-6 goes out as 9.99999997e-07) is the bound when sent back.
+    param set est.init_gyro_bias_std_rad_s 1e-6 >"$out/bound.txt" 2>&1 || { cat "$out/bound.txt"; fail "the minimum 1e-6 was refused"; }
     # Out of range: refused (exit 1), the answer shows the old value, nothing changes.
     param set ctrl.roll.c1 20000 >"$out/refused.txt" 2>&1 && fail "an out-of-range value was accepted"
     grep -q "refused ctrl.roll.c1 = 20000: it keeps 12.5 (allowed range \[0, 10000\]" "$out/refused.txt" ||
