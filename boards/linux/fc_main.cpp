@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "boards/linux/fc_board.hpp"
+#include "boards/linux/fc_events.hpp"
 #include "boards/linux/fc_options.hpp"
 #include "boards/linux/fc_step_columns.hpp"
 #include "boards/linux/fc_ulog.hpp"
@@ -58,69 +59,6 @@ void print_record(const app::TelemetryRecord& r, std::FILE* out) {
       static_cast<unsigned long long>(r.safety.rejected_samples), static_cast<unsigned long long>(r.safety.failsafes),
       static_cast<unsigned long long>(r.overruns));
 }
-
-// With a pilot: one line per transition (armed/disarmed/failsafe, the pilot mode, the RC link),
-// stamped with the loop's time, for the log and the bus tests (docs/pilot.md).
-class PilotEvents {
- public:
-  // `rc` is the node's last RCInput: the RC-driven lines say when it arrived (on the loop's clock),
-  // so a reaction is judged against what the controller received, not against when a pilot
-  // process (which may lag a lockstep flight) meant to send it.
-  template <typename Loop>
-  void after_step(const Loop& loop, std::uint64_t now_us, const Node& node) {
-    const app::FlightMode mode = loop.safety().mode();
-    const app::PilotMode pilot = loop.pilot_mode();
-    const bool rc = loop.rc_usable();
-    const std::uint64_t refusals = loop.safety().counters().arm_refusals;
-    const std::uint64_t landed = loop.land_disarms();
-    const double t = static_cast<double>(now_us) * 1e-6;
-    hal::PilotSample sample;
-    const bool have_sample = node.latest_pilot(sample);
-    const double received_s = static_cast<double>(sample.timestamp_us) * 1e-6;
-    if (first_ || rc != rc_) {
-      if (!rc && have_sample) {
-        std::fprintf(stderr, "windhover-fc: pilot t=%.3f s rc lost (last RCInput received t=%.3f s)\n", t, received_s);
-      } else {
-        std::fprintf(stderr, "windhover-fc: pilot t=%.3f s rc %s\n", t, rc ? "usable" : "lost");
-      }
-    }
-    const bool arm_switch = have_sample && sample.valid && sample.arm_switch;
-    if (arm_switch && !arm_switch_) {
-      std::fprintf(stderr, "windhover-fc: pilot t=%.3f s arm switch on (RCInput received t=%.3f s)\n", t, received_s);
-    }
-    arm_switch_ = arm_switch;
-    if (refusals != refusals_) {
-      std::fprintf(stderr, "windhover-fc: pilot t=%.3f s arm refused: %s\n", t,
-                   app::to_string(loop.safety().last_refusal()));
-    }
-    if (landed != landed_) {
-      std::fprintf(stderr, "windhover-fc: pilot t=%.3f s landed: disarming\n", t);
-    }
-    if (first_ || mode != mode_) {
-      std::fprintf(stderr, "windhover-fc: pilot t=%.3f s %s%s%s\n", t, app::to_string(mode),
-                   mode == app::FlightMode::kFailsafe ? ": " : "",
-                   mode == app::FlightMode::kFailsafe ? app::to_string(loop.safety().failsafe_reason()) : "");
-    }
-    if (first_ || pilot != pilot_) {
-      std::fprintf(stderr, "windhover-fc: pilot t=%.3f s mode %s\n", t, app::to_string(pilot));
-    }
-    first_ = false;
-    mode_ = mode;
-    pilot_ = pilot;
-    rc_ = rc;
-    refusals_ = refusals;
-    landed_ = landed;
-  }
-
- private:
-  bool first_{true};
-  bool arm_switch_{false};
-  app::FlightMode mode_{app::FlightMode::kDisarmed};
-  app::PilotMode pilot_{app::PilotMode::kNone};
-  bool rc_{false};
-  std::uint64_t refusals_{0};
-  std::uint64_t landed_{0};
-};
 
 // One row per step of the controller's side of the flight, joined with the plant's log on the
 // state sequence by windhover-sil-report. Its columns are fc_step_columns.hpp's list, which the
@@ -181,9 +119,11 @@ class StepLog {
 // the node accepted into force, then SAVE/ERASE on the storage, then a restart if one was asked
 // for. Doing it here rather than in the node's service() (which runs at the start of a step)
 // keeps every step on one consistent set, and keeps the file's fsyncs out of the step's timing.
+// The parameters put into force, a set that was not, and SAVE/ERASE go into the ULog file as logged
+// text at the loop's time `now_us` (fc_events.hpp).
 template <typename Loop>
 void service_params(Loop& loop, app::ParamTable& params, Node& node, estimation::Eskf* filter,
-                    hal::posix::FileParamStorage* storage) {
+                    hal::posix::FileParamStorage* storage, fc::FlightEvents& events, std::uint64_t now_us) {
   const bool disarmed = loop.safety().mode() == app::FlightMode::kDisarmed;
   const std::uint8_t pending = params.pending();
   if ((pending & app::kStagedRebuild) != 0 && disarmed) {
@@ -198,16 +138,18 @@ void service_params(Loop& loop, app::ParamTable& params, Node& node, estimation:
       issue = filter->configure(s.estimator);  // restarts the estimate (alignment): only while disarmed
     }
     if (issue.ok()) {
-      params.commit_all();
+      events.commit_logged(params, now_us, [&] { params.commit_all(); });
     } else {
       std::fprintf(stderr, "windhover-fc: staged parameters not applied: '%s' = %g [%g, %g]%s%s\n", issue.key,
                    issue.value, issue.min, issue.max, issue.reason ? ": " : "", issue.reason ? issue.reason : "");
+      events.logged(ulog::Level::kError, now_us, "staged parameters not applied: '%s' = %g [%g, %g]%s%s", issue.key,
+                    issue.value, issue.min, issue.max, issue.reason ? ": " : "", issue.reason ? issue.reason : "");
       params.revert();
     }
   } else if ((pending & app::kStagedLive) != 0) {
     const app::ParamSet& s = params.staged();
     (void)loop.apply_staged(s.airframe, s.controller, s.loop, false);
-    params.commit_live();
+    events.commit_logged(params, now_us, [&] { params.commit_live(); });
   }
   params.set_disarmed(disarmed);
   if (const std::optional<std::uint8_t> op = node.pending_opcode()) {
@@ -221,9 +163,13 @@ void service_params(Loop& loop, app::ParamTable& params, Node& node, estimation:
       if (r == hal::StorageResult::kOk) {
         std::fprintf(stderr, "windhover-fc: parameters %s %s\n", save ? "saved to" : "erased from",
                      storage->path().c_str());
+        events.logged(ulog::Level::kInfo, now_us, "parameters %s %s", save ? "saved to" : "erased from",
+                      storage->path().c_str());
       } else {
         std::fprintf(stderr, "windhover-fc: parameter %s of %s failed: %s (%s)\n", save ? "save" : "erase",
                      storage->path().c_str(), hal::to_string(r), storage->describe_error().c_str());
+        events.logged(ulog::Level::kError, now_us, "parameter %s of %s failed: %s", save ? "save" : "erase",
+                      storage->path().c_str(), hal::to_string(r));
       }
       node.finish_opcode(r == hal::StorageResult::kOk, Node::kOpcodeErrorStorage);
     }
@@ -363,14 +309,12 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
   }
   StepLog log(log_file, *loop);
   std::unique_ptr<fc::FcUlog> ulog = open_fc_ulog(o, params, *loop);
-  PilotEvents events;
+  fc::FlightEvents events(o.pilot_rc, ulog.get());
   const std::uint64_t max_steps =
       o.duration_s > 0.0 ? static_cast<std::uint64_t>(o.duration_s * static_cast<double>(config.rate_hz) + 0.5) : 0;
   loop->run(g_stop, max_steps, [&] {
     board.armed_seen = board.armed_seen || loop->safety().mode() == app::FlightMode::kArmed;
-    if (o.pilot_rc) {
-      events.after_step(*loop, board.clock.now_ns() / 1000U, node);
-    }
+    events.after_step(*loop, board.clock.now_ns() / 1000U, node);  // stderr with a pilot; the ULog file
     const bool flew = fc::flew(*loop);
     log.row(*loop, node.last_state_sequence(), flew);
     if (ulog) {
@@ -382,7 +326,7 @@ int fly(const FcOptions& o, SocketCanPort& can, Node& node, Clock clock, State s
         ulog->step(*loop, node.last_state_sequence(), board.clock.now_ns() / 1000U, board.state.last);
       }
     }
-    service_params(*loop, params, node, filter, storage);
+    service_params(*loop, params, node, filter, storage, events, board.clock.now_ns() / 1000U);
     dna.after_step(board.clock.now_ns() / 1000U);
   });
   // Stop the motors on the way out, whatever the state: one last safe command.

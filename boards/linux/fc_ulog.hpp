@@ -12,7 +12,9 @@
 //                        with the on-board estimate: each sensor sample the estimator took, with
 //                        the step it took it in (the index of that step's windhover_fc_input)
 // with the node's description as information, the loop's settings that are not parameters (the
-// mission, its frame, the pilot's), and every parameter of its table.
+// mission, its frame, the pilot's), and every parameter of its table; and the flight's transitions
+// (armed, disarmed, failsafe, pilot mode, RC link, landing, parameters set and saved) as logged
+// text at the loop's time (text()).
 #pragma once
 
 #include <cstdint>
@@ -130,6 +132,12 @@ class FcUlog {
     samples(mag_topic_, s.mag.taken(), step_time_ns, [](auto& x, auto& v) { for_each_mag_field(x, v); });
     samples(gnss_topic_, s.gnss.taken(), step_time_ns, [](auto& x, auto& v) { for_each_gnss_field(x, v); });
     samples(ext_topic_, s.ext.taken(), step_time_ns, [](auto& x, auto& v) { for_each_ext_field(x, v); });
+  }
+
+  // A logged-text message (docs/ulog.md, "Logged text") at t_us, the loop's clock as the data's;
+  // one copy into the ring, never a wait.
+  void text(ulog::Level level, std::uint64_t t_us, std::string_view message) {
+    (void)writer_.text(level, t_us, message);
   }
 
   bool close(std::string& error) { return sink_->close(error); }

@@ -135,6 +135,8 @@ class EscEmulator {
 
   [[nodiscard]] const EscCounters& counters() const { return counters_; }
   [[nodiscard]] bool armed() const { return armed_; }
+  // The last RawCommand's channels as held (negative ones clamped to 0): the plant's log.
+  [[nodiscard]] const std::array<std::int16_t, 4>& raw_command() const { return raw_; }
 
   // New settings between two steps (the plant's parameters): every one is read afresh by
   // throttle() and status(); the motors' temperatures carry on from where they are.

@@ -32,6 +32,7 @@
 #include "sil/can/esc_emulator.hpp"
 #include "sil/can/plant_dna.hpp"
 #include "sil/can/plant_params.hpp"
+#include "sil/can/plant_ulog.hpp"
 #include "sil/config/json_fields.hpp"
 #include "sil/plant/raw_sensors.hpp"
 #include "sil/sim/plant_harness.hpp"
@@ -54,8 +55,9 @@ struct PlantOptions {
   int fc_node_id{10};
   std::optional<app::UniqueId> unique_id;  // --unique-id; unset: from the host (hal/linux/host_identity.hpp)
   bool lockstep{false};
-  double esc_status_hz{50.0};  // per ESC, real time; lockstep sends every step
-  double esc_timeout_ms{100.0};
+  // The ESC emulator's defaults (EscEmulatorConfig, which the parameter reference reads).
+  double esc_status_hz{static_cast<double>(EscEmulatorConfig{}.status_rate_hz)};  // per ESC, real time; lockstep: every step
+  double esc_timeout_ms{static_cast<double>(EscEmulatorConfig{}.command_timeout_us) / 1000.0};
   std::string log_file;
   std::string param_file;      // --param-file: the plant's parameters, loaded at start, SAVE writes them
   double fc_timeout_s{2.0};    // lockstep: give up when the controller is silent this long
@@ -79,13 +81,17 @@ std::string plant_usage() {
          "  --fc-node-id N        the flight controller whose RawCommand and ArmingStatus are obeyed (default 10)\n" +
          hal::posix::unique_id_option_help() +
          "  --lockstep            one plant step per RawCommand (windhover-fc --lockstep)\n"
-         "  --esc-status-hz HZ    esc.Status rate per ESC in real time, 1 to 1000 (default 50)\n"
-         "  --esc-timeout-ms MS   a motor stops when no RawCommand came for this long (default 100)\n"
+         "  --esc-status-hz HZ    esc.Status rate per ESC in real time, 1 to 1000 (default " +
+         std::to_string(EscEmulatorConfig{}.status_rate_hz) +
+         ")\n"
+         "  --esc-timeout-ms MS   a motor stops when no RawCommand came for this long (default " +
+         std::to_string(EscEmulatorConfig{}.command_timeout_us / 1000U) + ")\n"
          "  --fc-timeout-s S      lockstep: stop when the controller is silent this long (default 2)\n"
          "  --arm-timeout-s S     real time: stop when the controller has not armed after S s (default 60);\n"
          "                        until it arms the vehicle is held at its start point. Lockstep: how long\n"
          "                        to wait for its first command (the first state is sent again every 0.1 s)\n"
-         "  --log FILE            one CSV row per plant step (for windhover-sil-report)\n"
+         "  --log FILE            one CSV row per plant step (for windhover-sil-report); FILE.ulg beside it\n"
+         "                        (FILE.csv gives FILE.ulg): the plant's side as a ULog file (docs/ulog.md)\n"
          "  --param-file PATH     the sensor and ESC parameters (docs/parameters.md): loaded at start,\n"
          "                        written by a SAVE over the bus (windhover-param --node 20 save)\n"
          "  --ground-at-start     a flat ground at the start height: the vehicle stands on it, can take off\n"
@@ -264,32 +270,43 @@ class PlantNode {
 
   void publish_esc_status(const std::array<double, 4>& rotor_speed_rad_s, double dt_s) {
     for (std::size_t i = 0; i < 4; ++i) {
-      (void)core_.publish(escs_.status(i, rotor_speed_rad_s[i], dt_s), app::kPriorityStatus);
+      last_esc_status_[i] = escs_.status(i, rotor_speed_rad_s[i], dt_s);
+      (void)core_.publish(last_esc_status_[i], app::kPriorityStatus);
     }
   }
+  [[nodiscard]] const std::array<dronecan::EscStatus, 4>& last_esc_status() const { return last_esc_status_; }
 
-  // The raw sensors' samples of one step as their DroneCAN messages (firmware/app/sensor_messages.hpp).
-  void publish_sensors(RawSensorModel& sensors, const app::LocalTangentPlane& plane) {
+  // The raw sensors' samples of one step as their DroneCAN messages (firmware/app/sensor_messages.hpp),
+  // each into the ULog file too when there is one.
+  void publish_sensors(RawSensorModel& sensors, const app::LocalTangentPlane& plane, PlantUlog* log) {
+    const auto logged = [log](const auto& sample) {
+      if (log != nullptr) log->sample(sample);
+    };
     hal::ImuSample imu;
     while (sensors.imu.next(imu)) {
+      logged(imu);
       (void)core_.publish(app::to_raw_imu(imu), app::kPriorityState);
     }
     hal::BaroSample baro;
     while (sensors.baro.next(baro)) {
+      logged(baro);
       (void)core_.publish(app::to_static_temperature(baro), app::kPriorityStatus);
       (void)core_.publish(app::to_static_pressure(baro, static_cast<float>(sensors.params().baro.noise_Pa)),
                           app::kPriorityStatus);
     }
     hal::MagSample mag;
     while (sensors.mag.next(mag)) {
+      logged(mag);
       (void)core_.publish(app::to_magnetic_field(mag), app::kPriorityStatus);
     }
     hal::GnssSample fix;
     while (sensors.gnss.next(fix)) {
+      logged(fix);
       (void)core_.publish(app::to_fix2(fix, plane), app::kPriorityStatus);
     }
     hal::ExtPositionSample pose;
     while (sensors.ext.next(pose)) {
+      logged(pose);
       (void)core_.publish(app::to_external_pose(pose), app::kPriorityState);
     }
   }
@@ -332,41 +349,11 @@ class PlantNode {
   app::NodeCore<Can, dronecan::max_frame_count_of<dronecan::GnssFix2>(), 16> core_;
   dronecan::Receiver<8, PlantParamServer::kMaxRequestBytes> receiver_;
   EscEmulator escs_;
+  std::array<dronecan::EscStatus, 4> last_esc_status_{};
   PlantParamServer* params_{nullptr};
   std::uint64_t untrusted_{0};
   std::uint64_t undecodable_{0};
 };
-
-void write_log_header(std::FILE* f) {
-  std::fprintf(
-      f,
-      "seq,t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,roll_rad,pitch_rad,yaw_rad,droll_rad_s,dpitch_rad_s,dyaw_rad_s,"
-      "U1_Nm,U2_Nm,U3_Nm,U4_N,F1_Nm,F2_Nm,F3_Nm,F4_N,F5_N,F6_N,omega1,omega2,omega3,omega4,"
-      "throttle1,throttle2,throttle3,throttle4\n");
-}
-
-// Rows between flushes: a row is under 600 bytes, so 512 of them stay well inside the 1 MiB stdio
-// buffer and stdio never writes half a row by itself. A plant killed outright (SIGKILL) leaves
-// every row but at most the one being written whole (windhover-sil-report skips a cut last line)
-// and loses only the rows since the last flush; SIGINT/SIGTERM close the log whole.
-constexpr std::uint64_t kRowsPerFlush = 512;
-std::uint64_t g_log_rows = 0;
-
-void write_log_row(std::FILE* f, std::uint32_t seq, const PlantHarness& h, const std::array<double, 4>& throttle) {
-  const PlantState& x = h.state();
-  std::fprintf(f, "%u,%.6f", seq, x.time_s);
-  for (const Eigen::Vector3d* v : {&x.position_m, &x.velocity_m_s, &x.attitude_rad, &x.euler_rate_rad_s}) {
-    for (int i = 0; i < 3; ++i) std::fprintf(f, ",%.9g", (*v)(i));
-  }
-  for (double u : h.applied_wrench()) std::fprintf(f, ",%.9g", u);
-  for (double d : h.true_disturbance()) std::fprintf(f, ",%.9g", d);
-  for (double w : x.rotor_speed_rad_s) std::fprintf(f, ",%.9g", w);
-  for (double t : throttle) std::fprintf(f, ",%.6g", t);
-  std::fputc('\n', f);
-  if (++g_log_rows % kRowsPerFlush == 0) {
-    std::fflush(f);
-  }
-}
 
 // The command line and the run configuration it names; std::nullopt with the exit status when
 // the program is done (--help, or an error it printed).
@@ -418,8 +405,43 @@ std::FILE* open_log(const std::string& path, bool& failed) {
     return nullptr;
   }
   std::setvbuf(log, nullptr, _IOFBF, 1 << 20);
-  write_log_header(log);
+  write_plant_csv_header(log);
   return log;
+}
+
+// --log FILE.csv: FILE.ulg beside it (plant_ulog.hpp). Not being able to create it ends nothing:
+// the CSV is the log of record, and the message says what is missing.
+std::unique_ptr<PlantUlog> open_plant_ulog(const PlantOptions& o, const RunConfig& cfg, const PlantParamTable& params) {
+  if (o.log_file.empty()) return nullptr;
+  const std::vector<std::pair<std::string, std::string>> info{
+      {"sys_name", "Windhover"},
+      {"ver_sw", build::kVcsRevisionText},
+      {"sys_toolchain", "windhover-plant"},
+      {"scenario", cfg.scenario.name},
+      {"airframe", cfg.airframe_name},
+      {"state_source", o.sim.state_source},
+      {"sensors", o.sim.state_source == "estimate" ? o.sim.sensors : "none"},
+      {"seed", std::to_string(o.sim.seed)},
+      {"interface", o.iface},
+      {"node_id", std::to_string(o.node_id)},
+      {"fc_node_id", std::to_string(o.fc_node_id)},
+      {"clock", o.lockstep ? "lockstep" : "monotonic"},
+      {"ground", o.ground ? "flat" : "none"}};
+  std::string error;
+  std::unique_ptr<PlantUlog> log = PlantUlog::open(plant_ulog_path(o.log_file), info, params, error);
+  if (!log) std::fprintf(stderr, "windhover-plant: no ULog file: %s\n", error.c_str());
+  return log;
+}
+
+void close_plant_ulog(PlantUlog* log) {
+  if (log == nullptr) return;
+  std::string error;
+  if (!log->close(error)) std::fprintf(stderr, "windhover-plant: the ULog file is incomplete: %s\n", error.c_str());
+  const hal::posix::UlogSinkCounters c = log->sink_counters();
+  if (c.dropped_messages > 0) {
+    std::fprintf(stderr, "windhover-plant: the ULog file lost %llu messages in %llu gaps (the disk did not keep up)\n",
+                 static_cast<unsigned long long>(c.dropped_messages), static_cast<unsigned long long>(c.dropouts));
+  }
 }
 
 // One flight: the plant stepped by the controller's commands, lockstep or on the wall clock.
@@ -451,15 +473,14 @@ class Flight {
   // or never arms.
   void run() {
     deadline_ns_ = wall_.now_ns();
-    if (log_ != nullptr) {
-      write_log_row(log_, 0, vehicle_, throttle_);
-    }
+    log_row();
     can_.hold();
-    node_.publish_esc_status(vehicle_.state().rotor_speed_rad_s, dt_s_);
+    send_esc_status(dt_s_);
     first_state_ = vehicle_.measure();
     ground_z_m_ = vehicle_.state().position_m(2);
     node_.publish_state(first_state_, 0);
     can_.flush();
+    last_end_ns_ = ulog_ != nullptr ? wall_.now_ns() : 0;
     // The scenario's clock starts when the controller arms the ESCs: until then the vehicle is
     // held at its start point (a vehicle on a stand) and its state keeps going out, so that the
     // controller has a fresh state to arm on. In lockstep the controller arms on its first step.
@@ -474,6 +495,7 @@ class Flight {
         wall_.sleep_until_ns(deadline_ns_);
         (void)node_.service(bus_time_us(k_));
       }
+      const std::uint64_t step_start_ns = ulog_ != nullptr ? wall_.now_ns() : 0;
       node_.between_steps(sensors_.get());                   // the step boundary: accepted parameters, SAVE/ERASE
       g_stop = g_stop || param_server_.restart_requested();  // RestartNode: this step, then re-execute
       started_ = started_ || node_.escs().armed();
@@ -483,11 +505,16 @@ class Flight {
           break;
         }
         hold_step();
-        continue;
+      } else {
+        fly_step();
       }
-      fly_step();
+      log_timing(step_start_ns, !started_);
     }
   }
+
+  // windhover-plant's ULog file (plant_ulog.hpp), nullptr for none: every logged row, every
+  // esc.Status and sensor sample sent, every step's timing.
+  void attach_ulog(PlantUlog* ulog) { ulog_ = ulog; }
 
   [[nodiscard]] std::uint64_t steps_flown() const { return k_; }
   [[nodiscard]] double dt_s() const { return dt_s_; }
@@ -510,11 +537,48 @@ class Flight {
     return static_cast<std::uint64_t>(std::llround(static_cast<double>(tick) * 1e6 / cfg_.rate_hz));
   }
 
+  // The ULog file's clock: the plant's own time base, one period per loop turn held or flying
+  // (the raw sensors' too), so that it never stands still while the vehicle is held.
+  [[nodiscard]] std::uint64_t ulog_time_us() const { return sensor_time_us(turns_); }
+
+  // This turn's CSV row and ULog step.
+  void log_row() {
+    if (log_ == nullptr && ulog_ == nullptr) {
+      return;
+    }
+    const PlantRow row = plant_row(seq_, vehicle_, throttle_);
+    if (log_ != nullptr) {
+      write_plant_csv_row(log_, row);
+    }
+    if (ulog_ != nullptr) {
+      ulog_->step(ulog_time_us(), row, node_.escs());
+    }
+  }
+
+  void send_esc_status(double dt_s) {
+    node_.publish_esc_status(vehicle_.state().rotor_speed_rad_s, dt_s);
+    if (ulog_ != nullptr) {
+      ulog_->esc_status(ulog_time_us(), node_.last_esc_status());
+    }
+  }
+
+  // The wall time from the end of the last turn to this one's start (waiting for the command, or
+  // for the deadline), and this turn's.
+  void log_timing(std::uint64_t start_ns, bool held) {
+    if (ulog_ == nullptr) {
+      return;
+    }
+    const std::uint64_t end_ns = wall_.now_ns();
+    const std::uint64_t wait_ns = last_end_ns_ == 0 ? 0 : start_ns - last_end_ns_;
+    ulog_->timing(ulog_time_us(), wait_ns, end_ns - start_ns, held);
+    last_end_ns_ = end_ns;
+  }
+
   void sample_sensors(const PlantState& before, const PlantState& after) {
     if (sensors_) {
       sensors_->sample(TruthInterval{before, after, sensor_time_us(sensor_ticks_), sensor_time_us(sensor_ticks_ + 1)});
       ++sensor_ticks_;
-      node_.publish_sensors(*sensors_, plane_);
+      node_.publish_sensors(*sensors_, plane_, ulog_);
     }
   }
 
@@ -554,7 +618,7 @@ class Flight {
         // The first ESC telemetry too: a controller that missed it would fly its first steps
         // without rotor speeds, a different flight (measured: 4 esc.Status short, yaw RMS 9 %
         // off). dt 0: the same status again, the ESCs' thermal model not advanced.
-        node_.publish_esc_status(vehicle_.state().rotor_speed_rad_s, 0.0);
+        send_esc_status(0.0);
         node_.publish_state(first_state_, 0);
         can_.flush();
         resend_at_s = waited_s + 0.1;
@@ -566,9 +630,8 @@ class Flight {
   // Not armed yet: the vehicle stands still and its state goes out again.
   void hold_step() {
     ++seq_;
-    if (log_ != nullptr) {
-      write_log_row(log_, seq_, vehicle_, throttle_);
-    }
+    ++turns_;
+    log_row();
     can_.hold();
     sample_sensors(vehicle_.state(), vehicle_.state());
     node_.publish_state(vehicle_.measure(), seq_);
@@ -585,12 +648,11 @@ class Flight {
     }
     ++k_;
     ++seq_;
-    if (log_ != nullptr) {
-      write_log_row(log_, seq_, vehicle_, throttle_);
-    }
+    ++turns_;
+    log_row();
     can_.hold();  // this step's ESC telemetry, sensor messages and state leave in one system call
     if (k_ % esc_every() == 0) {
-      node_.publish_esc_status(vehicle_.state().rotor_speed_rad_s, dt_s_ * static_cast<double>(esc_every()));
+      send_esc_status(dt_s_ * static_cast<double>(esc_every()));
     }
     sample_sensors(before, vehicle_.state());
     node_.publish_state(vehicle_.measure(), seq_);  // last: in lockstep it tells the controller the step is complete
@@ -605,6 +667,7 @@ class Flight {
   const PlantParamTable& params_;
   PlantParamServer& param_server_;
   std::FILE* log_;
+  PlantUlog* ulog_{nullptr};
   const double dt_s_;
   const std::uint64_t period_ns_;
   const std::uint64_t steps_;
@@ -616,6 +679,8 @@ class Flight {
   std::uint64_t k_{0};
   std::uint32_t seq_{0};
   std::uint64_t sensor_ticks_{0};
+  std::uint64_t turns_{0};        // loop turns, held or flying: the ULog file's clock
+  std::uint64_t last_end_ns_{0};  // the wall clock at the end of the last turn (0: none yet)
   std::uint64_t held_steps_{0};
   std::array<double, 4> throttle_{};
   control::VehicleState first_state_{};
@@ -722,10 +787,13 @@ int main(int argc, char** argv) {
                unique_id.source.c_str());
 
   Flight flight(o, cfg, can, *node, vehicle, params, param_server, log);
+  const std::unique_ptr<PlantUlog> ulog = open_plant_ulog(o, cfg, params);
+  flight.attach_ulog(ulog.get());
   flight.run();
   if (log != nullptr) {
     std::fclose(log);
   }
+  close_plant_ulog(ulog.get());
   print_exit_line(flight, *node);
   if (param_server.restart_requested()) {
     return restart(argv);

@@ -26,3 +26,10 @@ windhover_add_gtest(windhover_plant_params_test
   LIBS windhover_plant_params windhover_hal_memory
   LABELS plant sil)
 target_compile_definitions(windhover_plant_params_test PRIVATE WINDHOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The plant node's logs (sil/can/plant_ulog.hpp): plant_log.csv's columns, and the ULog file
+# beside it read back (docs/ulog.md, "The plant's file").
+windhover_add_gtest(windhover_plant_ulog_test
+  SOURCES plant_ulog_test.cpp
+  LIBS windhover_plant_ulog windhover_replay
+  LABELS plant sil ulog)

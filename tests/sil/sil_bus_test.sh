@@ -12,15 +12,39 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 py=python3
 
 # Checks that need no bus run on the host after the guest is done, on files the guest copies into
-# WINDHOVER_SIL_KEEP (the guest's /tmp is the host's): the controller's ULog file of the lockstep
-# flight read by @foxglove/ulog, which is Node.js code better not run 50 times slower in an emulated
-# CPU, and replayed by windhover-replay.
+# WINDHOVER_SIL_KEEP (the guest's /tmp is the host's): the controller's and the plant's ULog files
+# of the lockstep flight read by @foxglove/ulog, which is Node.js code better not run 50 times
+# slower in an emulated CPU, and the controller's replayed by windhover-replay.
 host_checks() {  # KEEP_DIR
   local keep=$1 reader="$build/npm-ulog-reader"
   "$root/tests/log/install_reader.sh" "$reader" || { echo "FAIL: cannot install the ULog reader"; return 1; }
+  # The flight's transitions as logged text: armed at the first flown step (docs/ulog.md, "Logged text").
   WINDHOVER_NPM_PREFIX=$reader node "$root/tests/log/check_ulog.mjs" "$keep/fc_log.ulg" windhover_fc_step "$keep/fc_log.csv" \
-    --time-column none --digits 7 --info sys_toolchain=windhover-fc --info clock=lockstep --min-params 191 ||
+    --time-column none --digits 7 --info sys_toolchain=windhover-fc --info clock=lockstep --min-params 191 \
+    --text "5:armed@first" ||
     { echo "FAIL: the controller's fc_log.ulg does not read back as its fc_log.csv (files kept in $keep)"; return 1; }
+  # The plant's side: every windhover_plant_step message one plant_log.csv row (seq, t_s, the
+  # truth, the wrench, the disturbance, rotor speeds, throttle; doubles printed to 9 digits), the
+  # run's information and the plant's parameters; tools/ulog/ulog2csv converts the topic back to
+  # the CSV byte for byte, and every flown step sent four esc.Status.
+  WINDHOVER_NPM_PREFIX=$reader node "$root/tests/log/check_ulog.mjs" "$keep/plant_log.ulg" windhover_plant_step \
+    "$keep/plant_log.csv" --time-column none --digits 9 --info sys_toolchain=windhover-plant --info clock=lockstep \
+    --info scenario=hover --param esc.status_rate_hz=50 --min-params 40 ||
+    { echo "FAIL: the plant's plant_log.ulg does not read back as its plant_log.csv (files kept in $keep)"; return 1; }
+  "$root/tools/ulog/ulog2csv" "$keep/plant_log.ulg" --topic windhover_plant_step --out "$keep/plant_from_ulog.csv" &&
+    cmp "$keep/plant_log.csv" "$keep/plant_from_ulog.csv" ||
+    { echo "FAIL: ulog2csv does not give plant_log.csv back from plant_log.ulg (files kept in $keep)"; return 1; }
+  "$root/tools/ulog/ulog2csv" "$keep/plant_log.ulg" --list >"$keep/plant_topics.txt" || return 1
+  python3 - "$keep/plant_topics.txt" <<'PY' || { echo "FAIL: the plant's topics (files kept in $keep)"; return 1; }
+import re, sys
+n = {m[1]: int(m[2]) for m in re.finditer(r"topic (\S+) \(msg_id \d+\): (\d+) messages", open(sys.argv[1]).read())}
+steps = n["windhover_plant_step"]
+assert steps >= 4790, n
+assert n["windhover_plant_body_rate"] == steps and n["windhover_plant_esc"] == steps, n
+assert n["windhover_plant_timing"] == steps - 1, n  # every loop turn; the first row is the state before any
+assert n["windhover_plant_esc_status"] >= 4 * 4790, n  # four per flown step (lockstep: every step)
+print("plant_log.ulg topics:", n)
+PY
   # The flight's logged inputs fed back through this build's flight loop reproduce every logged
   # output bit for bit (docs/ulog.md, "Replay").
   "$build/tools/replay/windhover-replay" "$keep/fc_log.ulg" ||
@@ -542,7 +566,8 @@ PY
   *) echo "unknown case '$case'"; exit 2 ;;
 esac
 if [ -n "${WINDHOVER_SIL_KEEP:-}" ]; then
-  cp "$out/fc_log.csv" "$out/fc_log.ulg" "$WINDHOVER_SIL_KEEP/" || fail "cannot keep the controller's logs for the host's checks"
+  cp "$out/fc_log.csv" "$out/fc_log.ulg" "$out/plant_log.csv" "$out/plant_log.ulg" "$WINDHOVER_SIL_KEEP/" ||
+    fail "cannot keep the controller's and the plant's logs for the host's checks"
 fi
 echo "PASS: $case"
 rm -rf "$out"
