@@ -55,8 +55,9 @@ struct PlantOptions {
   int fc_node_id{10};
   std::optional<app::UniqueId> unique_id;  // --unique-id; unset: from the host (hal/linux/host_identity.hpp)
   bool lockstep{false};
-  // The ESC emulator's defaults (EscEmulatorConfig, which the parameter reference reads).
-  double esc_status_hz{static_cast<double>(EscEmulatorConfig{}.status_rate_hz)};  // per ESC, real time; lockstep: every step
+  // The ESC emulator's defaults (EscEmulatorConfig, which the parameter reference reads). The
+  // status rate is per ESC in real time; lockstep sends every step.
+  double esc_status_hz{static_cast<double>(EscEmulatorConfig{}.status_rate_hz)};
   double esc_timeout_ms{static_cast<double>(EscEmulatorConfig{}.command_timeout_us) / 1000.0};
   std::string log_file;
   std::string param_file;      // --param-file: the plant's parameters, loaded at start, SAVE writes them
@@ -85,7 +86,8 @@ std::string plant_usage() {
          std::to_string(EscEmulatorConfig{}.status_rate_hz) +
          ")\n"
          "  --esc-timeout-ms MS   a motor stops when no RawCommand came for this long (default " +
-         std::to_string(EscEmulatorConfig{}.command_timeout_us / 1000U) + ")\n"
+         std::to_string(EscEmulatorConfig{}.command_timeout_us / 1000U) +
+         ")\n"
          "  --fc-timeout-s S      lockstep: stop when the controller is silent this long (default 2)\n"
          "  --arm-timeout-s S     real time: stop when the controller has not armed after S s (default 60);\n"
          "                        until it arms the vehicle is held at its start point. Lockstep: how long\n"

@@ -158,15 +158,17 @@ std::unique_ptr<PlantUlog> PlantUlog::open(const std::string& path,
   };
   log->imu_topic_ = w.add_topic(
       "windhover_plant_imu", sensor_fields([](auto& s, auto& v) { hal::for_each_imu_field(s, v); }, hal::ImuSample{}));
-  log->baro_topic_ = w.add_topic(
-      "windhover_plant_baro", sensor_fields([](auto& s, auto& v) { hal::for_each_baro_field(s, v); }, hal::BaroSample{}));
+  log->baro_topic_ =
+      w.add_topic("windhover_plant_baro",
+                  sensor_fields([](auto& s, auto& v) { hal::for_each_baro_field(s, v); }, hal::BaroSample{}));
   log->mag_topic_ = w.add_topic(
       "windhover_plant_mag", sensor_fields([](auto& s, auto& v) { hal::for_each_mag_field(s, v); }, hal::MagSample{}));
-  log->gnss_topic_ = w.add_topic(
-      "windhover_plant_gnss", sensor_fields([](auto& s, auto& v) { hal::for_each_gnss_field(s, v); }, hal::GnssSample{}));
-  log->ext_topic_ = w.add_topic(
-      "windhover_plant_ext",
-      sensor_fields([](auto& s, auto& v) { hal::for_each_ext_field(s, v); }, hal::ExtPositionSample{}));
+  log->gnss_topic_ =
+      w.add_topic("windhover_plant_gnss",
+                  sensor_fields([](auto& s, auto& v) { hal::for_each_gnss_field(s, v); }, hal::GnssSample{}));
+  log->ext_topic_ =
+      w.add_topic("windhover_plant_ext",
+                  sensor_fields([](auto& s, auto& v) { hal::for_each_ext_field(s, v); }, hal::ExtPositionSample{}));
   ok = w.begin_data() && ok;  // every format above: the specification ends the definitions here
   const bool topics = log->step_topic_ >= 0 && log->rate_topic_ >= 0 && log->esc_topic_ >= 0 &&
                       log->status_topic_ >= 0 && log->timing_topic_ >= 0 && log->imu_topic_ >= 0 &&

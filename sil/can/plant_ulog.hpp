@@ -47,7 +47,8 @@ struct PlantRow {
   std::array<double, 4> throttle{};     // the ESCs' throttle this step flew on
 };
 
-[[nodiscard]] inline PlantRow plant_row(std::uint32_t seq, const PlantHarness& h, const std::array<double, 4>& throttle) {
+[[nodiscard]] inline PlantRow plant_row(std::uint32_t seq, const PlantHarness& h,
+                                        const std::array<double, 4>& throttle) {
   return PlantRow{seq, h.state(), h.applied_wrench(), h.true_disturbance(), throttle};
 }
 
@@ -55,11 +56,10 @@ struct PlantRow {
 // std::uint32_t, PlantSeconds or double.
 template <typename Visitor>
 void for_each_plant_column(const PlantRow& r, Visitor&& v) {
-  static constexpr std::array<std::array<const char*, 3>, 4> kState{
-      {{"x_m", "y_m", "z_m"},
-       {"vx_m_s", "vy_m_s", "vz_m_s"},
-       {"roll_rad", "pitch_rad", "yaw_rad"},
-       {"droll_rad_s", "dpitch_rad_s", "dyaw_rad_s"}}};
+  static constexpr std::array<std::array<const char*, 3>, 4> kState{{{"x_m", "y_m", "z_m"},
+                                                                     {"vx_m_s", "vy_m_s", "vz_m_s"},
+                                                                     {"roll_rad", "pitch_rad", "yaw_rad"},
+                                                                     {"droll_rad_s", "dpitch_rad_s", "dyaw_rad_s"}}};
   static constexpr std::array<const char*, 4> kWrench{"U1_Nm", "U2_Nm", "U3_Nm", "U4_N"};
   static constexpr std::array<const char*, 6> kF{"F1_Nm", "F2_Nm", "F3_Nm", "F4_N", "F5_N", "F6_N"};
   static constexpr std::array<const char*, 4> kOmega{"omega1", "omega2", "omega3", "omega4"};
@@ -106,11 +106,15 @@ class PlantUlog {
   // The step's wall time: waiting for its command (lockstep) or its deadline, and the step itself.
   void timing(std::uint64_t t_us, std::uint64_t wait_ns, std::uint64_t step_ns, bool held);
   // The sensor samples sent, stamped with their own timestamp_us.
-  void sample(const hal::ImuSample& s) { sensor(imu_topic_, s, [](auto& x, auto& v) { hal::for_each_imu_field(x, v); }); }
+  void sample(const hal::ImuSample& s) {
+    sensor(imu_topic_, s, [](auto& x, auto& v) { hal::for_each_imu_field(x, v); });
+  }
   void sample(const hal::BaroSample& s) {
     sensor(baro_topic_, s, [](auto& x, auto& v) { hal::for_each_baro_field(x, v); });
   }
-  void sample(const hal::MagSample& s) { sensor(mag_topic_, s, [](auto& x, auto& v) { hal::for_each_mag_field(x, v); }); }
+  void sample(const hal::MagSample& s) {
+    sensor(mag_topic_, s, [](auto& x, auto& v) { hal::for_each_mag_field(x, v); });
+  }
   void sample(const hal::GnssSample& s) {
     sensor(gnss_topic_, s, [](auto& x, auto& v) { hal::for_each_gnss_field(x, v); });
   }

@@ -29,7 +29,7 @@ host_checks() {  # KEEP_DIR
   # the CSV byte for byte, and every flown step sent four esc.Status.
   WINDHOVER_NPM_PREFIX=$reader node "$root/tests/log/check_ulog.mjs" "$keep/plant_log.ulg" windhover_plant_step \
     "$keep/plant_log.csv" --time-column none --digits 9 --info sys_toolchain=windhover-plant --info clock=lockstep \
-    --info scenario=hover --param esc.status_rate_hz=50 --min-params 40 ||
+    --info scenario=hover --param esc.status_rate_hz=50 --min-params 48 ||
     { echo "FAIL: the plant's plant_log.ulg does not read back as its plant_log.csv (files kept in $keep)"; return 1; }
   "$root/tools/ulog/ulog2csv" "$keep/plant_log.ulg" --topic windhover_plant_step --out "$keep/plant_from_ulog.csv" &&
     cmp "$keep/plant_log.csv" "$keep/plant_from_ulog.csv" ||
@@ -144,6 +144,18 @@ PY
     done
     imu=$(grep -c " ahrs.RawIMU tid=" "$out/decoded.txt")
     [ "$imu" -ge 4000 ] || fail "RawIMU: $imu transfers for 4000 flown steps (one per plant step)"
+    # The plant's ULog file has every sensor sample it sent (docs/ulog.md, "The plant's file"): one
+    # IMU sample per loop turn, the others at their rates.
+    "$root/tools/ulog/ulog2csv" "$out/plant_log.ulg" --list >"$out/plant_topics.txt" || fail "ulog2csv plant_log.ulg"
+    $py - "$out/plant_topics.txt" "$imu" <<'PY' || fail "the plant's sensor topics"
+import re, sys
+n = {m[1]: int(m[2]) for m in re.finditer(r"topic (\S+) \(msg_id \d+\): (\d+) messages", open(sys.argv[1]).read())}
+assert n["windhover_plant_imu"] == n["windhover_plant_timing"], n
+assert n["windhover_plant_imu"] >= int(sys.argv[2]), n  # at least what windhover-candump decoded
+for t in ("baro", "mag", "ext"):
+    assert n[f"windhover_plant_{t}"] >= 400, n
+print("plant_log.ulg sensor topics:", {k: v for k, v in n.items() if k.split("_")[-1] in ("imu", "baro", "mag", "gnss", "ext")})
+PY
     ;;
   estimate-outdoor)
     # Outdoors on the estimate (GNSS Fix2 at 10 Hz, 110 ms late, with its wandering error): the
