@@ -413,7 +413,7 @@ std::FILE* open_log(const std::string& path, bool& failed) {
 
 // --log FILE.csv: FILE.ulg beside it (plant_ulog.hpp). Not being able to create it ends nothing:
 // the CSV is the log of record, and the message says what is missing.
-std::unique_ptr<PlantUlog> open_plant_ulog(const PlantOptions& o, const RunConfig& cfg, const PlantParamTable& params) {
+std::unique_ptr<PlantUlog> open_ulog(const PlantOptions& o, const RunConfig& cfg, const PlantParamTable& params) {
   if (o.log_file.empty()) return nullptr;
   const std::vector<std::pair<std::string, std::string>> info{
       {"sys_name", "Windhover"},
@@ -429,21 +429,7 @@ std::unique_ptr<PlantUlog> open_plant_ulog(const PlantOptions& o, const RunConfi
       {"fc_node_id", std::to_string(o.fc_node_id)},
       {"clock", o.lockstep ? "lockstep" : "monotonic"},
       {"ground", o.ground ? "flat" : "none"}};
-  std::string error;
-  std::unique_ptr<PlantUlog> log = PlantUlog::open(plant_ulog_path(o.log_file), info, params, error);
-  if (!log) std::fprintf(stderr, "windhover-plant: no ULog file: %s\n", error.c_str());
-  return log;
-}
-
-void close_plant_ulog(PlantUlog* log) {
-  if (log == nullptr) return;
-  std::string error;
-  if (!log->close(error)) std::fprintf(stderr, "windhover-plant: the ULog file is incomplete: %s\n", error.c_str());
-  const hal::posix::UlogSinkCounters c = log->sink_counters();
-  if (c.dropped_messages > 0) {
-    std::fprintf(stderr, "windhover-plant: the ULog file lost %llu messages in %llu gaps (the disk did not keep up)\n",
-                 static_cast<unsigned long long>(c.dropped_messages), static_cast<unsigned long long>(c.dropouts));
-  }
+  return open_plant_ulog(o.log_file, info, params);
 }
 
 // One flight: the plant stepped by the controller's commands, lockstep or on the wall clock.
@@ -789,7 +775,7 @@ int main(int argc, char** argv) {
                unique_id.source.c_str());
 
   Flight flight(o, cfg, can, *node, vehicle, params, param_server, log);
-  const std::unique_ptr<PlantUlog> ulog = open_plant_ulog(o, cfg, params);
+  const std::unique_ptr<PlantUlog> ulog = open_ulog(o, cfg, params);
   flight.attach_ulog(ulog.get());
   flight.run();
   if (log != nullptr) {

@@ -118,6 +118,26 @@ std::string plant_ulog_path(const std::string& csv) {
   return csv + ".ulg";
 }
 
+std::unique_ptr<PlantUlog> open_plant_ulog(const std::string& csv,
+                                           const std::vector<std::pair<std::string, std::string>>& info,
+                                           const PlantParamTable& params) {
+  std::string error;
+  std::unique_ptr<PlantUlog> log = PlantUlog::open(plant_ulog_path(csv), info, params, error);
+  if (!log) std::fprintf(stderr, "windhover-plant: no ULog file: %s\n", error.c_str());
+  return log;
+}
+
+void close_plant_ulog(PlantUlog* log) {
+  if (log == nullptr) return;
+  std::string error;
+  if (!log->close(error)) std::fprintf(stderr, "windhover-plant: the ULog file is incomplete: %s\n", error.c_str());
+  const hal::posix::UlogSinkCounters c = log->sink_counters();
+  if (c.dropped_messages > 0) {
+    std::fprintf(stderr, "windhover-plant: the ULog file lost %llu messages in %llu gaps (the disk did not keep up)\n",
+                 static_cast<unsigned long long>(c.dropped_messages), static_cast<unsigned long long>(c.dropouts));
+  }
+}
+
 std::unique_ptr<PlantUlog> PlantUlog::open(const std::string& path,
                                            const std::vector<std::pair<std::string, std::string>>& info,
                                            const PlantParamTable& params, std::string& error) {

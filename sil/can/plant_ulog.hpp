@@ -86,6 +86,15 @@ void write_plant_csv_row(std::FILE* f, const PlantRow& row);
 // windhover-fc's).
 [[nodiscard]] std::string plant_ulog_path(const std::string& csv);
 
+class PlantUlog;
+// windhover-plant's file beside `csv` (plant_ulog_path()). Not being able to create it ends
+// nothing: the CSV is the log of record; nullptr, and stderr says why.
+[[nodiscard]] std::unique_ptr<PlantUlog> open_plant_ulog(const std::string& csv,
+                                                         const std::vector<std::pair<std::string, std::string>>& info,
+                                                         const PlantParamTable& params);
+// Drains and closes it (nullptr: nothing), and says on stderr what it lost, if anything.
+void close_plant_ulog(PlantUlog* log);
+
 class PlantUlog {
  public:
   // 1 MiB: over 2 s of the topics at 400 Hz with the estimate source's sensors (some 400 bytes a
