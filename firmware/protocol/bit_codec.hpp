@@ -62,11 +62,16 @@ enum class CastMode : std::uint8_t {
   return bits;
 }
 
+/// Whether the last dynamic array of a top-level type is tail-optimised (no length prefix). It is
+/// on classic CAN and off on CAN FD (docs/dronecan.md "Tail array optimisation", docs/canfd.md).
+enum class TailArrays : std::uint8_t { kOptimised, kPrefixed };
+
 /// Serialises DSDL fields into `buffer`. Bits not yet written are left as they were, so callers
 /// use `byte_count()` bytes; the last partial byte is zero-padded (spec 3.5: padding is zero).
 class BitWriter {
  public:
-  explicit BitWriter(std::span<std::uint8_t> buffer) noexcept : buffer_(buffer) {}
+  explicit BitWriter(std::span<std::uint8_t> buffer, TailArrays tail_arrays = TailArrays::kOptimised) noexcept
+      : buffer_(buffer), tail_arrays_(tail_arrays) {}
 
   /// uintN (N = 1..64). Saturated: values above 2^N - 1 become 2^N - 1. Truncated: low N bits.
   void write_unsigned(std::uint64_t value, unsigned bit_length, CastMode cast = CastMode::kSaturated) noexcept;
@@ -85,6 +90,7 @@ class BitWriter {
   [[nodiscard]] std::size_t bit_count() const noexcept { return bit_offset_; }
   /// Bytes used so far (the last one zero-padded).
   [[nodiscard]] std::size_t byte_count() const noexcept { return (bit_offset_ + 7U) / 8U; }
+  [[nodiscard]] TailArrays tail_arrays() const noexcept { return tail_arrays_; }
   [[nodiscard]] bool ok() const noexcept { return error_ == CodecError::kNone; }
   [[nodiscard]] CodecError error() const noexcept { return error_; }
   /// Records a codec-level failure found by the caller (e.g. a union tag naming no field); sticky
@@ -103,6 +109,7 @@ class BitWriter {
   bool reserve(std::size_t bit_length) noexcept;
 
   std::span<std::uint8_t> buffer_;
+  TailArrays tail_arrays_;
   std::size_t bit_offset_{0U};
   CodecError error_{CodecError::kNone};
 };
@@ -110,7 +117,8 @@ class BitWriter {
 /// Deserialises DSDL fields from a received payload. Reading past its end sets kTruncated.
 class BitReader {
  public:
-  explicit BitReader(std::span<const std::uint8_t> payload) noexcept : payload_(payload) {}
+  explicit BitReader(std::span<const std::uint8_t> payload, TailArrays tail_arrays = TailArrays::kOptimised) noexcept
+      : payload_(payload), tail_arrays_(tail_arrays) {}
 
   [[nodiscard]] std::uint64_t read_unsigned(unsigned bit_length) noexcept;
   /// intN, sign-extended to 64 bits.
@@ -125,6 +133,7 @@ class BitReader {
   /// Bits left in the payload (what a tail-optimised array gets its length from).
   [[nodiscard]] std::size_t remaining_bits() const noexcept { return payload_.size() * 8U - bit_offset_; }
   [[nodiscard]] std::size_t bit_offset() const noexcept { return bit_offset_; }
+  [[nodiscard]] TailArrays tail_arrays() const noexcept { return tail_arrays_; }
   [[nodiscard]] bool ok() const noexcept { return error_ == CodecError::kNone; }
   [[nodiscard]] CodecError error() const noexcept { return error_; }
   /// Records a codec-level failure found by the caller (e.g. an array too long); sticky like the
@@ -140,6 +149,7 @@ class BitReader {
   std::uint8_t read_piece(unsigned count) noexcept;
 
   std::span<const std::uint8_t> payload_;
+  TailArrays tail_arrays_;
   std::size_t bit_offset_{0U};
   CodecError error_{CodecError::kNone};
 };

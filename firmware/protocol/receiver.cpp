@@ -35,6 +35,7 @@ RxResult ReceiverCore::deliver(const detail::RxSession& header, std::uint64_t ti
   transfer.transfer_id = header.transfer_id;
   transfer.timestamp_us = timestamp_us;
   transfer.payload = payload;
+  transfer.format = header.format;
   return RxResult{RxStatus::kDelivered, RxError::kNone, transfer};
 }
 
@@ -136,8 +137,36 @@ std::size_t ReceiverCore::expire(std::uint64_t now_us) noexcept {
   return expired;
 }
 
+namespace {
+
+// A DroneCAN frame's length: 1..8 bytes classic, a valid FD length up to the build's frame size
+// on FD (hal/can_frame.hpp).
+bool valid_length(const hal::CanFrame& frame) noexcept {
+  if (frame.dlc == 0U) {
+    return false;
+  }
+  if (!frame.fd) {
+    return frame.dlc <= hal::kClassicMaxDataBytes;
+  }
+  return frame.dlc <= hal::CanFrame::kMaxDataBytes && hal::is_valid_fd_length(frame.dlc);
+}
+
+}  // namespace
+
+ReceiverCore::Kept ReceiverCore::keep_unpadded(const FrameData& data, std::size_t room) noexcept {
+  if (data.min_payload_bytes > room) {
+    return {RxError::kPayloadTooLong, 0U};
+  }
+  const std::size_t kept = std::min(data.bytes.size(), room);
+  const std::span<const std::uint8_t> padding = data.bytes.subspan(kept);
+  if (std::any_of(padding.begin(), padding.end(), [](std::uint8_t byte) { return byte != 0U; })) {
+    return {RxError::kBadPadding, 0U};
+  }
+  return {RxError::kNone, kept};
+}
+
 RxResult ReceiverCore::receive(const hal::CanFrame& frame, std::uint64_t now_us) noexcept {
-  if (!frame.extended || frame.dlc == 0U || frame.dlc > hal::CanFrame::kMaxDataBytes) {
+  if (!frame.extended || !valid_length(frame)) {
     return reject(RxError::kMalformedFrame);
   }
   const std::optional<CanId> id = parse_can_id(frame.id);
@@ -145,9 +174,18 @@ RxResult ReceiverCore::receive(const hal::CanFrame& frame, std::uint64_t now_us)
     return reject(RxError::kMalformedFrame);
   }
   const TailByte tail = TailByte::decode(frame.data[frame.dlc - 1U]);
-  const std::span<const std::uint8_t> data(frame.data.data(), frame.dlc - 1U);
+  const std::size_t content_bytes = frame.dlc - 1U;
+  // An FD end frame above 8 bytes was padded from more than the valid length below its own; the
+  // other frames of a transfer are not padded.
+  const bool padded = frame.fd && tail.end_of_transfer && frame.dlc > hal::kClassicMaxDataBytes;
+  const std::size_t min_payload_bytes = padded ? hal::fd_length_below(frame.dlc) : content_bytes;
+  const FrameData data{std::span<const std::uint8_t>(frame.data.data(), content_bytes), min_payload_bytes,
+                       frame.fd ? FrameFormat::kFd : FrameFormat::kClassic};
   if (id->anonymous() && !(tail.start_of_transfer && tail.end_of_transfer)) {
     return reject(RxError::kMalformedFrame);  // anonymous transfers are single-frame (4.2.1)
+  }
+  if (frame.fd && !tail.end_of_transfer && frame.dlc != hal::kFdMaxDataBytes) {
+    return reject(RxError::kMalformedFrame);  // FD senders pad only the last frame of a transfer
   }
   if (!config_.source_filter.allows(id->source_node_id)) {
     return reject(RxError::kSourceNotAllowed);
@@ -170,21 +208,22 @@ RxResult ReceiverCore::receive(const hal::CanFrame& frame, std::uint64_t now_us)
 }
 
 RxResult ReceiverCore::receive_single_frame(const CanId& id, const TailByte& tail, const AcceptedType& type,
-                                            std::span<const std::uint8_t> data, std::uint64_t now_us) noexcept {
+                                            const FrameData& data, std::uint64_t now_us) noexcept {
   if (tail.toggle) {
     return reject(RxError::kBadToggle);
   }
-  if (data.size() > type.max_payload_bytes) {
-    return reject(RxError::kPayloadTooLong);
+  const Kept kept = keep_unpadded(data, type.max_payload_bytes);
+  if (kept.error != RxError::kNone) {
+    return reject(kept.error);
   }
-  if (data.size() < type.min_payload_bytes) {
+  if (data.bytes.size() < type.min_payload_bytes) {
     return reject(RxError::kPayloadTooShort);
   }
   const SessionKey key{id.kind, id.data_type_id, id.source_node_id, id.destination_node_id};
   if (detail::RxSession* session = find_session(key); session != nullptr && session->in_progress) {
     abandon_partial(*session, now_us);  // the sender has moved on to a new transfer
   }
-  std::copy(data.begin(), data.end(), single_frame_payload_.begin());
+  std::copy_n(data.bytes.begin(), kept.bytes, single_frame_payload_.begin());
   detail::RxSession header;
   header.kind = id.kind;
   header.data_type_id = id.data_type_id;
@@ -192,15 +231,16 @@ RxResult ReceiverCore::receive_single_frame(const CanId& id, const TailByte& tai
   header.destination_node_id = id.destination_node_id;
   header.priority = id.priority;
   header.transfer_id = tail.transfer_id;
-  return deliver(header, now_us, std::span<const std::uint8_t>(single_frame_payload_.data(), data.size()));
+  header.format = data.format;
+  return deliver(header, now_us, std::span<const std::uint8_t>(single_frame_payload_.data(), kept.bytes));
 }
 
 RxResult ReceiverCore::receive_start(const CanId& id, const TailByte& tail, const AcceptedType& type,
-                                     std::span<const std::uint8_t> data, std::uint64_t now_us) noexcept {
+                                     const FrameData& data, std::uint64_t now_us) noexcept {
   if (tail.toggle) {
     return reject(RxError::kBadToggle);
   }
-  if (data.size() < kTransferCrcBytes) {
+  if (data.bytes.size() < kTransferCrcBytes) {
     return reject(RxError::kMalformedFrame);  // a multi-frame start carries the CRC
   }
   const SessionKey key{id.kind, id.data_type_id, id.source_node_id, id.destination_node_id};
@@ -218,7 +258,7 @@ RxResult ReceiverCore::receive_start(const CanId& id, const TailByte& tail, cons
       !timed_out(session->previous_start_us, now_us)) {
     return reject(RxError::kDuplicateTransfer);
   }
-  const std::span<const std::uint8_t> payload = data.subspan(kTransferCrcBytes);
+  const std::span<const std::uint8_t> payload = data.bytes.subspan(kTransferCrcBytes);
   const auto max_bytes =
       static_cast<std::uint16_t>(std::min<std::size_t>(type.max_payload_bytes, session_capacity_bytes_));
   if (payload.size() > max_bytes) {
@@ -226,19 +266,20 @@ RxResult ReceiverCore::receive_start(const CanId& id, const TailByte& tail, cons
   }
   session->in_progress = true;
   session->next_toggle = true;
+  session->format = data.format;
   session->priority = id.priority;
   session->transfer_id = tail.transfer_id;
   session->start_us = now_us;
   session->min_payload_bytes = type.min_payload_bytes;
   session->max_payload_bytes = max_bytes;
-  session->expected_crc = static_cast<std::uint16_t>(data[0] | (data[1] << 8U));  // little-endian
+  session->expected_crc = static_cast<std::uint16_t>(data.bytes[0] | (data.bytes[1] << 8U));  // little-endian
   session->running_crc = crc16_add(transfer_crc_seed(type.signature), payload);
   session->payload_bytes = static_cast<std::uint16_t>(payload.size());
   std::copy(payload.begin(), payload.end(), buffer_of(*session).begin());
   return RxResult{RxStatus::kInProgress, RxError::kNone, RxTransfer{}};
 }
 
-RxResult ReceiverCore::receive_continuation(const CanId& id, const TailByte& tail, std::span<const std::uint8_t> data,
+RxResult ReceiverCore::receive_continuation(const CanId& id, const TailByte& tail, const FrameData& data,
                                             std::uint64_t now_us) noexcept {
   const SessionKey key{id.kind, id.data_type_id, id.source_node_id, id.destination_node_id};
   detail::RxSession* session = find_session(key);
@@ -252,16 +293,21 @@ RxResult ReceiverCore::receive_continuation(const CanId& id, const TailByte& tai
   if (tail.transfer_id != session->transfer_id) {
     return reject(RxError::kWrongTransferId);  // a stray frame; the transfer goes on
   }
+  if (data.format != session->format) {
+    return reject(RxError::kMalformedFrame);  // a classic frame in an FD transfer or back; it goes on
+  }
   if (tail.toggle != session->next_toggle) {
     return reject(RxError::kBadToggle);  // a duplicated frame; the transfer goes on
   }
-  if (session->payload_bytes + data.size() > session->max_payload_bytes) {
+  // Only an FD end frame can carry padding beyond the type's maximum; elsewhere every byte counts.
+  const Kept kept = keep_unpadded(data, session->max_payload_bytes - session->payload_bytes);
+  if (kept.error != RxError::kNone) {
     session->in_progress = false;
-    return reject(RxError::kPayloadTooLong);
+    return reject(kept.error);
   }
-  std::copy(data.begin(), data.end(), buffer_of(*session).begin() + session->payload_bytes);
-  session->payload_bytes = static_cast<std::uint16_t>(session->payload_bytes + data.size());
-  session->running_crc = crc16_add(session->running_crc, data);
+  std::copy_n(data.bytes.begin(), kept.bytes, buffer_of(*session).begin() + session->payload_bytes);
+  session->payload_bytes = static_cast<std::uint16_t>(session->payload_bytes + kept.bytes);
+  session->running_crc = crc16_add(session->running_crc, data.bytes);  // padding included (docs/canfd.md)
   session->next_toggle = !session->next_toggle;
   session->last_activity_us = now_us;
   if (!tail.end_of_transfer) {

@@ -7,7 +7,16 @@
 // read: every call gets `now_us` (monotonic microseconds; the frame's receive time).
 //
 // Rules (each rejection increments exactly one counter, see RxError):
-//  * Only extended 29-bit frames with 1..8 data bytes are DroneCAN frames (kMalformedFrame).
+//  * Only extended 29-bit frames with 1..8 data bytes (CAN FD: a valid FD length of 1..64) are
+//    DroneCAN frames (kMalformedFrame). Classic and FD frames are both accepted, but one transfer
+//    is all classic or all FD (a continuation of the other kind is kMalformedFrame).
+//  * CAN FD (docs/canfd.md "Wire rules"): every frame of a multi-frame transfer but the last is
+//    64 bytes (a shorter one is kMalformedFrame). A frame longer than 8 bytes may end in zero
+//    padding before its tail byte; the padding a frame can carry is what lies above the valid FD
+//    length below its own. A frame that would exceed the type's maximum even without that
+//    padding is kPayloadTooLong; bytes beyond the type's maximum that are not zero are
+//    kBadPadding. The delivered payload stops at the type's maximum (it may still end in padding
+//    below it: with tail array optimisation off on FD the codecs ignore it).
 //  * The first frame of every transfer, single-frame ones included, must have toggle = 0
 //    (spec 4.2.2). This is pydronecan's rule; libcanard delivers a single frame before it looks
 //    at the toggle. Conformant senders (libcanard, pydronecan, this library) always send 0, so
@@ -88,10 +97,11 @@ enum class RxError : std::uint8_t {
                        // multi-frame anonymous transfer
   kNoFreeSession,      // every session slot holds a live partial transfer
   kSourceNotAllowed,   // source node not in the caller's allow list
-  kNotForThisNode      // service transfer addressed to another node
+  kNotForThisNode,     // service transfer addressed to another node
+  kBadPadding          // CAN FD: non-zero bytes where only padding can be
 };
 
-inline constexpr std::size_t kRxErrorKindCount = 13U;  // all RxError values except kNone
+inline constexpr std::size_t kRxErrorKindCount = 14U;  // all RxError values except kNone
 
 /// Every rejection kind, in counter order (for reports).
 inline constexpr std::array<RxError, kRxErrorKindCount> kAllRxErrors{
@@ -99,7 +109,7 @@ inline constexpr std::array<RxError, kRxErrorKindCount> kAllRxErrors{
     RxError::kWrongTransferId, RxError::kDuplicateTransfer, RxError::kPayloadTooLong,
     RxError::kPayloadTooShort, RxError::kTimedOut,          RxError::kUnacceptedType,
     RxError::kMalformedFrame,  RxError::kNoFreeSession,     RxError::kSourceNotAllowed,
-    RxError::kNotForThisNode};
+    RxError::kNotForThisNode,  RxError::kBadPadding};
 
 /// Stable snake_case name of a rejection kind (the candump tool prints these).
 [[nodiscard]] constexpr const char* rx_error_name(RxError error) noexcept {
@@ -132,6 +142,8 @@ inline constexpr std::array<RxError, kRxErrorKindCount> kAllRxErrors{
       return "source_not_allowed";
     case RxError::kNotForThisNode:
       return "not_for_this_node";
+    case RxError::kBadPadding:
+      return "bad_padding";
   }
   return "unknown";
 }
@@ -214,6 +226,7 @@ struct RxTransfer {
   std::uint8_t transfer_id{0};
   std::uint64_t timestamp_us{0};  // now_us of the transfer's first frame
   std::span<const std::uint8_t> payload{};
+  FrameFormat format{FrameFormat::kClassic};  // decode with tail_arrays_for(format)
 
   [[nodiscard]] constexpr bool anonymous() const noexcept {
     return kind == TransferKind::kMessage && source_node_id == kAnonymousNodeId;
@@ -240,6 +253,7 @@ struct RxSession {
   bool in_progress{false};
   bool has_previous{false};  // previous_* describe the last transfer delivered on this session
   bool next_toggle{false};
+  FrameFormat format{FrameFormat::kClassic};
   TransferKind kind{TransferKind::kMessage};
   std::uint16_t data_type_id{0};
   std::uint8_t source_node_id{0};
@@ -295,18 +309,33 @@ class ReceiverCore {
   void abandon_partial(detail::RxSession& session, std::uint64_t now_us) noexcept;
   [[nodiscard]] std::span<std::uint8_t> buffer_of(const detail::RxSession& session) noexcept;
 
-  RxResult receive_single_frame(const CanId& id, const TailByte& tail, const AcceptedType& type,
-                                std::span<const std::uint8_t> data, std::uint64_t now_us) noexcept;
-  RxResult receive_start(const CanId& id, const TailByte& tail, const AcceptedType& type,
-                         std::span<const std::uint8_t> data, std::uint64_t now_us) noexcept;
-  RxResult receive_continuation(const CanId& id, const TailByte& tail, std::span<const std::uint8_t> data,
+  // What a received frame carries besides its identifier: the bytes before the tail byte, how
+  // many of them are at least payload (the rest may be FD padding), and its format.
+  struct FrameData {
+    std::span<const std::uint8_t> bytes;
+    std::size_t min_payload_bytes;
+    FrameFormat format;
+  };
+  // Of a frame's `data` that may end in padding, how much to keep when `room` payload bytes are
+  // left: kNone and the count, or the rejection (too long even unpadded; non-zero padding).
+  struct Kept {
+    RxError error;
+    std::size_t bytes;
+  };
+  [[nodiscard]] static Kept keep_unpadded(const FrameData& data, std::size_t room) noexcept;
+
+  RxResult receive_single_frame(const CanId& id, const TailByte& tail, const AcceptedType& type, const FrameData& data,
+                                std::uint64_t now_us) noexcept;
+  RxResult receive_start(const CanId& id, const TailByte& tail, const AcceptedType& type, const FrameData& data,
+                         std::uint64_t now_us) noexcept;
+  RxResult receive_continuation(const CanId& id, const TailByte& tail, const FrameData& data,
                                 std::uint64_t now_us) noexcept;
 
   ReceiverConfig config_;
   std::span<detail::RxSession> sessions_;
   std::span<std::uint8_t> buffers_;
   std::size_t session_capacity_bytes_;
-  std::array<std::uint8_t, kFramePayloadBytes> single_frame_payload_{};
+  std::array<std::uint8_t, hal::CanFrame::kMaxDataBytes - 1U> single_frame_payload_{};
   RxCounters counters_{};
 };
 

@@ -7,6 +7,12 @@
 //  * A longer payload is split over ceil((payload + 2) / 7) frames; the first two bytes are the
 //    transfer CRC (CRC-16-CCITT-FALSE seeded with the signature, then run over the payload),
 //    little-endian, so frame 0 carries CRC + 5 payload bytes. All frames but the last are full.
+//  * On CAN FD (docs/canfd.md "Wire rules", as libcanard's v0 FD support sends it): a frame holds
+//    63 bytes + tail byte, so a payload of at most 63 bytes is one frame and a longer one takes
+//    ceil((payload + 2) / 63) frames of 64 bytes but the last. A frame whose length is not a valid
+//    FD length (0..8, 12, 16, 20, 24, 32, 48, 64) is padded with zero bytes placed before the tail
+//    byte, and the transfer CRC of a multi-frame transfer runs over the last frame's padding too.
+//    Tail array optimisation is off on FD (message codecs take TailArrays::kPrefixed).
 #pragma once
 
 #include <array>
@@ -15,12 +21,14 @@
 #include <optional>
 #include <span>
 
+#include "firmware/protocol/bit_codec.hpp"
 #include "firmware/protocol/can_id.hpp"
 #include "hal/can_frame.hpp"
 
 namespace windhover::dronecan {
 
-inline constexpr std::size_t kFramePayloadBytes = 7U;   // classic CAN: 8 data bytes - tail byte
+inline constexpr std::size_t kFramePayloadBytes = 7U;     // classic CAN: 8 data bytes - tail byte
+inline constexpr std::size_t kFdFramePayloadBytes = 63U;  // CAN FD: 64 data bytes - tail byte
 inline constexpr std::uint8_t kTransferIdMask = 0x1FU;  // 5-bit transfer id, wraps 31 -> 0
 inline constexpr std::size_t kTransferCrcBytes = 2U;
 
@@ -47,12 +55,28 @@ struct TailByte {
   return static_cast<std::uint8_t>((transfer_id + 1U) & kTransferIdMask);
 }
 
-/// Number of classic CAN frames a payload of `payload_bytes` takes (docs/dronecan.md "Frame counts").
-[[nodiscard]] constexpr std::size_t frame_count_for_payload(std::size_t payload_bytes) noexcept {
-  if (payload_bytes <= kFramePayloadBytes) {
+/// Classic CAN or CAN FD frames: chosen per interface (docs/canfd.md).
+enum class FrameFormat : std::uint8_t { kClassic, kFd };
+
+/// Payload bytes one frame of `format` carries besides its tail byte.
+[[nodiscard]] constexpr std::size_t frame_payload_bytes(FrameFormat format) noexcept {
+  return format == FrameFormat::kFd ? kFdFramePayloadBytes : kFramePayloadBytes;
+}
+
+/// Whether message codecs tail-optimise on `format` (classic only, docs/dronecan.md "TAO").
+[[nodiscard]] constexpr TailArrays tail_arrays_for(FrameFormat format) noexcept {
+  return format == FrameFormat::kFd ? TailArrays::kPrefixed : TailArrays::kOptimised;
+}
+
+/// Number of frames a payload of `payload_bytes` takes (docs/dronecan.md "Frame counts" for
+/// classic CAN; docs/canfd.md for FD).
+[[nodiscard]] constexpr std::size_t frame_count_for_payload(std::size_t payload_bytes,
+                                                            FrameFormat format = FrameFormat::kClassic) noexcept {
+  const std::size_t per_frame = frame_payload_bytes(format);
+  if (payload_bytes <= per_frame) {
     return 1U;
   }
-  return (payload_bytes + kTransferCrcBytes + kFramePayloadBytes - 1U) / kFramePayloadBytes;
+  return (payload_bytes + kTransferCrcBytes + per_frame - 1U) / per_frame;
 }
 
 /// One transfer to send. For anonymous messages set `source_node_id` to 0 and fill
@@ -67,6 +91,7 @@ struct TxTransfer {
   std::uint16_t discriminator{0};  // anonymous messages only
   std::uint8_t transfer_id{0};     // 0..31
   std::span<const std::uint8_t> payload{};
+  FrameFormat format{FrameFormat::kClassic};
 };
 
 enum class TxError : std::uint8_t {
@@ -75,7 +100,8 @@ enum class TxError : std::uint8_t {
   kInvalidTransferId,    // transfer id above 31
   kAnonymousMultiFrame,  // anonymous transfers must fit one frame (spec 4.2.1)
   kOutputTooSmall,       // fewer output frames than frame_count_for_payload()
-  kEncodeFailed          // make_message_frames(): the message did not serialise
+  kEncodeFailed,         // make_message_frames(): the message did not serialise
+  kFdNotSupported        // an FD transfer on a build whose frames hold 8 bytes (hal/can_frame.hpp)
 };
 
 struct TxResult {

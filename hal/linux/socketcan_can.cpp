@@ -60,6 +60,7 @@ CanOpenStatus classify_open_error(CanOpenStep step, int error_number) {
     case CanOpenStep::kInterfaceIndex:
     case CanOpenStep::kInterfaceType:
     case CanOpenStep::kInterfaceFlags:
+    case CanOpenStep::kInterfaceMtu:
       if (error_number == ENODEV || error_number == ENXIO) return CanOpenStatus::kNoSuchInterface;
       break;
     case CanOpenStep::kBind:
@@ -92,6 +93,8 @@ const char* to_string(CanOpenStatus status) {
       return "permission denied";
     case CanOpenStatus::kAlreadyOpen:
       return "already open";
+    case CanOpenStatus::kNotFdCapable:
+      return "interface is not CAN FD capable (its MTU is not 72)";
     case CanOpenStatus::kSystemError:
       return "system error";
   }
@@ -110,6 +113,8 @@ const char* to_string(CanOpenStep step) {
       return "ioctl(SIOCGIFHWADDR)";
     case CanOpenStep::kInterfaceFlags:
       return "ioctl(SIOCGIFFLAGS)";
+    case CanOpenStep::kInterfaceMtu:
+      return "ioctl(SIOCGIFMTU)";
     case CanOpenStep::kSocketOption:
       return "setsockopt";
     case CanOpenStep::kBind:
@@ -179,6 +184,15 @@ std::string describe(const CanOpenResult& result, std::string_view iface) {
     case CanOpenStatus::kAlreadyOpen:
       text += "close() this SocketCan before opening it again.";
       break;
+    case CanOpenStatus::kNotFdCapable:
+      if (looks_virtual(name)) {
+        text += "Make it CAN FD capable: sudo ip link set " + name + " mtu 72 (the interface may stay up).";
+      } else {
+        text += "Bring it up with a data bit rate and fd on, e.g.: sudo ip link set " + name +
+                " up type can bitrate 1000000 dbitrate 5000000 fd on.";
+      }
+      text += " Or run without --can-fd: every node on the bus must use the same frame format.";
+      break;
     case CanOpenStatus::kSystemError:
       text += "Check the interface with 'ip -details -statistics link show " + name +
               "' and the kernel log with 'sudo dmesg | tail'.";
@@ -228,6 +242,7 @@ SocketCan::~SocketCan() { close(); }
 
 SocketCan::SocketCan(SocketCan&& other) noexcept
     : fd_(std::exchange(other.fd_, -1)),
+      can_fd_(other.can_fd_),
       kernel_timestamps_(other.kernel_timestamps_),
       stamp_clock_(other.stamp_clock_),
       last_error_(other.last_error_),
@@ -240,6 +255,7 @@ SocketCan& SocketCan::operator=(SocketCan&& other) noexcept {
   if (this != &other) {
     close();
     fd_ = std::exchange(other.fd_, -1);
+    can_fd_ = other.can_fd_;
     kernel_timestamps_ = other.kernel_timestamps_;
     stamp_clock_ = other.stamp_clock_;
     last_error_ = other.last_error_;
@@ -289,15 +305,26 @@ CanOpenResult SocketCan::open(const char* iface, const SocketCanOptions& options
     ::close(fd);
     return {CanOpenStatus::kInterfaceDown, CanOpenStep::kInterfaceFlags, 0};
   }
+  if (options.can_fd) {
+    // An interface with the classic MTU (16) would refuse every FD frame at send time; say so now.
+    if (ioctl(fd, SIOCGIFMTU, &request) != 0) return fail(CanOpenStep::kInterfaceMtu, errno);
+    if (request.ifr_mtu != static_cast<int>(CANFD_MTU)) {
+      ::close(fd);
+      return {CanOpenStatus::kNotFdCapable, CanOpenStep::kInterfaceMtu, 0};
+    }
+  }
 
   if (!set_option(fd, SOL_CAN_RAW, CAN_RAW_LOOPBACK, options.loopback ? 1 : 0) ||
       !set_option(fd, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, options.receive_own_frames ? 1 : 0) ||
       !set_option(fd, SOL_SOCKET, SO_RXQ_OVFL, 1)) {
     return fail(CanOpenStep::kSocketOption, errno);
   }
-  // Let CAN FD frames in so that they are counted as malformed instead of vanishing unseen;
-  // kernels without CAN FD simply never deliver any.
-  (void)set_option(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, 1);
+  // Let CAN FD frames in: with options.can_fd they are delivered, else counted as malformed
+  // instead of vanishing unseen. Kernels without CAN FD simply never deliver any; an FD socket
+  // needs the option, so there its failure is an error.
+  if (!set_option(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, 1) && options.can_fd) {
+    return fail(CanOpenStep::kSocketOption, errno);
+  }
   if (options.receive_error_frames) {
     const can_err_mask_t mask = CAN_ERR_MASK;
     if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof mask) != 0) {
@@ -318,6 +345,7 @@ CanOpenResult SocketCan::open(const char* iface, const SocketCanOptions& options
   }
 
   fd_ = fd;
+  can_fd_ = options.can_fd;
   kernel_timestamps_ = stamps;
   stamp_clock_ = {};
   last_error_ = 0;
@@ -325,8 +353,32 @@ CanOpenResult SocketCan::open(const char* iface, const SocketCanOptions& options
   return {};
 }
 
+bool SocketCan::sendable(const CanFrame& frame) const {
+  if (!frame.extended || frame.id > CanFrame::kExtendedIdMask) {
+    return false;
+  }
+  if (!frame.fd) {
+    return frame.dlc <= kClassicMaxDataBytes;
+  }
+  return can_fd_ && frame.dlc <= kFdMaxDataBytes && is_valid_fd_length(frame.dlc);
+}
+
+namespace {
+
+// The frame as the kernel takes it: a canfd_frame, of which a classic frame uses the first
+// CAN_MTU bytes (struct can_frame has the same layout there). Returns the bytes to write.
+std::size_t to_raw(const CanFrame& frame, canfd_frame& raw) {
+  raw = canfd_frame{};
+  raw.can_id = frame.id | CAN_EFF_FLAG;
+  raw.len = frame.dlc;
+  std::memcpy(raw.data, frame.data.data(), frame.dlc);
+  return frame.fd ? CANFD_MTU : CAN_MTU;
+}
+
+}  // namespace
+
 bool SocketCan::send(const CanFrame& frame) {
-  if (!frame.extended || frame.id > CanFrame::kExtendedIdMask || frame.dlc > CanFrame::kMaxDataBytes) {
+  if (!sendable(frame)) {
     ++counters_.tx_invalid;
     return false;
   }
@@ -335,13 +387,10 @@ bool SocketCan::send(const CanFrame& frame) {
     last_error_ = EBADF;
     return false;
   }
-  can_frame raw{};
-  raw.can_id = frame.id | CAN_EFF_FLAG;
-  raw.len = frame.dlc;
-  std::memcpy(raw.data, frame.data.data(), frame.dlc);
-
-  const ssize_t written = ::send(fd_, &raw, sizeof raw, MSG_DONTWAIT);
-  if (written == static_cast<ssize_t>(sizeof raw)) {
+  canfd_frame raw{};
+  const std::size_t size = to_raw(frame, raw);
+  const ssize_t written = ::send(fd_, &raw, size, MSG_DONTWAIT);
+  if (written == static_cast<ssize_t>(size)) {
     ++counters_.tx_ok;
     return true;
   }
@@ -359,19 +408,16 @@ std::size_t SocketCan::send_batch(std::span<const CanFrame> frames) {
   constexpr std::size_t kBatch = 64;
   std::size_t queued = 0;
   while (queued < frames.size()) {
-    std::array<can_frame, kBatch> raw{};
+    std::array<canfd_frame, kBatch> raw{};
     std::array<iovec, kBatch> vectors{};
     std::array<mmsghdr, kBatch> messages{};
     std::size_t n = 0;
     for (; n < kBatch && queued + n < frames.size(); ++n) {
       const CanFrame& f = frames[queued + n];
-      if (!f.extended || f.id > CanFrame::kExtendedIdMask || f.dlc > CanFrame::kMaxDataBytes) {
+      if (!sendable(f)) {
         break;  // refused below, one by one, with its counter
       }
-      raw[n].can_id = f.id | CAN_EFF_FLAG;
-      raw[n].len = f.dlc;
-      std::memcpy(raw[n].data, f.data.data(), f.dlc);
-      vectors[n] = iovec{&raw[n], sizeof(can_frame)};
+      vectors[n] = iovec{&raw[n], to_raw(f, raw[n])};
       messages[n].msg_hdr.msg_iov = &vectors[n];
       messages[n].msg_hdr.msg_iovlen = 1;
     }
@@ -471,9 +517,12 @@ bool SocketCan::refill() {
         ++counters_.rx_bus_errors;
         continue;
       }
-      const bool malformed =
-          (message.msg_flags & MSG_TRUNC) != 0 || length != static_cast<ssize_t>(CAN_MTU) ||  // CAN FD or short
-          (r.can_id & CAN_RTR_FLAG) != 0 || (r.can_id & CAN_EFF_FLAG) == 0 || r.len > CanFrame::kMaxDataBytes;
+      // A classic frame is CAN_MTU bytes long; an FD one CANFD_MTU, taken only on an FD socket.
+      const bool fd = length == static_cast<ssize_t>(CANFD_MTU);
+      const bool malformed = (message.msg_flags & MSG_TRUNC) != 0 ||
+                             (length != static_cast<ssize_t>(CAN_MTU) && !(fd && can_fd_)) ||  // FD or short
+                             (r.can_id & CAN_RTR_FLAG) != 0 || (r.can_id & CAN_EFF_FLAG) == 0 ||
+                             r.len > (fd ? kFdMaxDataBytes : kClassicMaxDataBytes) || r.len > CanFrame::kMaxDataBytes;
       if (malformed) {
         ++counters_.rx_malformed;
         continue;
@@ -481,6 +530,7 @@ bool SocketCan::refill() {
       CanFrame& frame = rx_batch_[rx_count_++];
       frame.id = r.can_id & CAN_EFF_MASK;
       frame.extended = true;
+      frame.fd = fd;
       frame.dlc = r.len;
       frame.data = {};
       std::memcpy(frame.data.data(), r.data, r.len);

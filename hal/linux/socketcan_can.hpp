@@ -7,7 +7,11 @@
 // Nothing allocates after open() and nothing throws; failures are counted in counters().
 //
 // Frames that are not what the flight code speaks (standard 11-bit identifiers, remote
-// requests, CAN FD frames, bad lengths) are counted as malformed and dropped by receive().
+// requests, bad lengths, and CAN FD frames unless SocketCanOptions::can_fd) are counted as
+// malformed and dropped by receive(). With can_fd (CAN_RAW_FD_FRAMES, struct canfd_frame) the
+// socket sends FD frames (CanFrame::fd) and receives both kinds: a classic frame on the bus still
+// arrives as one (docs/canfd.md). open() then refuses an interface whose MTU is not CANFD_MTU
+// (72): `sudo ip link set vcan0 mtu 72` makes a vcan FD-capable.
 #pragma once
 
 #include <array>
@@ -31,6 +35,7 @@ enum class CanOpenStatus : std::uint8_t {
   kInterfaceDown,         ///< the CAN interface exists but is not up
   kPermissionDenied,      ///< EPERM / EACCES from the kernel or a security policy
   kAlreadyOpen,           ///< open() on a SocketCan that is open; close() it first
+  kNotFdCapable,          ///< SocketCanOptions::can_fd on an interface whose MTU is not 72
   kSystemError,           ///< any other failure; see CanOpenResult::error_number
 };
 
@@ -41,6 +46,7 @@ enum class CanOpenStep : std::uint8_t {
   kInterfaceIndex,  ///< ioctl(SIOCGIFINDEX)
   kInterfaceType,   ///< ioctl(SIOCGIFHWADDR)
   kInterfaceFlags,  ///< ioctl(SIOCGIFFLAGS)
+  kInterfaceMtu,    ///< ioctl(SIOCGIFMTU), for SocketCanOptions::can_fd
   kSocketOption,    ///< setsockopt()
   kBind,            ///< bind()
 };
@@ -103,13 +109,14 @@ struct SocketCanOptions {
   bool kernel_timestamps{true};      ///< SO_TIMESTAMPNS; else CLOCK_MONOTONIC when read
   int send_buffer_bytes{0};          ///< SO_SNDBUF, 0 = kernel default
   int receive_buffer_bytes{0};       ///< SO_RCVBUF, 0 = kernel default
+  bool can_fd{false};                ///< CAN_RAW_FD_FRAMES: send and receive CAN FD frames (MTU 72)
 };
 
 struct SocketCanCounters {
   std::uint64_t tx_ok{0};
   std::uint64_t tx_would_block{0};  ///< send buffer or device queue full (EAGAIN, ENOBUFS): dropped
   std::uint64_t tx_errors{0};       ///< other send failures (interface down, closed, ...): dropped
-  std::uint64_t tx_invalid{0};      ///< refused unsent: standard id, id above 29 bits, dlc > 8
+  std::uint64_t tx_invalid{0};      ///< refused unsent: standard id, id above 29 bits, bad length, FD when not open for FD
   std::uint64_t rx_ok{0};
   /// Frames the kernel dropped because this socket's receive queue was full, since open()
   /// (SO_RXQ_OVFL; updated with each frame read, so drops show with the next frame).
@@ -160,13 +167,18 @@ class SocketCan {
   /// The socket, for poll()/epoll; -1 when closed.
   [[nodiscard]] int fd() const { return fd_; }
   [[nodiscard]] const SocketCanCounters& counters() const { return counters_; }
+  /// Whether the socket was opened for CAN FD (SocketCanOptions::can_fd).
+  [[nodiscard]] bool can_fd() const { return can_fd_; }
   /// Whether receive timestamps come from the kernel (SO_TIMESTAMPNS accepted).
   [[nodiscard]] bool kernel_timestamps() const { return kernel_timestamps_; }
   /// errno of the last failed send or read, 0 if none since open().
   [[nodiscard]] int last_error() const { return last_error_; }
 
  private:
+  [[nodiscard]] bool sendable(const CanFrame& frame) const;
+
   int fd_{-1};
+  bool can_fd_{false};
   bool kernel_timestamps_{false};
   StampToMonotonic stamp_clock_{};
   int last_error_{0};

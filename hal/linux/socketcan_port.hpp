@@ -15,7 +15,9 @@ namespace windhover::hal::posix {
 // hal::CanPort over SocketCan (which counts in more detail than the contract asks).
 class SocketCanPort {
  public:
-  [[nodiscard]] CanOpenResult open(const char* iface) { return can_.open(iface); }
+  [[nodiscard]] CanOpenResult open(const char* iface, const SocketCanOptions& options = {}) {
+    return can_.open(iface, options);
+  }
   // While held (hold() .. flush()), send() queues frames and flush() hands them to the kernel in
   // one system call; otherwise each send() is one. A host-side optimization for the SIL plant,
   // which sends about twenty frames per step.

@@ -171,7 +171,7 @@ TEST(SocketCanClosed, InvalidFramesAreRefusedBeforeAnyIo) {
   CanFrame wide_id;
   wide_id.id = CanFrame::kExtendedIdMask + 1U;
   CanFrame long_frame;
-  long_frame.dlc = CanFrame::kMaxDataBytes + 1U;
+  long_frame.dlc = windhover::hal::kClassicMaxDataBytes + 1U;  // a classic frame of 9 bytes
   EXPECT_FALSE(can.send(standard));
   EXPECT_FALSE(can.send(wide_id));
   EXPECT_FALSE(can.send(long_frame));

@@ -180,7 +180,7 @@ int ping(const Config& config) {
   std::int64_t measured_start = 0;
   CanFrame ping;
   ping.id = config.ping_id;
-  ping.dlc = CanFrame::kMaxDataBytes;
+  ping.dlc = windhover::hal::kClassicMaxDataBytes;
   CanFrame echo;
 
   for (long i = 0; i < total; ++i) {

@@ -139,7 +139,7 @@ struct ElementWords {
   e.words[0] =
       frame.extended ? (fdcan::kElementXtd | fdcan::kElementExtendedId(frame.id)) : fdcan::kElementStandardId(frame.id);
   e.words[1] = fdcan::kTxT1Dlc(frame.dlc);
-  for (std::size_t i = 0; i < hal::CanFrame::kMaxDataBytes; ++i) {
+  for (std::size_t i = 0; i < hal::kClassicMaxDataBytes; ++i) {
     e.words[2 + i / 4] |= static_cast<std::uint32_t>(frame.data[i]) << (8U * (i % 4U));  // byte 0 lowest
   }
   return e;
@@ -161,7 +161,7 @@ enum class RxElementKind : std::uint8_t { kClassic, kRemote, kFd };
   out.id = out.extended ? fdcan::kElementExtendedId.get(r0) : fdcan::kElementStandardId.get(r0);
   const std::uint32_t dlc = fdcan::kRxR1Dlc.get(r1);
   out.dlc = static_cast<std::uint8_t>(dlc > 8U ? 8U : dlc);  // classic CAN: DLC 9..15 mean 8 bytes
-  for (std::size_t i = 0; i < hal::CanFrame::kMaxDataBytes; ++i) {
+  for (std::size_t i = 0; i < hal::kClassicMaxDataBytes; ++i) {
     out.data[i] = i < out.dlc ? static_cast<std::uint8_t>(words[2 + i / 4] >> (8U * (i % 4U))) : std::uint8_t{0};
   }
   return RxElementKind::kClassic;

@@ -71,7 +71,7 @@ FdcanStartError FdcanPort::start(const FdcanConfig& config, std::uint32_t spin_l
 }
 
 bool FdcanPort::send(const hal::CanFrame& frame) {
-  const bool valid = frame.dlc <= hal::CanFrame::kMaxDataBytes &&
+  const bool valid = !frame.fd && frame.dlc <= hal::kClassicMaxDataBytes &&
                      frame.id <= (frame.extended ? hal::CanFrame::kExtendedIdMask : 0x7FFU);
   if (!started_ || !valid || (regs_.CCCR & fdcan::kCccrInit) != 0U) {
     ++counters_.tx_errors;  // not started, bus off (the core set INIT) or not a classic frame

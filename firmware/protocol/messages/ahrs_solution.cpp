@@ -13,9 +13,9 @@ float read_float16(BitReader& reader) { return reader.read_float16(); }
 
 }  // namespace
 
-EncodeResult encode(const AhrsSolution& message, std::span<std::uint8_t> payload) noexcept {
+EncodeResult encode(const AhrsSolution& message, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
   using detail::ArrayLayout;
-  return detail::encode_payload(payload, [&](BitWriter& writer) {
+  return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_unsigned(message.timestamp_usec, kTimestampBits, CastMode::kTruncated);
     for (const float q : message.orientation_xyzw) {
       writer.write_float16(q);
@@ -36,9 +36,9 @@ EncodeResult encode(const AhrsSolution& message, std::span<std::uint8_t> payload
   });
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, AhrsSolution& out) noexcept {
+CodecError decode(std::span<const std::uint8_t> payload, AhrsSolution& out, TailArrays tail_arrays) noexcept {
   using detail::ArrayLayout;
-  return detail::decode_payload(payload, out, [](BitReader& reader, AhrsSolution& message) {
+  return detail::decode_payload(payload, tail_arrays, out, [](BitReader& reader, AhrsSolution& message) {
     message.timestamp_usec = reader.read_unsigned(kTimestampBits);
     for (float& q : message.orientation_xyzw) {
       q = reader.read_float16();

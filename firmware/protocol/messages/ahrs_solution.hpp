@@ -47,7 +47,9 @@ struct AhrsSolution {
   friend constexpr bool operator==(const AhrsSolution&, const AhrsSolution&) = default;
 };
 
-[[nodiscard]] EncodeResult encode(const AhrsSolution& message, std::span<std::uint8_t> payload) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, AhrsSolution& out) noexcept;
+[[nodiscard]] EncodeResult encode(const AhrsSolution& message, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, AhrsSolution& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

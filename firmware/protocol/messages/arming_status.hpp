@@ -27,7 +27,9 @@ struct ArmingStatus {
   friend constexpr bool operator==(const ArmingStatus&, const ArmingStatus&) = default;
 };
 
-[[nodiscard]] EncodeResult encode(const ArmingStatus& message, std::span<std::uint8_t> payload) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, ArmingStatus& out) noexcept;
+[[nodiscard]] EncodeResult encode(const ArmingStatus& message, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, ArmingStatus& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

@@ -48,8 +48,10 @@ struct DynamicNodeIdAllocation {
   friend constexpr bool operator==(const DynamicNodeIdAllocation&, const DynamicNodeIdAllocation&) = default;
 };
 
-[[nodiscard]] EncodeResult encode(const DynamicNodeIdAllocation& message, std::span<std::uint8_t> payload) noexcept;
+[[nodiscard]] EncodeResult encode(const DynamicNodeIdAllocation& message, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 /// kTruncated if empty; more than 16 unique-ID bytes is kArrayTooLong.
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, DynamicNodeIdAllocation& out) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, DynamicNodeIdAllocation& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

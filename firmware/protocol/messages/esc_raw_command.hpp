@@ -34,8 +34,10 @@ struct EscRawCommand {
   friend constexpr bool operator==(const EscRawCommand&, const EscRawCommand&) = default;
 };
 
-[[nodiscard]] EncodeResult encode(const EscRawCommand& message, std::span<std::uint8_t> payload) noexcept;
+[[nodiscard]] EncodeResult encode(const EscRawCommand& message, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 /// Surplus bits below one 14-bit element are padding; more than 20 elements is kArrayTooLong.
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, EscRawCommand& out) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, EscRawCommand& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

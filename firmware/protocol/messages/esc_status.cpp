@@ -4,8 +4,8 @@
 
 namespace windhover::dronecan {
 
-EncodeResult encode(const EscStatus& message, std::span<std::uint8_t> payload) noexcept {
-  return detail::encode_payload(payload, [&](BitWriter& writer) {
+EncodeResult encode(const EscStatus& message, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+  return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_unsigned(message.error_count, 32U);
     writer.write_float16(message.voltage);
     writer.write_float16(message.current);
@@ -16,8 +16,8 @@ EncodeResult encode(const EscStatus& message, std::span<std::uint8_t> payload) n
   });
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, EscStatus& out) noexcept {
-  return detail::decode_payload(payload, out, [](BitReader& reader, EscStatus& message) {
+CodecError decode(std::span<const std::uint8_t> payload, EscStatus& out, TailArrays tail_arrays) noexcept {
+  return detail::decode_payload(payload, tail_arrays, out, [](BitReader& reader, EscStatus& message) {
     message.error_count = static_cast<std::uint32_t>(reader.read_unsigned(32U));
     message.voltage = reader.read_float16();
     message.current = reader.read_float16();

@@ -33,7 +33,9 @@ struct EscStatus {
   friend constexpr bool operator==(const EscStatus&, const EscStatus&) = default;
 };
 
-[[nodiscard]] EncodeResult encode(const EscStatus& message, std::span<std::uint8_t> payload) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, EscStatus& out) noexcept;
+[[nodiscard]] EncodeResult encode(const EscStatus& message, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, EscStatus& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

@@ -9,8 +9,8 @@ constexpr unsigned kTimestampBits = 56U;
 
 }  // namespace
 
-EncodeResult encode(const ExternalPose& message, std::span<std::uint8_t> payload) noexcept {
-  return detail::encode_payload(payload, [&](BitWriter& writer) {
+EncodeResult encode(const ExternalPose& message, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+  return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_unsigned(message.timestamp_usec, kTimestampBits, CastMode::kTruncated);
     for (const float v : message.position_m) writer.write_float32(v);
     for (const float v : message.position_std_m) writer.write_float16(v);
@@ -21,8 +21,8 @@ EncodeResult encode(const ExternalPose& message, std::span<std::uint8_t> payload
   });
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, ExternalPose& out) noexcept {
-  return detail::decode_payload(payload, out, [](BitReader& reader, ExternalPose& message) {
+CodecError decode(std::span<const std::uint8_t> payload, ExternalPose& out, TailArrays tail_arrays) noexcept {
+  return detail::decode_payload(payload, tail_arrays, out, [](BitReader& reader, ExternalPose& message) {
     message.timestamp_usec = reader.read_unsigned(kTimestampBits);
     for (float& v : message.position_m) v = reader.read_float32();
     for (float& v : message.position_std_m) v = reader.read_float16();

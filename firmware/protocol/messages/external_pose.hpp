@@ -38,7 +38,9 @@ struct ExternalPose {
   friend constexpr bool operator==(const ExternalPose&, const ExternalPose&) = default;
 };
 
-[[nodiscard]] EncodeResult encode(const ExternalPose& message, std::span<std::uint8_t> payload) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, ExternalPose& out) noexcept;
+[[nodiscard]] EncodeResult encode(const ExternalPose& message, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, ExternalPose& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

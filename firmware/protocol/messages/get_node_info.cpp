@@ -41,16 +41,16 @@ void read_fields(BitReader& reader, HardwareVersion& version) noexcept {
                              [](BitReader& r) { return static_cast<std::uint8_t>(r.read_unsigned(8U)); });
 }
 
-EncodeResult encode(const GetNodeInfoRequest& /*request*/, std::span<std::uint8_t> payload) noexcept {
-  return detail::encode_payload(payload, [](BitWriter& /*writer*/) {});
+EncodeResult encode(const GetNodeInfoRequest& /*request*/, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+  return detail::encode_payload(payload, tail_arrays, [](BitWriter& /*writer*/) {});
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, GetNodeInfoRequest& out) noexcept {
-  return detail::decode_payload(payload, out, [](BitReader& /*reader*/, GetNodeInfoRequest&) {});
+CodecError decode(std::span<const std::uint8_t> payload, GetNodeInfoRequest& out, TailArrays tail_arrays) noexcept {
+  return detail::decode_payload(payload, tail_arrays, out, [](BitReader& /*reader*/, GetNodeInfoRequest&) {});
 }
 
-EncodeResult encode(const GetNodeInfoResponse& response, std::span<std::uint8_t> payload) noexcept {
-  return detail::encode_payload(payload, [&](BitWriter& writer) {
+EncodeResult encode(const GetNodeInfoResponse& response, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+  return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     write_fields(writer, response.status);
     write_fields(writer, response.software_version);
     write_fields(writer, response.hardware_version);
@@ -59,8 +59,8 @@ EncodeResult encode(const GetNodeInfoResponse& response, std::span<std::uint8_t>
   });
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, GetNodeInfoResponse& out) noexcept {
-  return detail::decode_payload(payload, out, [](BitReader& reader, GetNodeInfoResponse& response) {
+CodecError decode(std::span<const std::uint8_t> payload, GetNodeInfoResponse& out, TailArrays tail_arrays) noexcept {
+  return detail::decode_payload(payload, tail_arrays, out, [](BitReader& reader, GetNodeInfoResponse& response) {
     read_fields(reader, response.status);
     read_fields(reader, response.software_version);
     read_fields(reader, response.hardware_version);

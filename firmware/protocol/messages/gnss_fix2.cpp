@@ -29,8 +29,8 @@ void read_fields(BitReader& reader, EcefPositionVelocity& ecef) noexcept {
   detail::read_dynamic_array(reader, ecef.covariance, detail::ArrayLayout::kLengthPrefixed, kFloat16Bits, read_float16);
 }
 
-EncodeResult encode(const GnssFix2& message, std::span<std::uint8_t> payload) noexcept {
-  return detail::encode_payload(payload, [&](BitWriter& writer) {
+EncodeResult encode(const GnssFix2& message, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+  return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_unsigned(message.timestamp_usec, kTimestampBits, CastMode::kTruncated);
     writer.write_unsigned(message.gnss_timestamp_usec, kTimestampBits, CastMode::kTruncated);
     writer.write_unsigned(message.gnss_time_standard, 3U);
@@ -52,8 +52,8 @@ EncodeResult encode(const GnssFix2& message, std::span<std::uint8_t> payload) no
   });
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, GnssFix2& out) noexcept {
-  return detail::decode_payload(payload, out, [](BitReader& reader, GnssFix2& message) {
+CodecError decode(std::span<const std::uint8_t> payload, GnssFix2& out, TailArrays tail_arrays) noexcept {
+  return detail::decode_payload(payload, tail_arrays, out, [](BitReader& reader, GnssFix2& message) {
     message.timestamp_usec = reader.read_unsigned(kTimestampBits);
     message.gnss_timestamp_usec = reader.read_unsigned(kTimestampBits);
     message.gnss_time_standard = static_cast<std::uint8_t>(reader.read_unsigned(3U));

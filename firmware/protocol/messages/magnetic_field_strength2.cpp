@@ -12,8 +12,8 @@ float read_float16(BitReader& reader) { return reader.read_float16(); }
 
 }  // namespace
 
-EncodeResult encode(const MagneticFieldStrength2& message, std::span<std::uint8_t> payload) noexcept {
-  return detail::encode_payload(payload, [&](BitWriter& writer) {
+EncodeResult encode(const MagneticFieldStrength2& message, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+  return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_unsigned(message.sensor_id, 8U);
     for (const float v : message.magnetic_field_ga) writer.write_float16(v);
     detail::write_dynamic_array(writer, message.magnetic_field_covariance, detail::ArrayLayout::kTailOptimized,
@@ -21,8 +21,8 @@ EncodeResult encode(const MagneticFieldStrength2& message, std::span<std::uint8_
   });
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, MagneticFieldStrength2& out) noexcept {
-  return detail::decode_payload(payload, out, [](BitReader& reader, MagneticFieldStrength2& message) {
+CodecError decode(std::span<const std::uint8_t> payload, MagneticFieldStrength2& out, TailArrays tail_arrays) noexcept {
+  return detail::decode_payload(payload, tail_arrays, out, [](BitReader& reader, MagneticFieldStrength2& message) {
     message.sensor_id = static_cast<std::uint8_t>(reader.read_unsigned(8U));
     for (float& v : message.magnetic_field_ga) v = reader.read_float16();
     detail::read_dynamic_array(reader, message.magnetic_field_covariance, detail::ArrayLayout::kTailOptimized,

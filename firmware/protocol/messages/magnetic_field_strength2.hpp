@@ -37,7 +37,9 @@ struct MagneticFieldStrength2 {
   friend constexpr bool operator==(const MagneticFieldStrength2&, const MagneticFieldStrength2&) = default;
 };
 
-[[nodiscard]] EncodeResult encode(const MagneticFieldStrength2& message, std::span<std::uint8_t> payload) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, MagneticFieldStrength2& out) noexcept;
+[[nodiscard]] EncodeResult encode(const MagneticFieldStrength2& message, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, MagneticFieldStrength2& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

@@ -18,8 +18,9 @@ enum class ArrayLayout : std::uint8_t { kLengthPrefixed, kTailOptimized };
 
 /// Serialises `write_fields(writer)` into `payload`.
 template <typename WriteFields>
-[[nodiscard]] EncodeResult encode_payload(std::span<std::uint8_t> payload, WriteFields&& write_fields) noexcept {
-  BitWriter writer(payload);
+[[nodiscard]] EncodeResult encode_payload(std::span<std::uint8_t> payload, TailArrays tail_arrays,
+                                          WriteFields&& write_fields) noexcept {
+  BitWriter writer(payload, tail_arrays);
   write_fields(writer);
   return finish(writer);
 }
@@ -28,10 +29,10 @@ template <typename WriteFields>
 /// assigned only if every field was read (the price is one `Message` on the stack). Bytes after the last field are
 /// ignored (pydronecan does the same; the receiver already rejects payloads longer than the type's maximum).
 template <typename Message, typename ReadFields>
-[[nodiscard]] CodecError decode_payload(std::span<const std::uint8_t> payload, Message& out,
+[[nodiscard]] CodecError decode_payload(std::span<const std::uint8_t> payload, TailArrays tail_arrays, Message& out,
                                         ReadFields&& read_fields) noexcept {
   Message decoded{};
-  BitReader reader(payload);
+  BitReader reader(payload, tail_arrays);
   read_fields(reader, decoded);
   if (!reader.ok()) {
     return reader.error();
@@ -40,12 +41,18 @@ template <typename Message, typename ReadFields>
   return CodecError::kNone;
 }
 
+/// Whether an array declared `layout` is tail-optimised on this transfer: only the last field's
+/// array, and only when the writer or reader says so (never on CAN FD, docs/canfd.md).
+[[nodiscard]] constexpr bool tail_optimised(ArrayLayout layout, TailArrays tail_arrays) noexcept {
+  return layout == ArrayLayout::kTailOptimized && tail_arrays == TailArrays::kOptimised;
+}
+
 /// Writes a DSDL dynamic array `T[<=N]`: a ceil(log2(N+1))-bit length prefix unless tail
 /// optimised, then each element through `write_element(writer, element)`.
 template <typename T, std::size_t N, typename WriteElement>
 void write_dynamic_array(BitWriter& writer, const BoundedArray<T, N>& array, ArrayLayout layout,
                          WriteElement&& write_element) noexcept {
-  if (layout == ArrayLayout::kLengthPrefixed) {
+  if (!tail_optimised(layout, writer.tail_arrays())) {
     writer.write_unsigned(array.size(), array_length_prefix_bits(N));
   }
   for (const T& element : array) {
@@ -60,7 +67,7 @@ template <typename T, std::size_t N, typename ReadElement>
 void read_dynamic_array(BitReader& reader, BoundedArray<T, N>& array, ArrayLayout layout, unsigned element_bits,
                         ReadElement&& read_element) noexcept {
   std::size_t count = 0U;
-  if (layout == ArrayLayout::kTailOptimized) {
+  if (tail_optimised(layout, reader.tail_arrays())) {
     count = reader.remaining_bits() / element_bits;
   } else {
     count = static_cast<std::size_t>(reader.read_unsigned(array_length_prefix_bits(N)));
@@ -87,6 +94,20 @@ void read_dynamic_array(BitReader& reader, BoundedArray<T, N>& array, ArrayLayou
 template <typename T, std::size_t N, typename ReadElement>
 void read_tail_array_of_composites(BitReader& reader, BoundedArray<T, N>& array, ReadElement&& read_element) noexcept {
   array.clear();
+  if (reader.tail_arrays() == TailArrays::kPrefixed) {
+    const auto count = static_cast<std::size_t>(reader.read_unsigned(array_length_prefix_bits(N)));
+    if (!reader.ok()) {
+      return;
+    }
+    if (!array.resize(count)) {
+      reader.fail(CodecError::kArrayTooLong);
+      return;
+    }
+    for (T& element : array) {
+      read_element(reader, element);
+    }
+    return;
+  }
   while (reader.ok() && reader.remaining_bits() >= 8U) {
     if (!array.resize(array.size() + 1U)) {
       reader.fail(CodecError::kArrayTooLong);

@@ -27,12 +27,14 @@ template <typename Message>
   return frame_count_for_payload(Message::kMaxPayloadBytes);
 }
 
-/// encode(message) then make_frames(); kEncodeFailed if the message does not serialise.
+/// encode(message) then make_frames(); kEncodeFailed if the message does not serialise. On FD the
+/// message is encoded without tail array optimisation (docs/canfd.md).
 template <typename Message>
 [[nodiscard]] TxResult make_message_frames(const Message& message, const TxHeader& header,
-                                           std::span<hal::CanFrame> frames) noexcept {
+                                           std::span<hal::CanFrame> frames,
+                                           FrameFormat format = FrameFormat::kClassic) noexcept {
   std::array<std::uint8_t, (Message::kMaxPayloadBytes > 0U ? Message::kMaxPayloadBytes : 1U)> payload{};
-  const EncodeResult encoded = encode(message, std::span<std::uint8_t>(payload));
+  const EncodeResult encoded = encode(message, std::span<std::uint8_t>(payload), tail_arrays_for(format));
   if (!encoded.ok()) {
     return {TxError::kEncodeFailed, 0U};
   }
@@ -45,6 +47,7 @@ template <typename Message>
   transfer.destination_node_id = header.destination_node_id;
   transfer.transfer_id = header.transfer_id;
   transfer.payload = std::span<const std::uint8_t>(payload.data(), encoded.payload_bytes);
+  transfer.format = format;
   return make_frames(transfer, frames);
 }
 

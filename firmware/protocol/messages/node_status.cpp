@@ -20,12 +20,12 @@ void read_fields(BitReader& reader, NodeStatus& message) noexcept {
   message.vendor_specific_status_code = static_cast<std::uint16_t>(reader.read_unsigned(16U));
 }
 
-EncodeResult encode(const NodeStatus& message, std::span<std::uint8_t> payload) noexcept {
-  return detail::encode_payload(payload, [&](BitWriter& writer) { write_fields(writer, message); });
+EncodeResult encode(const NodeStatus& message, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+  return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) { write_fields(writer, message); });
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, NodeStatus& out) noexcept {
-  return detail::decode_payload(payload, out,
+CodecError decode(std::span<const std::uint8_t> payload, NodeStatus& out, TailArrays tail_arrays) noexcept {
+  return detail::decode_payload(payload, tail_arrays, out,
                                 [](BitReader& reader, NodeStatus& message) { read_fields(reader, message); });
 }
 

@@ -49,7 +49,9 @@ struct NodeStatus {
 void write_fields(BitWriter& writer, const NodeStatus& message) noexcept;
 void read_fields(BitReader& reader, NodeStatus& message) noexcept;
 
-[[nodiscard]] EncodeResult encode(const NodeStatus& message, std::span<std::uint8_t> payload) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, NodeStatus& out) noexcept;
+[[nodiscard]] EncodeResult encode(const NodeStatus& message, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, NodeStatus& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

@@ -50,9 +50,13 @@ struct ParamExecuteOpcodeResponse {
   friend constexpr bool operator==(const ParamExecuteOpcodeResponse&, const ParamExecuteOpcodeResponse&) = default;
 };
 
-[[nodiscard]] EncodeResult encode(const ParamExecuteOpcodeRequest& request, std::span<std::uint8_t> payload) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, ParamExecuteOpcodeRequest& out) noexcept;
-[[nodiscard]] EncodeResult encode(const ParamExecuteOpcodeResponse& response, std::span<std::uint8_t> payload) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, ParamExecuteOpcodeResponse& out) noexcept;
+[[nodiscard]] EncodeResult encode(const ParamExecuteOpcodeRequest& request, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, ParamExecuteOpcodeRequest& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] EncodeResult encode(const ParamExecuteOpcodeResponse& response, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, ParamExecuteOpcodeResponse& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

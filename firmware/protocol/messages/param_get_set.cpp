@@ -22,24 +22,24 @@ void read_name(BitReader& reader, BoundedArray<char, N>& name) noexcept {
 
 }  // namespace
 
-EncodeResult encode(const ParamGetSetRequest& request, std::span<std::uint8_t> payload) noexcept {
-  return detail::encode_payload(payload, [&](BitWriter& writer) {
+EncodeResult encode(const ParamGetSetRequest& request, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+  return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_unsigned(request.index, ParamGetSetRequest::kIndexBits);
     write_fields(writer, request.value);
     write_name(writer, request.name);
   });
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, ParamGetSetRequest& out) noexcept {
-  return detail::decode_payload(payload, out, [](BitReader& reader, ParamGetSetRequest& request) {
+CodecError decode(std::span<const std::uint8_t> payload, ParamGetSetRequest& out, TailArrays tail_arrays) noexcept {
+  return detail::decode_payload(payload, tail_arrays, out, [](BitReader& reader, ParamGetSetRequest& request) {
     request.index = static_cast<std::uint16_t>(reader.read_unsigned(ParamGetSetRequest::kIndexBits));
     read_fields(reader, request.value);
     read_name(reader, request.name);
   });
 }
 
-EncodeResult encode(const ParamGetSetResponse& response, std::span<std::uint8_t> payload) noexcept {
-  return detail::encode_payload(payload, [&](BitWriter& writer) {
+EncodeResult encode(const ParamGetSetResponse& response, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+  return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_void(kValuePaddingBits);
     write_fields(writer, response.value);
     writer.write_void(kValuePaddingBits);
@@ -52,8 +52,8 @@ EncodeResult encode(const ParamGetSetResponse& response, std::span<std::uint8_t>
   });
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, ParamGetSetResponse& out) noexcept {
-  return detail::decode_payload(payload, out, [](BitReader& reader, ParamGetSetResponse& response) {
+CodecError decode(std::span<const std::uint8_t> payload, ParamGetSetResponse& out, TailArrays tail_arrays) noexcept {
+  return detail::decode_payload(payload, tail_arrays, out, [](BitReader& reader, ParamGetSetResponse& response) {
     reader.skip(kValuePaddingBits);
     read_fields(reader, response.value);
     reader.skip(kValuePaddingBits);

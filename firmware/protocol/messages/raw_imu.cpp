@@ -13,8 +13,8 @@ float read_float16(BitReader& reader) { return reader.read_float16(); }
 
 }  // namespace
 
-EncodeResult encode(const RawImu& message, std::span<std::uint8_t> payload) noexcept {
-  return detail::encode_payload(payload, [&](BitWriter& writer) {
+EncodeResult encode(const RawImu& message, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+  return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_unsigned(message.timestamp_usec, kTimestampBits, CastMode::kTruncated);
     writer.write_float32(message.integration_interval);
     for (const float v : message.rate_gyro_latest) writer.write_float16(v);
@@ -25,8 +25,8 @@ EncodeResult encode(const RawImu& message, std::span<std::uint8_t> payload) noex
   });
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, RawImu& out) noexcept {
-  return detail::decode_payload(payload, out, [](BitReader& reader, RawImu& message) {
+CodecError decode(std::span<const std::uint8_t> payload, RawImu& out, TailArrays tail_arrays) noexcept {
+  return detail::decode_payload(payload, tail_arrays, out, [](BitReader& reader, RawImu& message) {
     message.timestamp_usec = reader.read_unsigned(kTimestampBits);
     message.integration_interval = reader.read_float32();
     for (float& v : message.rate_gyro_latest) v = reader.read_float16();

@@ -48,7 +48,9 @@ struct RawImu {
   friend constexpr bool operator==(const RawImu&, const RawImu&) = default;
 };
 
-[[nodiscard]] EncodeResult encode(const RawImu& message, std::span<std::uint8_t> payload) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, RawImu& out) noexcept;
+[[nodiscard]] EncodeResult encode(const RawImu& message, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, RawImu& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

@@ -4,8 +4,8 @@
 
 namespace windhover::dronecan {
 
-EncodeResult encode(const RcInput& message, std::span<std::uint8_t> payload) noexcept {
-  return detail::encode_payload(payload, [&](BitWriter& writer) {
+EncodeResult encode(const RcInput& message, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+  return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_unsigned(message.status, 16U);
     writer.write_unsigned(message.quality, 8U);
     writer.write_unsigned(message.id, RcInput::kIdBits);
@@ -15,8 +15,8 @@ EncodeResult encode(const RcInput& message, std::span<std::uint8_t> payload) noe
   });
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, RcInput& out) noexcept {
-  return detail::decode_payload(payload, out, [](BitReader& reader, RcInput& message) {
+CodecError decode(std::span<const std::uint8_t> payload, RcInput& out, TailArrays tail_arrays) noexcept {
+  return detail::decode_payload(payload, tail_arrays, out, [](BitReader& reader, RcInput& message) {
     message.status = static_cast<std::uint16_t>(reader.read_unsigned(16U));
     message.quality = static_cast<std::uint8_t>(reader.read_unsigned(8U));
     message.id = static_cast<std::uint8_t>(reader.read_unsigned(RcInput::kIdBits));

@@ -48,10 +48,14 @@ struct RestartNodeResponse {
   friend constexpr bool operator==(const RestartNodeResponse&, const RestartNodeResponse&) = default;
 };
 
-[[nodiscard]] EncodeResult encode(const RestartNodeRequest& request, std::span<std::uint8_t> payload) noexcept;
+[[nodiscard]] EncodeResult encode(const RestartNodeRequest& request, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 /// Any magic number decodes (checking it is the server's job: magic_number_valid()).
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, RestartNodeRequest& out) noexcept;
-[[nodiscard]] EncodeResult encode(const RestartNodeResponse& response, std::span<std::uint8_t> payload) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, RestartNodeResponse& out) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, RestartNodeRequest& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] EncodeResult encode(const RestartNodeResponse& response, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, RestartNodeResponse& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

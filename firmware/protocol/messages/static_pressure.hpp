@@ -27,7 +27,9 @@ struct StaticPressure {
   friend constexpr bool operator==(const StaticPressure&, const StaticPressure&) = default;
 };
 
-[[nodiscard]] EncodeResult encode(const StaticPressure& message, std::span<std::uint8_t> payload) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, StaticPressure& out) noexcept;
+[[nodiscard]] EncodeResult encode(const StaticPressure& message, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, StaticPressure& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

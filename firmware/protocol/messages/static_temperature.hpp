@@ -28,7 +28,9 @@ struct StaticTemperature {
   friend constexpr bool operator==(const StaticTemperature&, const StaticTemperature&) = default;
 };
 
-[[nodiscard]] EncodeResult encode(const StaticTemperature& message, std::span<std::uint8_t> payload) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, StaticTemperature& out) noexcept;
+[[nodiscard]] EncodeResult encode(const StaticTemperature& message, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, StaticTemperature& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

@@ -4,8 +4,8 @@
 
 namespace windhover::dronecan {
 
-EncodeResult encode(const VehicleState& message, std::span<std::uint8_t> payload) noexcept {
-  return detail::encode_payload(payload, [&](BitWriter& writer) {
+EncodeResult encode(const VehicleState& message, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+  return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_unsigned(message.sequence, 32U);
     for (float v : message.position_m) writer.write_float32(v);
     for (float v : message.velocity_m_s) writer.write_float32(v);
@@ -15,8 +15,8 @@ EncodeResult encode(const VehicleState& message, std::span<std::uint8_t> payload
   });
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, VehicleState& out) noexcept {
-  return detail::decode_payload(payload, out, [](BitReader& reader, VehicleState& message) {
+CodecError decode(std::span<const std::uint8_t> payload, VehicleState& out, TailArrays tail_arrays) noexcept {
+  return detail::decode_payload(payload, tail_arrays, out, [](BitReader& reader, VehicleState& message) {
     message.sequence = static_cast<std::uint32_t>(reader.read_unsigned(32U));
     for (float& v : message.position_m) v = reader.read_float32();
     for (float& v : message.velocity_m_s) v = reader.read_float32();

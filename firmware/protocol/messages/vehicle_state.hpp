@@ -38,7 +38,9 @@ struct VehicleState {
   friend constexpr bool operator==(const VehicleState&, const VehicleState&) = default;
 };
 
-[[nodiscard]] EncodeResult encode(const VehicleState& message, std::span<std::uint8_t> payload) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, VehicleState& out) noexcept;
+[[nodiscard]] EncodeResult encode(const VehicleState& message, std::span<std::uint8_t> payload,
+                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, VehicleState& out,
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan
