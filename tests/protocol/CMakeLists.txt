@@ -29,7 +29,7 @@ windhover_add_gtest(protocol_operator_messages_test
   LABELS protocol)
 
 windhover_add_gtest(protocol_transfer_test
-  SOURCES transfer_tx_test.cpp receiver_test.cpp receiver_property_test.cpp
+  SOURCES transfer_tx_test.cpp transfer_fd_test.cpp receiver_test.cpp receiver_property_test.cpp
   LIBS windhover_dronecan
   LABELS protocol)
 
