@@ -541,7 +541,9 @@ int main(int argc, char** argv) {
     }
   }
   SocketCanPort can;
-  const hal::posix::CanOpenResult opened = can.open(o.iface.c_str());
+  hal::posix::SocketCanOptions can_options;
+  can_options.can_fd = o.can_fd;
+  const hal::posix::CanOpenResult opened = can.open(o.iface.c_str(), can_options);
   if (!opened.ok()) {
     std::fprintf(stderr, "windhover-fc: %s\n", hal::posix::describe(opened, o.iface).c_str());
     return 2;
@@ -574,6 +576,7 @@ int main(int argc, char** argv) {
   node_config.esc_node_id = static_cast<std::uint8_t>(o.plant_node_id);
   node_config.esc_rate_hz = static_cast<float>(o.lockstep ? o.rate_hz : o.esc_rate_hz);
   node_config.use_frame_timestamps = !o.lockstep;
+  node_config.frame_format = o.can_fd ? dronecan::FrameFormat::kFd : dronecan::FrameFormat::kClassic;
   node_config.sensor_node_id = static_cast<std::uint8_t>(o.sensor_node_id);
   node_config.gnss_delay_us = static_cast<std::uint64_t>(o.gnss_delay_ms * 1000.0);
   node_config.ext_delay_us = static_cast<std::uint64_t>(o.ext_delay_ms * 1000.0);

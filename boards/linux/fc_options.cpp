@@ -78,6 +78,8 @@ std::string fc_usage() {
          "                        so that it starts where the vehicle is when it arms: for a GNSS\n"
          "                        estimate, whose frame is off by the receiver's error)\n"
          "  --lockstep            one step per state the plant sends (deterministic; plant in --lockstep too)\n"
+         "  --can-fd              DroneCAN over CAN FD (the interface needs MTU 72: sudo ip link set vcan0\n"
+         "                        mtu 72; windhover-plant --can-fd too; docs/canfd.md)\n"
          "  --duration-s S        stop after S seconds of flight time (default: until SIGINT/SIGTERM)\n"
          "  --log FILE            one CSV row per flown step (for windhover-sil-report)\n"
          "  --node-id N           this node's id, 1 to 127 (default 10)\n"
@@ -160,6 +162,8 @@ FcOptions parse_fc_options(const std::vector<std::string>& args) {
         throw FcUsageError("--mission-frame = '" + f + "' is not one of: absolute, arming");
     } else if (a == "--lockstep") {
       o.lockstep = true;
+    } else if (a == "--can-fd") {
+      o.can_fd = true;
     } else if (a == "--duration-s") {
       o.duration_s = number(a, value(), 0.01, 86400.0);
     } else if (a == "--log") {

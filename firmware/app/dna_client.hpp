@@ -198,7 +198,7 @@ class DnaClientNode {
         continue;
       }
       Allocation m;
-      if (decode(r.transfer.payload, m) != dronecan::CodecError::kNone) {
+      if (decode(r.transfer.payload, m, dronecan::tail_arrays_for(r.transfer.format)) != dronecan::CodecError::kNone) {
         ++client_.counters().decode_failures;
         continue;
       }

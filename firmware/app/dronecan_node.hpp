@@ -88,7 +88,7 @@ class NodeCore {
     header.priority = priority;
     header.source_node_id = identity_.node_id;
     header.transfer_id = tid.value_or(0);
-    return send_frames(dronecan::make_message_frames(message, header, frames_));
+    return send_frames(dronecan::make_message_frames(message, header, frames_, format_));
   }
 
   // Once a second (and at the first call): uavcan.protocol.NodeStatus.
@@ -131,7 +131,8 @@ class NodeCore {
     }
     response.hardware_version.unique_id = identity_.unique_id;
     std::array<std::uint8_t, dronecan::GetNodeInfoResponse::kMaxPayloadBytes> payload{};
-    const dronecan::EncodeResult encoded = encode(response, std::span<std::uint8_t>(payload));
+    const dronecan::EncodeResult encoded =
+        encode(response, std::span<std::uint8_t>(payload), dronecan::tail_arrays_for(format_));
     if (!encoded.ok()) {
       ++tx_.encode_failures;
       return true;
@@ -145,6 +146,7 @@ class NodeCore {
     transfer.destination_node_id = t.source_node_id;
     transfer.transfer_id = t.transfer_id;  // a response repeats its request's transfer id
     transfer.payload = std::span<const std::uint8_t>(payload.data(), encoded.payload_bytes);
+    transfer.format = format_;
     (void)send_frames(dronecan::make_frames(transfer, response_frames_), response_frames_);
     return true;
   }
@@ -157,7 +159,8 @@ class NodeCore {
     static_assert(dronecan::frame_count_for_payload(Response::kMaxPayloadBytes) <= kMaxResponseFrames,
                   "response frame buffer too small");
     std::array<std::uint8_t, Response::kMaxPayloadBytes == 0 ? 1 : Response::kMaxPayloadBytes> payload{};
-    const dronecan::EncodeResult encoded = encode(response, std::span<std::uint8_t>(payload));
+    const dronecan::EncodeResult encoded =
+        encode(response, std::span<std::uint8_t>(payload), dronecan::tail_arrays_for(format_));
     if (!encoded.ok()) {
       ++tx_.encode_failures;
       return false;
@@ -171,8 +174,14 @@ class NodeCore {
     transfer.destination_node_id = request.source_node_id;
     transfer.transfer_id = request.transfer_id;
     transfer.payload = std::span<const std::uint8_t>(payload.data(), encoded.payload_bytes);
+    transfer.format = format_;
     return send_frames(dronecan::make_frames(transfer, response_frames_), response_frames_);
   }
+
+  // Classic CAN (the default) or CAN FD for everything this node sends (docs/canfd.md); every
+  // node on the bus must agree. Receiving takes both.
+  void set_frame_format(dronecan::FrameFormat format) { format_ = format; }
+  [[nodiscard]] dronecan::FrameFormat frame_format() const { return format_; }
 
   [[nodiscard]] const NodeTxCounters& tx_counters() const { return tx_; }
   [[nodiscard]] const NodeIdentity& identity() const { return identity_; }
@@ -215,6 +224,7 @@ class NodeCore {
   std::uint64_t start_us_{0};
   std::uint64_t next_status_us_{0};
   NodeTxCounters tx_{};
+  dronecan::FrameFormat format_{dronecan::FrameFormat::kClassic};
 };
 
 }  // namespace windhover::app

@@ -55,6 +55,7 @@ struct FcNodeConfig {
   std::uint8_t state_source_node_id{20};            // the node whose VehicleState is flown on
   std::uint8_t esc_node_id{20};                     // the node whose esc.Status is believed
   float esc_rate_hz{400.0F};                        // RawCommand rate; every write() when >= the loop rate
+  dronecan::FrameFormat frame_format{dronecan::FrameFormat::kClassic};  // what it sends (docs/canfd.md)
   std::uint64_t esc_telemetry_timeout_us{100'000};  // older rpm is not used
   bool use_frame_timestamps{true};                  // state time = reception of its first frame (real time);
                                                     // false: the time service() was given (lockstep)
@@ -134,6 +135,7 @@ class FcNode {
 
   FcNode(Can& can, const FcNodeConfig& config)
       : can_(can), config_(config), core_(can, config.identity), receiver_(receiver_config(config)) {
+    core_.set_frame_format(config.frame_format);
     esc_period_us_ = static_cast<std::uint64_t>(1.0e6F / config.esc_rate_hz + 0.5F);
     if (config.gnss_origin_set) {
       plane_.set_origin(config.gnss_origin);
@@ -293,7 +295,7 @@ class FcNode {
         return;
       }
       dronecan::VehicleState m;
-      if (decode(t.payload, m) != dronecan::CodecError::kNone) {
+      if (decode(t.payload, m, dronecan::tail_arrays_for(t.format)) != dronecan::CodecError::kNone) {
         ++counters_.decode_failures;
         return;
       }
@@ -312,7 +314,7 @@ class FcNode {
         return;
       }
       dronecan::EscStatus m;
-      if (decode(t.payload, m) != dronecan::CodecError::kNone) {
+      if (decode(t.payload, m, dronecan::tail_arrays_for(t.format)) != dronecan::CodecError::kNone) {
         ++counters_.decode_failures;
         return;
       }
@@ -351,7 +353,7 @@ class FcNode {
 
   template <typename Message>
   bool decode_or_count(const dronecan::RxTransfer& t, Message& m) {
-    if (decode(t.payload, m) != dronecan::CodecError::kNone) {
+    if (decode(t.payload, m, dronecan::tail_arrays_for(t.format)) != dronecan::CodecError::kNone) {
       ++counters_.decode_failures;
       return false;
     }

@@ -17,6 +17,7 @@
 #include "firmware/control/vehicle_params.hpp"
 #include "firmware/protocol/messages/esc_raw_command.hpp"
 #include "firmware/protocol/messages/esc_status.hpp"
+#include "firmware/protocol/transfer.hpp"
 
 namespace windhover::sil {
 
@@ -77,10 +78,12 @@ class EscEmulator {
     timed_out_ = false;
   }
 
-  // A RawCommand transfer's payload as it came off the bus; true if it decoded and was applied.
-  bool on_raw_command_payload(std::span<const std::uint8_t> payload, std::uint64_t now_us) {
+  // A RawCommand transfer's payload as it came off the bus (on CAN FD its array has a length
+  // prefix: docs/canfd.md); true if it decoded and was applied.
+  bool on_raw_command_payload(std::span<const std::uint8_t> payload, std::uint64_t now_us,
+                              dronecan::FrameFormat format = dronecan::FrameFormat::kClassic) {
     dronecan::EscRawCommand c;
-    if (decode(payload, c) != dronecan::CodecError::kNone) {
+    if (decode(payload, c, dronecan::tail_arrays_for(format)) != dronecan::CodecError::kNone) {
       ++counters_.undecodable_commands;  // neither applied nor a sign of life: the timeout runs on
       return false;
     }

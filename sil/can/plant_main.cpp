@@ -54,6 +54,7 @@ struct PlantOptions {
   int fc_node_id{10};
   std::optional<app::UniqueId> unique_id;  // --unique-id; unset: from the host (hal/linux/host_identity.hpp)
   bool lockstep{false};
+  bool can_fd{false};          // --can-fd: DroneCAN over CAN FD (docs/canfd.md); the controller must agree
   double esc_status_hz{50.0};  // per ESC, real time; lockstep sends every step
   double esc_timeout_ms{100.0};
   std::string log_file;
@@ -79,6 +80,8 @@ std::string plant_usage() {
          "  --fc-node-id N        the flight controller whose RawCommand and ArmingStatus are obeyed (default 10)\n" +
          hal::posix::unique_id_option_help() +
          "  --lockstep            one plant step per RawCommand (windhover-fc --lockstep)\n"
+         "  --can-fd              DroneCAN over CAN FD (the interface needs MTU 72: sudo ip link set vcan0\n"
+         "                        mtu 72; windhover-fc --can-fd too; docs/canfd.md)\n"
          "  --esc-status-hz HZ    esc.Status rate per ESC in real time, 1 to 1000 (default 50)\n"
          "  --esc-timeout-ms MS   a motor stops when no RawCommand came for this long (default 100)\n"
          "  --fc-timeout-s S      lockstep: stop when the controller is silent this long (default 2)\n"
@@ -140,6 +143,8 @@ PlantOptions parse_plant_options(const std::vector<std::string>& args) {
       o.unique_id = id.id;
     } else if (a == "--lockstep") {
       o.lockstep = true;
+    } else if (a == "--can-fd") {
+      o.can_fd = true;
     } else if (a == "--ground-at-start") {
       o.ground = true;
     } else if (a == "--esc-status-hz") {
@@ -198,7 +203,9 @@ class PlantNode {
         fc_node_id_(static_cast<std::uint8_t>(o.fc_node_id)),
         core_(can, make_identity(o, unique_id)),
         receiver_(receiver_config(static_cast<std::uint8_t>(o.node_id))),
-        escs_(truth, EscEmulatorConfig{static_cast<std::uint64_t>(o.esc_timeout_ms * 1000.0)}) {}
+        escs_(truth, EscEmulatorConfig{static_cast<std::uint64_t>(o.esc_timeout_ms * 1000.0)}) {
+    core_.set_frame_format(o.can_fd ? dronecan::FrameFormat::kFd : dronecan::FrameFormat::kClassic);
+  }
 
   // Takes what the queue holds, at most app::kMaxFramesPerService frames a call (a babbling node
   // must not hold a step; dronecan_node.hpp); true if a RawCommand from the controller arrived.
@@ -225,7 +232,7 @@ class PlantNode {
           ++untrusted_;
           continue;
         }
-        if (escs_.on_raw_command_payload(t.payload, now_us)) {
+        if (escs_.on_raw_command_payload(t.payload, now_us, t.format)) {
           command = true;
         } else {
           ++undecodable_;
@@ -682,7 +689,9 @@ int main(int argc, char** argv) {
   cfg.mismatch = params.active().mismatch;
   PlantParamServer param_server(params, param_storage ? &*param_storage : nullptr);
   Can can;
-  const hal::posix::CanOpenResult opened = can.open(o.iface.c_str());
+  hal::posix::SocketCanOptions can_options;
+  can_options.can_fd = o.can_fd;
+  const hal::posix::CanOpenResult opened = can.open(o.iface.c_str(), can_options);
   if (!opened.ok()) {
     std::fprintf(stderr, "windhover-plant: %s\n", hal::posix::describe(opened, o.iface).c_str());
     return 2;

@@ -289,7 +289,7 @@ class PlantParamServer {
  private:
   template <typename Message>
   bool decoded(const dronecan::RxTransfer& t, Message& m) {
-    if (decode(t.payload, m) != dronecan::CodecError::kNone) {
+    if (decode(t.payload, m, dronecan::tail_arrays_for(t.format)) != dronecan::CodecError::kNone) {
       ++undecodable_;  // counted and dropped, as every malformed transfer
       return false;
     }
