@@ -186,7 +186,8 @@ std::string describe(const CanOpenResult& result, std::string_view iface) {
       break;
     case CanOpenStatus::kNotFdCapable:
       if (looks_virtual(name)) {
-        text += "Make it CAN FD capable: sudo ip link set " + name + " mtu 72 (the interface may stay up).";
+        text += "Make it CAN FD capable (a vcan takes a new MTU only while down): sudo ip link set down " + name +
+                " && sudo ip link set " + name + " mtu 72 && sudo ip link set up " + name + ".";
       } else {
         text += "Bring it up with a data bit rate and fd on, e.g.: sudo ip link set " + name +
                 " up type can bitrate 1000000 dbitrate 5000000 fd on.";

@@ -56,10 +56,35 @@ TEST(CandumpLine, ParsesStandardFramesShortFractionsAndEmptyData) {
   EXPECT_EQ(standard.frame.timestamp_us, 12'500'000U);
 }
 
-TEST(CandumpLine, RecognisesRemoteAndCanFdFrames) {
+TEST(CandumpLine, RecognisesRemoteFrames) {
   EXPECT_EQ(parse_candump_line("(1.0) vcan0 07040665#R").kind, LineKind::kNotClassicData);
-  EXPECT_EQ(parse_candump_line("(1.0) vcan0 07040665##1FF").kind, LineKind::kNotClassicData);
   EXPECT_EQ(parse_candump_line("   ").kind, LineKind::kBlank);
+}
+
+TEST(CandumpLine, ParsesCanFdFrames) {
+  // RawCommand [8191, -8192, 4096, -1] on FD (tests/protocol/transfer_fd_test.cpp), flags BRS.
+  const ParsedLine parsed = parse_candump_line("(1.0) vcan0 07040665##127FBE0100021FFF8000000C5");
+  ASSERT_EQ(parsed.kind, LineKind::kDataFrame) << parsed.error;
+  EXPECT_TRUE(parsed.frame.frame.fd);
+  EXPECT_EQ(parsed.frame.frame.dlc, 12U);
+  EXPECT_EQ(parsed.frame.frame.data[11], 0xC5);
+  for (const char* line : {
+           "(1.0) vcan0 07040665##",                            // no flags digit
+           "(1.0) vcan0 07040665##G00",                         // bad flags digit
+           "(1.0) vcan0 07040665##0001122334455667788",         // 9 bytes: not an FD length
+           "(1.0) vcan0 07040665##027FBE0100021FFF8000000C500",  // 13 bytes
+       }) {
+    const ParsedLine bad = parse_candump_line(line);
+    EXPECT_EQ(bad.kind, LineKind::kMalformed) << line;
+    EXPECT_FALSE(bad.error.empty()) << line;
+  }
+}
+
+TEST(CandumpDecoder, DecodesCanFdTransfersWithoutTao) {
+  CandumpDecoder decoder;
+  const std::vector<std::string> out = decoder.process_line("(1.0) vcan0 07040665##127FBE0100021FFF8000000C5", 1);
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_NE(out[0].find("cmd=[8191,-8192,4096,-1]"), std::string::npos) << out[0];
 }
 
 TEST(CandumpLine, RejectsMalformedLinesWithAReason) {

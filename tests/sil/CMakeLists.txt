@@ -3,9 +3,9 @@
 # of skipping. Label realtime: both nodes on the wall clock, so inside an emulated kernel the
 # scheduling is part of the experiment: such a test judges the firmware against the time it was
 # given (measured in the run), and like every other test it gets one try.
-foreach(case lockstep estimate estimate-outdoor raw-rate esc-stop realtime params plant-params pilot dna)
+foreach(case lockstep estimate estimate-outdoor raw-rate esc-stop realtime params plant-params pilot dna fd)
   set(labels "sil;vcan")
-  if(NOT case MATCHES "^(lockstep|estimate|estimate-outdoor|params|plant-params|pilot|dna)$")
+  if(NOT case MATCHES "^(lockstep|estimate|estimate-outdoor|params|plant-params|pilot|dna|fd)$")
     list(APPEND labels realtime)
   endif()
   add_test(NAME sil.vcan.${case}

@@ -5,7 +5,7 @@
 # under CI=true, where that is a failure.
 #
 #   sil_bus_test.sh BUILD_DIR CASE      CASE: lockstep | estimate | estimate-outdoor | raw-rate | esc-stop | realtime | params
-#                                             | plant-params | pilot | dna
+#                                             | plant-params | pilot | dna | fd
 set -u -o pipefail
 build=$1 case=$2
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -89,6 +89,44 @@ PY
     [[ "$node_line" =~ node:\ ([0-9]+)\ states,\ ([0-9]+)\ esc.Status ]] || fail "cannot read '$node_line'"
     states=${BASH_REMATCH[1]} escs=${BASH_REMATCH[2]}
     [ "$escs" -ge $((4 * states)) ] || fail "the controller got $escs esc.Status for $states states: less than 4 per step"
+    ;;
+  fd)
+    # DroneCAN over CAN FD (docs/canfd.md): a lockstep hover with both nodes on --can-fd flies the
+    # classic flight exactly. Every value crosses the bus in the same encoding either way (the
+    # same float16s, the same int14 commands; only RawCommand's array gains a length prefix), and
+    # lockstep makes both flights deterministic, so the tolerance is zero: the plant's and the
+    # controller's logs are identical byte for byte. On FD VehicleState and esc.Status are one
+    # frame each, and every frame candump recorded decodes.
+    for mode in classic fd; do
+      fd_opt=(); [ $mode = fd ] && fd_opt=(--can-fd)
+      "$root/tools/sil-flight" --build "$build" --scenario hover --rate-hz 400 --duration-s 4 --out "$out/$mode" \
+        --no-plots "${fd_opt[@]}" >"$out/$mode.txt" 2>&1 || { cat "$out/$mode.txt"; fail "sil-flight $mode"; }
+    done
+    cmp "$out/classic/plant_log.csv" "$out/fd/plant_log.csv" || fail "the plant's FD flight differs from the classic one"
+    cmp "$out/classic/fc_log.csv" "$out/fd/fc_log.csv" || fail "the controller's FD flight differs from the classic one"
+    rows=$(($(wc -l <"$out/fd/plant_log.csv") - 1))
+    [ "$rows" -ge 1500 ] || fail "the FD flight logged $rows plant steps, expected at least 1500 (4 s at 400 Hz)"
+    "$build/tools/candump/windhover-candump" "$out/fd/candump.log" >"$out/fd/decoded.txt" || fail "windhover-candump"
+    $py - "$out/fd/candump.log" "$out/fd/decoded.txt" "$out/classic/candump.log" <<'PY' || fail "FD frames (see $out/fd/decoded.txt)"
+import re, sys
+fd_log, decoded, classic_log = (open(p).read() for p in sys.argv[1:4])
+summary = decoded[decoded.index("summary:"):]
+def count(name):
+    return int(re.search(r"^\s*" + re.escape(name) + r": (\d+)", summary, re.M).group(1))
+frames = int(re.search(r"frames (\d+)", summary).group(1))
+fd_frames = fd_log.count("##")
+assert frames > 0 and fd_frames == frames, f"{fd_frames} FD frames of {frames}: every node must send FD"
+assert count("rejections") == 0, "rejected frames:\n" + summary
+assert count("transfers that failed to decode") == 0, summary
+assert "malformed 0" in summary, summary
+assert count("unknown data types") == 0, summary
+# One frame per transfer on FD: as many frames as transfers decoded (GetNodeInfo aside, none asked).
+assert count("transfers decoded") == frames, f"{count('transfers decoded')} transfers in {frames} frames"
+steps = count("VehicleState")
+classic_frames = classic_log.count("\n")
+print(f"fd: {frames} frames for {steps} VehicleState ({frames / steps:.2f} per step); "
+      f"classic: {classic_frames} frames ({classic_frames / steps:.2f} per step)")
+PY
     ;;
   estimate)
     # The controller flies on its own estimator over the bus (windhover-fc --state-source

@@ -32,7 +32,8 @@ std::string frame_text(const hal::CanFrame& frame) {
   } else {
     std::snprintf(id, sizeof id, "%03X", static_cast<unsigned>(frame.id));
   }
-  return std::string(id) + "#" + to_hex(frame.data.data(), frame.dlc);
+  // candump's own notation: ID#DATA for classic frames, ID##<flags>DATA for CAN FD.
+  return std::string(id) + (frame.fd ? "##0" : "#") + to_hex(frame.data.data(), frame.dlc);
 }
 
 // "(seconds.microseconds) interface " at the start of every report line.
@@ -140,7 +141,7 @@ std::string CandumpDecoder::describe_transfer(const dronecan::RxTransfer& transf
     return text + " raw=" + raw;
   }
   dronecan::CodecError error = dronecan::CodecError::kNone;
-  const std::string fields = codec->describe(transfer.payload, error);
+  const std::string fields = codec->describe(transfer.payload, dronecan::tail_arrays_for(transfer.format), error);
   if (error != dronecan::CodecError::kNone) {
     ++decode_errors_;
     return text + " DECODE ERROR " + dronecan::codec_error_name(error) + " raw=" + raw;
@@ -152,7 +153,7 @@ std::string CandumpDecoder::describe_transfer(const dronecan::RxTransfer& transf
 std::string CandumpDecoder::describe_rejection(const hal::CanFrame& frame, RxError error) {
   std::string text = frame_text(frame) + " REJECTED " + dronecan::rx_error_name(error);
   const std::optional<dronecan::CanId> id = frame.extended ? dronecan::parse_can_id(frame.id) : std::nullopt;
-  if (!id || frame.dlc == 0U || frame.dlc > hal::CanFrame::kMaxDataBytes) {
+  if (!id || frame.dlc == 0U || frame.dlc > (frame.fd ? hal::kFdMaxDataBytes : hal::kClassicMaxDataBytes)) {
     return text;
   }
   const MessageCodec* codec = find_codec(codecs_, id->data_type_id, id->kind);
@@ -181,7 +182,7 @@ std::vector<std::string> CandumpDecoder::summary() const {
   const dronecan::RxCounters& counters = receiver_->counters();
   lines.push_back("summary:");
   lines.push_back("  input lines: " + std::to_string(lines_) + " (frames " + std::to_string(frames_) + ", malformed " +
-                  std::to_string(malformed_lines_) + ", remote/CAN FD ignored " + std::to_string(not_classic_lines_) +
+                  std::to_string(malformed_lines_) + ", remote ignored " + std::to_string(not_classic_lines_) +
                   ")");
   std::size_t decoded = 0U;
   for (const auto& [name, count] : decoded_per_type_) {

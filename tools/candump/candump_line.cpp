@@ -135,10 +135,13 @@ ParsedLine parse_candump_line(std::string_view line) {
   parsed.frame.timestamp_us = *timestamp_us;
   parsed.frame.timestamp_text = std::string(stamp_text);
   parsed.frame.interface = std::string(fields[1]);
-  if (!data_text.empty() && data_text.front() == '#') {
-    parsed.kind = LineKind::kNotClassicData;
-    parsed.error = "CAN FD frame (only classic CAN is decoded)";
-    return parsed;
+  // CAN FD: ID##<flags>DATA, one hex digit of flags (BRS 1, ESI 2) before the data.
+  const bool fd = !data_text.empty() && data_text.front() == '#';
+  if (fd) {
+    if (data_text.size() < 2U || hex_digit_value(data_text[1]) < 0) {
+      return malformed("CAN FD frame must look like ID##<flags hex digit>DATA: '" + std::string(frame_text) + "'");
+    }
+    data_text = data_text.substr(2U);
   }
   if (!data_text.empty() && (data_text.front() == 'R' || data_text.front() == 'r')) {
     parsed.kind = LineKind::kNotClassicData;
@@ -148,12 +151,17 @@ ParsedLine parse_candump_line(std::string_view line) {
   if (data_text.size() % 2U != 0U) {
     return malformed("odd number of hex digits in data '" + std::string(data_text) + "'");
   }
-  if (data_text.size() / 2U > hal::CanFrame::kMaxDataBytes) {
+  if (!fd && data_text.size() / 2U > hal::kClassicMaxDataBytes) {
     return malformed("more than 8 data bytes in '" + std::string(data_text) + "'");
+  }
+  if (fd && !hal::is_valid_fd_length(data_text.size() / 2U)) {
+    return malformed("a CAN FD frame has 0..8, 12, 16, 20, 24, 32, 48 or 64 data bytes, not " +
+                     std::to_string(data_text.size() / 2U) + " in '" + std::string(data_text) + "'");
   }
   hal::CanFrame& frame = parsed.frame.frame;
   frame.id = id;
   frame.extended = extended;
+  frame.fd = fd;
   frame.dlc = static_cast<std::uint8_t>(data_text.size() / 2U);
   frame.timestamp_us = *timestamp_us;
   for (std::size_t i = 0; i < frame.dlc; ++i) {

@@ -2,8 +2,9 @@
 //   (1700000000.123456) vcan0 07040665#FF7C0200043FFFC5
 //   (timestamp seconds.fraction) interface ID#DATA
 // ID: 3 hex digits = standard 11-bit frame, 8 hex digits = extended 29-bit frame.
-// DATA: 0..8 bytes as hex pairs without separators. `ID#R...` (remote frames) and `ID##...`
-// (CAN FD) are recognised but carry no classic DroneCAN data.
+// DATA: 0..8 bytes as hex pairs without separators. `ID#R...` (remote frames) are recognised
+// but carry no DroneCAN data. CAN FD frames: `ID##<flags>DATA`, one hex digit of flags, then a
+// valid FD length of data (0..8, 12, 16, 20, 24, 32, 48, 64 bytes; docs/canfd.md).
 #pragma once
 
 #include <cstdint>
@@ -26,7 +27,7 @@ struct LogFrame {
 enum class LineKind {
   kDataFrame,       // `frame` is valid
   kBlank,           // empty or whitespace-only line: nothing to do
-  kNotClassicData,  // a valid line that is a remote or CAN FD frame; `error` says which
+  kNotClassicData,  // a valid line that is a remote frame; `error` says so
   kMalformed        // not a candump -L line; `error` says why
 };
 

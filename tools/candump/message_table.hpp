@@ -20,7 +20,9 @@ struct MessageCodec {
   std::string_view full_name;     // DSDL name, e.g. "uavcan.equipment.esc.RawCommand"
   std::string_view display_name;  // printed name, e.g. "RawCommand"
   /// Decodes `payload` and formats all fields ("cmd=[8191,-8192]"); sets `error` on failure.
-  std::string (*describe)(std::span<const std::uint8_t> payload, dronecan::CodecError& error);
+  /// `tail_arrays`: kPrefixed for a transfer that came over CAN FD (docs/canfd.md).
+  std::string (*describe)(std::span<const std::uint8_t> payload, dronecan::TailArrays tail_arrays,
+                          dronecan::CodecError& error);
 };
 
 /// All types in firmware/protocol/messages.

@@ -66,7 +66,9 @@ trace "modules loaded"
 
 links="link set up lo"$'\n'
 for iface in $VCAN_IFACES; do
-  links+="link add dev $iface type vcan"$'\n'"link set up $iface"$'\n'
+  # MTU 72: CAN FD capable, so that --can-fd runs as well as classic CAN (docs/canfd.md); a vcan
+  # takes a new MTU only while down.
+  links+="link add dev $iface type vcan"$'\n'"link set $iface mtu 72"$'\n'"link set up $iface"$'\n'
 done
 ip -batch - <<<"$links" 2>>"$VCAN_RUN_DIR/setup.log" ||
   setup_failed "cannot create the vcan interfaces $VCAN_IFACES (see $VCAN_RUN_DIR/setup.log)"
