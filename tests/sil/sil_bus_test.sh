@@ -102,7 +102,10 @@ PY
       "$root/tools/sil-flight" --build "$build" --scenario hover --rate-hz 400 --duration-s 4 --out "$out/$mode" \
         --no-plots "${fd_opt[@]}" >"$out/$mode.txt" 2>&1 || { cat "$out/$mode.txt"; fail "sil-flight $mode"; }
     done
-    cmp "$out/classic/plant_log.csv" "$out/fd/plant_log.csv" || fail "the plant's FD flight differs from the classic one"
+    # The plant's last row is the step after the controller's last command (sil-report joins one
+    # step fewer): when the controller's exit reaches the plant is a race, not part of the flight.
+    cmp <(sed '$d' "$out/classic/plant_log.csv") <(sed '$d' "$out/fd/plant_log.csv") ||
+      fail "the plant's FD flight differs from the classic one"
     cmp "$out/classic/fc_log.csv" "$out/fd/fc_log.csv" || fail "the controller's FD flight differs from the classic one"
     rows=$(($(wc -l <"$out/fd/plant_log.csv") - 1))
     [ "$rows" -ge 1500 ] || fail "the FD flight logged $rows plant steps, expected at least 1500 (4 s at 400 Hz)"
@@ -122,11 +125,20 @@ assert "malformed 0" in summary, summary
 assert count("unknown data types") == 0, summary
 # One frame per transfer on FD: as many frames as transfers decoded (GetNodeInfo aside, none asked).
 assert count("transfers decoded") == frames, f"{count('transfers decoded')} transfers in {frames} frames"
-steps = count("VehicleState")
+steps = count("windhover.VehicleState")
 classic_frames = classic_log.count("\n")
 print(f"fd: {frames} frames for {steps} VehicleState ({frames / steps:.2f} per step); "
       f"classic: {classic_frames} frames ({classic_frames / steps:.2f} per step)")
 PY
+    # --can-fd on an interface with the classic MTU (16) is refused at start-up with the command
+    # that fixes it.
+    ip link add dev vcanclassic type vcan && ip link set up vcanclassic || fail "cannot create vcanclassic"
+    msg=$("$build/boards/linux/windhover-fc" --can-fd --iface vcanclassic --lockstep --duration-s 1 2>&1)
+    status=$?
+    [ $status -eq 2 ] && grep -q "not CAN FD capable" <<<"$msg" && grep -q "ip link set vcanclassic mtu 72" <<<"$msg" ||
+      fail "windhover-fc --can-fd on a classic interface: exit $status, '$msg'"
+    ip link del dev vcanclassic
+    echo "fd: a classic interface is refused: $(grep -o 'not CAN FD capable[^.]*' <<<"$msg")"
     ;;
   estimate)
     # The controller flies on its own estimator over the bus (windhover-fc --state-source
