@@ -34,7 +34,7 @@ struct FcOptions {
   missions::Mission mission{missions::Mission::kHold};
   app::MissionFrame mission_frame{app::MissionFrame::kAbsolute};
   bool lockstep{false};
-  bool can_fd{false};  // --can-fd: DroneCAN over CAN FD (docs/canfd.md); the plant must agree
+  bool can_fd{false};      // --can-fd: DroneCAN over CAN FD (docs/canfd.md); the plant must agree
   double duration_s{0.0};  // 0: until SIGINT or SIGTERM
   std::string log_file;
   int node_id{10};

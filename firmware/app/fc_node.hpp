@@ -52,20 +52,20 @@ namespace windhover::app {
 
 struct FcNodeConfig {
   NodeIdentity identity{10, "org.windhover.fc", 0, 1};
-  std::uint8_t state_source_node_id{20};            // the node whose VehicleState is flown on
-  std::uint8_t esc_node_id{20};                     // the node whose esc.Status is believed
-  float esc_rate_hz{400.0F};                        // RawCommand rate; every write() when >= the loop rate
+  std::uint8_t state_source_node_id{20};  // the node whose VehicleState is flown on
+  std::uint8_t esc_node_id{20};           // the node whose esc.Status is believed
+  float esc_rate_hz{400.0F};              // RawCommand rate; every write() when >= the loop rate
   dronecan::FrameFormat frame_format{dronecan::FrameFormat::kClassic};  // what it sends (docs/canfd.md)
-  std::uint64_t esc_telemetry_timeout_us{100'000};  // older rpm is not used
-  bool use_frame_timestamps{true};                  // state time = reception of its first frame (real time);
-                                                    // false: the time service() was given (lockstep)
-  std::uint8_t sensor_node_id{20};                  // the node whose sensor messages are taken
-  std::uint64_t gnss_delay_us{110'000};             // fix time = arrival - this (EKF2_GPS_DELAY's role)
-  std::uint64_t ext_delay_us{10'000};               // pose time = arrival - this (EKF2_EV_DELAY's role)
-  GeodeticOrigin gnss_origin{};                     // the local frame's origin ...
-  bool gnss_origin_set{false};                      // ... or, when not set, the first 3-D fix
-  std::uint8_t rc_node_id{0};                       // the RC receiver whose RCInput is flown on (0: none)
-  RcMapping rc_mapping{};                           // which channel is which, and their ranges
+  std::uint64_t esc_telemetry_timeout_us{100'000};                      // older rpm is not used
+  bool use_frame_timestamps{true};       // state time = reception of its first frame (real time);
+                                         // false: the time service() was given (lockstep)
+  std::uint8_t sensor_node_id{20};       // the node whose sensor messages are taken
+  std::uint64_t gnss_delay_us{110'000};  // fix time = arrival - this (EKF2_GPS_DELAY's role)
+  std::uint64_t ext_delay_us{10'000};    // pose time = arrival - this (EKF2_EV_DELAY's role)
+  GeodeticOrigin gnss_origin{};          // the local frame's origin ...
+  bool gnss_origin_set{false};           // ... or, when not set, the first 3-D fix
+  std::uint8_t rc_node_id{0};            // the RC receiver whose RCInput is flown on (0: none)
+  RcMapping rc_mapping{};                // which channel is which, and their ranges
 };
 
 struct FcNodeCounters {

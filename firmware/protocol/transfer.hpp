@@ -29,7 +29,7 @@ namespace windhover::dronecan {
 
 inline constexpr std::size_t kFramePayloadBytes = 7U;     // classic CAN: 8 data bytes - tail byte
 inline constexpr std::size_t kFdFramePayloadBytes = 63U;  // CAN FD: 64 data bytes - tail byte
-inline constexpr std::uint8_t kTransferIdMask = 0x1FU;  // 5-bit transfer id, wraps 31 -> 0
+inline constexpr std::uint8_t kTransferIdMask = 0x1FU;    // 5-bit transfer id, wraps 31 -> 0
 inline constexpr std::size_t kTransferCrcBytes = 2U;
 
 /// The fields of a tail byte.

@@ -116,7 +116,7 @@ struct SocketCanCounters {
   std::uint64_t tx_ok{0};
   std::uint64_t tx_would_block{0};  ///< send buffer or device queue full (EAGAIN, ENOBUFS): dropped
   std::uint64_t tx_errors{0};       ///< other send failures (interface down, closed, ...): dropped
-  std::uint64_t tx_invalid{0};      ///< refused unsent: standard id, id above 29 bits, bad length, FD when not open for FD
+  std::uint64_t tx_invalid{0};  ///< refused unsent: standard id, id above 29 bits, bad length, FD when not open for FD
   std::uint64_t rx_ok{0};
   /// Frames the kernel dropped because this socket's receive queue was full, since open()
   /// (SO_RXQ_OVFL; updated with each frame read, so drops show with the next frame).

@@ -24,17 +24,18 @@ using namespace windhover::tools::candump;
 
 void check_round_trip(const ParsedLine& parsed) {
   const windhover::hal::CanFrame& f = parsed.frame.frame;
-  FUZZ_CHECK(f.dlc <= 8, "dlc %u", f.dlc);
+  // Classic: 0..8 bytes; CAN FD (ID##<flags>DATA): a valid FD length (docs/canfd.md).
+  FUZZ_CHECK(f.fd ? windhover::hal::is_valid_fd_length(f.dlc) && f.dlc <= 64 : f.dlc <= 8, "dlc %u fd %d", f.dlc, f.fd);
   FUZZ_CHECK(f.extended ? f.id <= 0x1FFFFFFFU : f.id <= 0x7FFU, "id %08X extended %d", f.id, f.extended);
   FUZZ_CHECK(f.timestamp_us == parsed.frame.timestamp_us, "frame and line timestamps differ");
   char id[16];
   std::snprintf(id, sizeof id, f.extended ? "%08X" : "%03X", static_cast<unsigned>(f.id));
-  const std::string line =
-      "(" + parsed.frame.timestamp_text + ") " + parsed.frame.interface + " " + id + "#" + to_hex(f.data.data(), f.dlc);
+  const std::string line = "(" + parsed.frame.timestamp_text + ") " + parsed.frame.interface + " " + id +
+                           (f.fd ? "##0" : "#") + to_hex(f.data.data(), f.dlc);
   const ParsedLine again = parse_candump_line(line);
   FUZZ_CHECK(again.kind == LineKind::kDataFrame, "'%s' does not parse back: %s", line.c_str(), again.error.c_str());
   const windhover::hal::CanFrame& g = again.frame.frame;
-  FUZZ_CHECK(g.id == f.id && g.extended == f.extended && g.dlc == f.dlc && g.data == f.data &&
+  FUZZ_CHECK(g.id == f.id && g.extended == f.extended && g.fd == f.fd && g.dlc == f.dlc && g.data == f.data &&
                  g.timestamp_us == f.timestamp_us && again.frame.interface == parsed.frame.interface,
              "'%s' parses back to another frame", line.c_str());
 }

@@ -205,7 +205,9 @@ class Harness {
     FUZZ_CHECK(rx_.transfers_in_progress() <= kSessions, "%s: %zu transfers in progress, %zu slots", name_,
                rx_.transfers_in_progress(), kSessions);
 
-    const bool shaped = frame.extended && frame.dlc >= 1 && frame.dlc <= hal::CanFrame::kMaxDataBytes;
+    // The frames made here are classic (fd false): 1..8 bytes. CAN FD frames are covered by
+    // tests/protocol/transfer_fd_test.cpp; this oracle models the classic rules only.
+    const bool shaped = frame.extended && !frame.fd && frame.dlc >= 1 && frame.dlc <= hal::kClassicMaxDataBytes;
     const std::optional<CanId> id = shaped ? parse_can_id(frame.id) : std::nullopt;
     if (!id) {
       FUZZ_CHECK(r.status == RxStatus::kRejected && r.error == RxError::kMalformedFrame,
@@ -320,6 +322,9 @@ class Harness {
           s.state = Shadow::State::kIdle;
         }
         break;
+      case RxError::kBadPadding:
+        FUZZ_CHECK(frame.fd, "%s: bad_padding on a classic frame, which has no padding", name_);
+        break;
       case RxError::kNone:
         break;
     }
@@ -415,7 +420,7 @@ hal::CanFrame raw_frame(FuzzedDataProvider& in) {
     f.id = make_can_id(id).value_or(in.ConsumeIntegral<std::uint32_t>() & hal::CanFrame::kExtendedIdMask);
   }
   f.dlc = in.ConsumeIntegralInRange<std::uint8_t>(0, 15);  // 9..15: not a classic frame
-  const std::vector<std::uint8_t> bytes = in.ConsumeBytes<std::uint8_t>(hal::CanFrame::kMaxDataBytes);
+  const std::vector<std::uint8_t> bytes = in.ConsumeBytes<std::uint8_t>(hal::kClassicMaxDataBytes);
   std::copy(bytes.begin(), bytes.end(), f.data.begin());
   if ((how & 0x20U) != 0 && f.dlc >= 1 && f.dlc <= 8) {
     // A tail byte built from its fields, so that starts, ends and toggles are common.

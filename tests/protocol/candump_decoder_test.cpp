@@ -69,9 +69,9 @@ TEST(CandumpLine, ParsesCanFdFrames) {
   EXPECT_EQ(parsed.frame.frame.dlc, 12U);
   EXPECT_EQ(parsed.frame.frame.data[11], 0xC5);
   for (const char* line : {
-           "(1.0) vcan0 07040665##",                            // no flags digit
-           "(1.0) vcan0 07040665##G00",                         // bad flags digit
-           "(1.0) vcan0 07040665##0001122334455667788",         // 9 bytes: not an FD length
+           "(1.0) vcan0 07040665##",                             // no flags digit
+           "(1.0) vcan0 07040665##G00",                          // bad flags digit
+           "(1.0) vcan0 07040665##0001122334455667788",          // 9 bytes: not an FD length
            "(1.0) vcan0 07040665##027FBE0100021FFF8000000C500",  // 13 bytes
        }) {
     const ParsedLine bad = parse_candump_line(line);

@@ -104,8 +104,9 @@ PY
     done
     # The plant's last row is the step after the controller's last command (sil-report joins one
     # step fewer): when the controller's exit reaches the plant is a race, not part of the flight.
-    cmp <(sed '$d' "$out/classic/plant_log.csv") <(sed '$d' "$out/fd/plant_log.csv") ||
-      fail "the plant's FD flight differs from the classic one"
+    # (Files, not <(...): the emulated kernels have no /dev/fd.)
+    for mode in classic fd; do sed '$d' "$out/$mode/plant_log.csv" >"$out/$mode/plant_flown.csv"; done
+    cmp "$out/classic/plant_flown.csv" "$out/fd/plant_flown.csv" || fail "the plant's FD flight differs from the classic one"
     cmp "$out/classic/fc_log.csv" "$out/fd/fc_log.csv" || fail "the controller's FD flight differs from the classic one"
     rows=$(($(wc -l <"$out/fd/plant_log.csv") - 1))
     [ "$rows" -ge 1500 ] || fail "the FD flight logged $rows plant steps, expected at least 1500 (4 s at 400 Hz)"
@@ -130,10 +131,11 @@ classic_frames = classic_log.count("\n")
 print(f"fd: {frames} frames for {steps} VehicleState ({frames / steps:.2f} per step); "
       f"classic: {classic_frames} frames ({classic_frames / steps:.2f} per step)")
 PY
-    # --can-fd on an interface with the classic MTU (16) is refused at start-up with the command
-    # that fixes it.
-    ip link add dev vcanclassic type vcan && ip link set up vcanclassic || fail "cannot create vcanclassic"
-    msg=$("$build/boards/linux/windhover-fc" --can-fd --iface vcanclassic --lockstep --duration-s 1 2>&1)
+    # --can-fd on an interface with the classic MTU (16; a new vcan has 72) is refused at start-up
+    # with the command that fixes it (a timeout, should it start flying instead).
+    { ip link add dev vcanclassic type vcan && ip link set vcanclassic mtu 16 && ip link set up vcanclassic; } ||
+      fail "cannot create vcanclassic"
+    msg=$(timeout 20 "$build/boards/linux/windhover-fc" --can-fd --iface vcanclassic --lockstep --duration-s 1 2>&1)
     status=$?
     [ $status -eq 2 ] && grep -q "not CAN FD capable" <<<"$msg" && grep -q "ip link set vcanclassic mtu 72" <<<"$msg" ||
       fail "windhover-fc --can-fd on a classic interface: exit $status, '$msg'"

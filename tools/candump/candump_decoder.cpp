@@ -182,8 +182,7 @@ std::vector<std::string> CandumpDecoder::summary() const {
   const dronecan::RxCounters& counters = receiver_->counters();
   lines.push_back("summary:");
   lines.push_back("  input lines: " + std::to_string(lines_) + " (frames " + std::to_string(frames_) + ", malformed " +
-                  std::to_string(malformed_lines_) + ", remote ignored " + std::to_string(not_classic_lines_) +
-                  ")");
+                  std::to_string(malformed_lines_) + ", remote ignored " + std::to_string(not_classic_lines_) + ")");
   std::size_t decoded = 0U;
   for (const auto& [name, count] : decoded_per_type_) {
     decoded += count;

@@ -309,8 +309,7 @@ std::string format_fields(const DynamicNodeIdAllocation& m) {
 template <typename Message>
 MessageCodec codec_for(std::string_view display_name) {
   return MessageCodec{accepted_type_of<Message>(), Message::kName, display_name,
-                      [](std::span<const std::uint8_t> payload, dronecan::TailArrays tail_arrays,
-                         CodecError& error) {
+                      [](std::span<const std::uint8_t> payload, dronecan::TailArrays tail_arrays, CodecError& error) {
                         Message message{};
                         error = decode(payload, message, tail_arrays);
                         return error == CodecError::kNone ? format_fields(message) : std::string{};

@@ -66,8 +66,8 @@ trace "modules loaded"
 
 links="link set up lo"$'\n'
 for iface in $VCAN_IFACES; do
-  # MTU 72: CAN FD capable, so that --can-fd runs as well as classic CAN (docs/canfd.md); a vcan
-  # takes a new MTU only while down.
+  # MTU 72: CAN FD capable, so that --can-fd runs as well as classic CAN (docs/canfd.md). A new
+  # vcan has it already; set anyway, before the link is up (a vcan takes a new MTU only while down).
   links+="link add dev $iface type vcan"$'\n'"link set $iface mtu 72"$'\n'"link set up $iface"$'\n'
 done
 ip -batch - <<<"$links" 2>>"$VCAN_RUN_DIR/setup.log" ||

@@ -48,8 +48,8 @@ struct AhrsSolution {
 };
 
 [[nodiscard]] EncodeResult encode(const AhrsSolution& message, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, AhrsSolution& out,
                                   TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, AhrsSolution& out,
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

@@ -5,7 +5,8 @@
 namespace windhover::dronecan {
 
 EncodeResult encode(const ArmingStatus& message, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
-  return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) { writer.write_unsigned(message.status, 8U); });
+  return detail::encode_payload(payload, tail_arrays,
+                                [&](BitWriter& writer) { writer.write_unsigned(message.status, 8U); });
 }
 
 CodecError decode(std::span<const std::uint8_t> payload, ArmingStatus& out, TailArrays tail_arrays) noexcept {

@@ -4,7 +4,8 @@
 
 namespace windhover::dronecan {
 
-EncodeResult encode(const DynamicNodeIdAllocation& message, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+EncodeResult encode(const DynamicNodeIdAllocation& message, std::span<std::uint8_t> payload,
+                    TailArrays tail_arrays) noexcept {
   return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_unsigned(message.node_id, DynamicNodeIdAllocation::kNodeIdBits);
     writer.write_bool(message.first_part_of_unique_id);
@@ -13,7 +14,8 @@ EncodeResult encode(const DynamicNodeIdAllocation& message, std::span<std::uint8
   });
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, DynamicNodeIdAllocation& out, TailArrays tail_arrays) noexcept {
+CodecError decode(std::span<const std::uint8_t> payload, DynamicNodeIdAllocation& out,
+                  TailArrays tail_arrays) noexcept {
   return detail::decode_payload(payload, tail_arrays, out, [](BitReader& reader, DynamicNodeIdAllocation& message) {
     message.node_id = static_cast<std::uint8_t>(reader.read_unsigned(DynamicNodeIdAllocation::kNodeIdBits));
     message.first_part_of_unique_id = reader.read_bool();

@@ -49,9 +49,9 @@ struct DynamicNodeIdAllocation {
 };
 
 [[nodiscard]] EncodeResult encode(const DynamicNodeIdAllocation& message, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 /// kTruncated if empty; more than 16 unique-ID bytes is kArrayTooLong.
 [[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, DynamicNodeIdAllocation& out,
-                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

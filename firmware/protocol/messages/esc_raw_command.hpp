@@ -35,9 +35,9 @@ struct EscRawCommand {
 };
 
 [[nodiscard]] EncodeResult encode(const EscRawCommand& message, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 /// Surplus bits below one 14-bit element are padding; more than 20 elements is kArrayTooLong.
 [[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, EscRawCommand& out,
-                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

@@ -41,7 +41,8 @@ void read_fields(BitReader& reader, HardwareVersion& version) noexcept {
                              [](BitReader& r) { return static_cast<std::uint8_t>(r.read_unsigned(8U)); });
 }
 
-EncodeResult encode(const GetNodeInfoRequest& /*request*/, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+EncodeResult encode(const GetNodeInfoRequest& /*request*/, std::span<std::uint8_t> payload,
+                    TailArrays tail_arrays) noexcept {
   return detail::encode_payload(payload, tail_arrays, [](BitWriter& /*writer*/) {});
 }
 
@@ -49,7 +50,8 @@ CodecError decode(std::span<const std::uint8_t> payload, GetNodeInfoRequest& out
   return detail::decode_payload(payload, tail_arrays, out, [](BitReader& /*reader*/, GetNodeInfoRequest&) {});
 }
 
-EncodeResult encode(const GetNodeInfoResponse& response, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+EncodeResult encode(const GetNodeInfoResponse& response, std::span<std::uint8_t> payload,
+                    TailArrays tail_arrays) noexcept {
   return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     write_fields(writer, response.status);
     write_fields(writer, response.software_version);

@@ -93,13 +93,13 @@ void write_fields(BitWriter& writer, const HardwareVersion& version) noexcept;
 void read_fields(BitReader& reader, HardwareVersion& version) noexcept;
 
 [[nodiscard]] EncodeResult encode(const GetNodeInfoRequest& request, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 /// The request has no fields; any payload decodes (surplus bytes are ignored).
 [[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, GetNodeInfoRequest& out,
-                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 [[nodiscard]] EncodeResult encode(const GetNodeInfoResponse& response, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, GetNodeInfoResponse& out,
                                   TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, GetNodeInfoResponse& out,
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

@@ -16,15 +16,18 @@ void read_fields(BitReader& reader, CanIfaceStats& stats) noexcept {
   stats.errors = reader.read_unsigned(GetTransportStatsResponse::kCounterBits);
 }
 
-EncodeResult encode(const GetTransportStatsRequest& /*request*/, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+EncodeResult encode(const GetTransportStatsRequest& /*request*/, std::span<std::uint8_t> payload,
+                    TailArrays tail_arrays) noexcept {
   return detail::encode_payload(payload, tail_arrays, [](BitWriter& /*writer*/) {});
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, GetTransportStatsRequest& out, TailArrays tail_arrays) noexcept {
+CodecError decode(std::span<const std::uint8_t> payload, GetTransportStatsRequest& out,
+                  TailArrays tail_arrays) noexcept {
   return detail::decode_payload(payload, tail_arrays, out, [](BitReader& /*reader*/, GetTransportStatsRequest&) {});
 }
 
-EncodeResult encode(const GetTransportStatsResponse& response, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+EncodeResult encode(const GetTransportStatsResponse& response, std::span<std::uint8_t> payload,
+                    TailArrays tail_arrays) noexcept {
   return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_unsigned(response.transfers_tx, GetTransportStatsResponse::kCounterBits);
     writer.write_unsigned(response.transfers_rx, GetTransportStatsResponse::kCounterBits);
@@ -34,7 +37,8 @@ EncodeResult encode(const GetTransportStatsResponse& response, std::span<std::ui
   });
 }
 
-CodecError decode(std::span<const std::uint8_t> payload, GetTransportStatsResponse& out, TailArrays tail_arrays) noexcept {
+CodecError decode(std::span<const std::uint8_t> payload, GetTransportStatsResponse& out,
+                  TailArrays tail_arrays) noexcept {
   return detail::decode_payload(payload, tail_arrays, out, [](BitReader& reader, GetTransportStatsResponse& response) {
     response.transfers_tx = reader.read_unsigned(GetTransportStatsResponse::kCounterBits);
     response.transfers_rx = reader.read_unsigned(GetTransportStatsResponse::kCounterBits);

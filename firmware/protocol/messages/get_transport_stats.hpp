@@ -68,14 +68,14 @@ void write_fields(BitWriter& writer, const CanIfaceStats& stats) noexcept;
 void read_fields(BitReader& reader, CanIfaceStats& stats) noexcept;
 
 [[nodiscard]] EncodeResult encode(const GetTransportStatsRequest& request, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 /// The request has no fields; any payload decodes (surplus bytes are ignored).
 [[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, GetTransportStatsRequest& out,
-                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 [[nodiscard]] EncodeResult encode(const GetTransportStatsResponse& response, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 /// kTruncated (shorter than 18 B, or a partial interface element), kArrayTooLong (a 4th element).
 [[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, GetTransportStatsResponse& out,
-                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

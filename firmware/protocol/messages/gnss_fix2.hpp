@@ -109,8 +109,8 @@ void write_fields(BitWriter& writer, const EcefPositionVelocity& ecef) noexcept;
 void read_fields(BitReader& reader, EcefPositionVelocity& ecef) noexcept;
 
 [[nodiscard]] EncodeResult encode(const GnssFix2& message, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, GnssFix2& out,
                                   TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, GnssFix2& out,
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

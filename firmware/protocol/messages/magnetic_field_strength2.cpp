@@ -12,7 +12,8 @@ float read_float16(BitReader& reader) { return reader.read_float16(); }
 
 }  // namespace
 
-EncodeResult encode(const MagneticFieldStrength2& message, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+EncodeResult encode(const MagneticFieldStrength2& message, std::span<std::uint8_t> payload,
+                    TailArrays tail_arrays) noexcept {
   return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_unsigned(message.sensor_id, 8U);
     for (const float v : message.magnetic_field_ga) writer.write_float16(v);

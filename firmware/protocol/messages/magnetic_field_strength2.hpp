@@ -38,8 +38,8 @@ struct MagneticFieldStrength2 {
 };
 
 [[nodiscard]] EncodeResult encode(const MagneticFieldStrength2& message, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, MagneticFieldStrength2& out,
                                   TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, MagneticFieldStrength2& out,
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

@@ -50,8 +50,8 @@ void write_fields(BitWriter& writer, const NodeStatus& message) noexcept;
 void read_fields(BitReader& reader, NodeStatus& message) noexcept;
 
 [[nodiscard]] EncodeResult encode(const NodeStatus& message, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, NodeStatus& out,
                                   TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, NodeStatus& out,
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

@@ -51,12 +51,12 @@ struct ParamExecuteOpcodeResponse {
 };
 
 [[nodiscard]] EncodeResult encode(const ParamExecuteOpcodeRequest& request, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 [[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, ParamExecuteOpcodeRequest& out,
-                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 [[nodiscard]] EncodeResult encode(const ParamExecuteOpcodeResponse& response, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, ParamExecuteOpcodeResponse& out,
                                   TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, ParamExecuteOpcodeResponse& out,
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

@@ -22,7 +22,8 @@ void read_name(BitReader& reader, BoundedArray<char, N>& name) noexcept {
 
 }  // namespace
 
-EncodeResult encode(const ParamGetSetRequest& request, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+EncodeResult encode(const ParamGetSetRequest& request, std::span<std::uint8_t> payload,
+                    TailArrays tail_arrays) noexcept {
   return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_unsigned(request.index, ParamGetSetRequest::kIndexBits);
     write_fields(writer, request.value);
@@ -38,7 +39,8 @@ CodecError decode(std::span<const std::uint8_t> payload, ParamGetSetRequest& out
   });
 }
 
-EncodeResult encode(const ParamGetSetResponse& response, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+EncodeResult encode(const ParamGetSetResponse& response, std::span<std::uint8_t> payload,
+                    TailArrays tail_arrays) noexcept {
   return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_void(kValuePaddingBits);
     write_fields(writer, response.value);

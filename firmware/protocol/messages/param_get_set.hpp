@@ -100,15 +100,15 @@ struct ParamGetSetResponse {
 };
 
 [[nodiscard]] EncodeResult encode(const ParamGetSetRequest& request, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 /// kTruncated, kInvalidUnionTag (tag 5..7), kArrayTooLong (a string length prefix above 128, or
 /// more than 92 name bytes).
 [[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, ParamGetSetRequest& out,
-                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 [[nodiscard]] EncodeResult encode(const ParamGetSetResponse& response, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 /// As the request; the void padding bits are not checked (pydronecan ignores them too).
 [[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, ParamGetSetResponse& out,
-                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

@@ -59,9 +59,9 @@ struct RcInput {
 };
 
 [[nodiscard]] EncodeResult encode(const RcInput& message, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 /// Surplus bits below one 12-bit channel are padding; more than 32 channels is kArrayTooLong.
 [[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, RcInput& out,
-                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

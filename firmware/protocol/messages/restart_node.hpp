@@ -49,13 +49,13 @@ struct RestartNodeResponse {
 };
 
 [[nodiscard]] EncodeResult encode(const RestartNodeRequest& request, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 /// Any magic number decodes (checking it is the server's job: magic_number_valid()).
 [[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, RestartNodeRequest& out,
-                                  TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 [[nodiscard]] EncodeResult encode(const RestartNodeResponse& response, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, RestartNodeResponse& out,
                                   TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, RestartNodeResponse& out,
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

@@ -4,7 +4,8 @@
 
 namespace windhover::dronecan {
 
-EncodeResult encode(const StaticTemperature& message, std::span<std::uint8_t> payload, TailArrays tail_arrays) noexcept {
+EncodeResult encode(const StaticTemperature& message, std::span<std::uint8_t> payload,
+                    TailArrays tail_arrays) noexcept {
   return detail::encode_payload(payload, tail_arrays, [&](BitWriter& writer) {
     writer.write_float16(message.static_temperature);
     writer.write_float16(message.static_temperature_variance);

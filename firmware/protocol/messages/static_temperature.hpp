@@ -29,8 +29,8 @@ struct StaticTemperature {
 };
 
 [[nodiscard]] EncodeResult encode(const StaticTemperature& message, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, StaticTemperature& out,
                                   TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, StaticTemperature& out,
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

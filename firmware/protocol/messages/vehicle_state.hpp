@@ -39,8 +39,8 @@ struct VehicleState {
 };
 
 [[nodiscard]] EncodeResult encode(const VehicleState& message, std::span<std::uint8_t> payload,
-                                    TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
-[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, VehicleState& out,
                                   TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
+[[nodiscard]] CodecError decode(std::span<const std::uint8_t> payload, VehicleState& out,
+                                TailArrays tail_arrays = TailArrays::kOptimised) noexcept;
 
 }  // namespace windhover::dronecan

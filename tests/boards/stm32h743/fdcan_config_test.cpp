@@ -131,12 +131,14 @@ TEST(Stm32FdcanElements, RxElementBecomesAFrameAndRemoteOrFdElementsAreNot) {
   EXPECT_TRUE(f.extended);
   EXPECT_EQ(f.id, 0x0C7D0614U);
   EXPECT_EQ(f.dlc, 8U);
-  EXPECT_EQ(std::vector<std::uint8_t>(f.data.begin(), f.data.begin() + 8), (std::vector<std::uint8_t>{1, 2, 3, 4, 5, 6, 7, 8}));
+  EXPECT_EQ(std::vector<std::uint8_t>(f.data.begin(), f.data.begin() + 8),
+            (std::vector<std::uint8_t>{1, 2, 3, 4, 5, 6, 7, 8}));
 
   words[1] = 3U << 16;
   ASSERT_EQ(rx_frame(words, f), RxElementKind::kClassic);
   EXPECT_EQ(f.dlc, 3U);
-  EXPECT_EQ(std::vector<std::uint8_t>(f.data.begin(), f.data.begin() + 8), (std::vector<std::uint8_t>{1, 2, 3, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(std::vector<std::uint8_t>(f.data.begin(), f.data.begin() + 8),
+            (std::vector<std::uint8_t>{1, 2, 3, 0, 0, 0, 0, 0}));
 
   words[1] = 12U << 16;  // classic DLC 12 means 8 bytes
   ASSERT_EQ(rx_frame(words, f), RxElementKind::kClassic);
