@@ -240,23 +240,11 @@ bool BasicDshotOutput<Cache>::start(const DshotConfig& config) {
   flag_clear() = dma::kFlagsAll << dma::flag_shift(which_.stream);
   mux_.CCR[dma::dmamux1_channel(which_.controller, which_.stream)] = dma::kMuxCcrDmareqId(dma::kRequestTim1Up);
 
-  // The timer: as TimerPwmOutput::start, every compare value 0 (line low), no DMA request yet.
-  tim_.CR1 = 0U;
+  // The timer: set up as TimerPwmOutput::start does, every compare value 0 (line low), no DMA
+  // request until the first frame.
   tim_.DIER = tim_.DIER & ~tim::kDierUde;
-  tim_.PSC = timing_.prescaler;
-  tim_.ARR = timing_.period_counts - 1U;
-  modify(tim_.CCMR1, tim::ccmr_output_mask(0) | tim::ccmr_output_mask(1),
-         tim::ccmr_output_pwm1(0) | tim::ccmr_output_pwm1(1));
-  modify(tim_.CCMR2, tim::ccmr_output_mask(0) | tim::ccmr_output_mask(1),
-         tim::ccmr_output_pwm1(0) | tim::ccmr_output_pwm1(1));
-  for (std::size_t i = 0; i < hal::kEscCount; ++i) {
-    tim_.CCR[i] = 0U;
-  }
-  tim_.CCER = tim::ccer_enable(0) | tim::ccer_enable(1) | tim::ccer_enable(2) | tim::ccer_enable(3);  // active high
   tim_.DCR = kBurstControl;
-  tim_.BDTR = tim_.BDTR | tim::kBdtrMoe;
-  tim_.EGR = tim::kEgrUg;
-  tim_.CR1 = tim::kCr1Arpe | tim::kCr1Cen;
+  tim::configure_tim1_pwm_mode1(tim_, {timing_.prescaler, timing_.period_counts}, {});
   started_ = true;
   return true;
 }

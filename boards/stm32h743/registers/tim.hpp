@@ -2,6 +2,7 @@
 // 0x40010000 (RM0433 table 8), on APB2.
 #pragma once
 
+#include <array>
 #include <cstddef>
 
 #include "boards/stm32h743/registers/reg.hpp"
@@ -58,6 +59,34 @@ inline constexpr std::uint32_t kOcModePwm1 = 0b110U << 4;
   return (0xFFU << (8U * channel_in_register)) | (bit(16) << (8U * channel_in_register));
 }
 [[nodiscard]] constexpr std::uint32_t ccer_enable(unsigned channel) { return bit(4U * channel); }  // channel 0..3
+
+// The counter clock and period of TIM1 in PWM mode: what PWM and DShot each work out from their
+// own configuration (drivers/pwm_output.hpp, drivers/dshot_output.hpp).
+struct PwmModeTiming {
+  std::uint32_t prescaler{0};      // PSC: counter clock = timer clock / (PSC + 1)
+  std::uint32_t period_counts{0};  // ARR + 1
+};
+
+// TIM1 channels 1-4 in PWM mode 1 with preloaded compare registers (RM0433 38.3.11), outputs
+// active high, started with `compare` in CCR1..CCR4. The counter is stopped while it is set up
+// (edge-aligned, up-counting); UG loads PSC, ARR and the compare values before it runs again.
+// DIER and DCR are left as they are: the caller's (DShot's DMA burst).
+inline void configure_tim1_pwm_mode1(AdvancedTimerRegisters& t, const PwmModeTiming& timing,
+                                     const std::array<std::uint32_t, 4>& compare) {
+  t.CR1 = 0U;
+  t.PSC = timing.prescaler;
+  t.ARR = timing.period_counts - 1U;
+  // Channels 1, 2 in CCMR1 and 3, 4 in CCMR2.
+  modify(t.CCMR1, ccmr_output_mask(0) | ccmr_output_mask(1), ccmr_output_pwm1(0) | ccmr_output_pwm1(1));
+  modify(t.CCMR2, ccmr_output_mask(0) | ccmr_output_mask(1), ccmr_output_pwm1(0) | ccmr_output_pwm1(1));
+  for (std::size_t i = 0; i < compare.size(); ++i) {
+    t.CCR[i] = compare[i];
+  }
+  t.CCER = ccer_enable(0) | ccer_enable(1) | ccer_enable(2) | ccer_enable(3);
+  t.BDTR = t.BDTR | kBdtrMoe;  // advanced timers drive their outputs only with MOE
+  t.EGR = kEgrUg;
+  t.CR1 = kCr1Arpe | kCr1Cen;
+}
 }  // namespace tim
 
 }  // namespace windhover::boards::stm32h743
