@@ -96,4 +96,37 @@ void read_tail_array_of_composites(BitReader& reader, BoundedArray<T, N>& array,
   }
 }
 
+/// Writes a DSDL union (UAVCAN v0 spec 3.3 "Unions"; the tag layout of each is in its header, e.g.
+/// param_value.hpp): the Union::kTagBits tag, then the one field it names, through
+/// `write_field(writer, value)`. Tags are 0..Union::kFieldCount - 1; any other value of the enum
+/// names no field: kInvalidUnionTag, and nothing is written.
+template <typename Union, typename WriteField>
+void write_union(BitWriter& writer, const Union& value, WriteField&& write_field) noexcept {
+  static_assert(Union::kFieldCount <= (1U << Union::kTagBits), "the tag must be able to name every field");
+  const auto tag = static_cast<std::uint64_t>(value.tag);
+  if (tag >= Union::kFieldCount) {
+    writer.fail(CodecError::kInvalidUnionTag);
+    return;
+  }
+  writer.write_unsigned(tag, Union::kTagBits);
+  write_field(writer, value);
+}
+
+/// Reads a DSDL union: the tag into value.tag, then the field it names through
+/// `read_field(reader, value)`. A tag that names no field fails with kInvalidUnionTag.
+template <typename Union, typename ReadField>
+void read_union(BitReader& reader, Union& value, ReadField&& read_field) noexcept {
+  static_assert(Union::kFieldCount <= (1U << Union::kTagBits), "the tag must be able to name every field");
+  const std::uint64_t tag = reader.read_unsigned(Union::kTagBits);
+  if (!reader.ok()) {
+    return;
+  }
+  if (tag >= Union::kFieldCount) {
+    reader.fail(CodecError::kInvalidUnionTag);
+    return;
+  }
+  value.tag = static_cast<typename Union::Tag>(tag);
+  read_field(reader, value);
+}
+
 }  // namespace windhover::dronecan::detail

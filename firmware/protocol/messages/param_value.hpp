@@ -37,6 +37,7 @@ struct ParamValue {
   static constexpr std::size_t kMaxStringLength = 128U;
 
   enum class Tag : std::uint8_t { kEmpty = 0, kIntegerValue = 1, kRealValue = 2, kBooleanValue = 3, kStringValue = 4 };
+  static constexpr unsigned kFieldCount = 5U;  // tags 0..4
 
   Tag tag{Tag::kEmpty};
   std::int64_t integer_value{0};
@@ -102,6 +103,7 @@ struct ParamNumericValue {
   static constexpr unsigned kTagBits = 2U;
 
   enum class Tag : std::uint8_t { kEmpty = 0, kIntegerValue = 1, kRealValue = 2 };
+  static constexpr unsigned kFieldCount = 3U;  // tags 0..2
 
   Tag tag{Tag::kEmpty};
   std::int64_t integer_value{0};
