@@ -64,10 +64,7 @@ struct NodeEsc {
   void write(const hal::EscCommand& c) const { node->write(c); }
 };
 // The pilot input: the RC node's RCInput as the node mapped it (docs/pilot.md).
-struct NodePilot {
-  Node* node{nullptr};
-  [[nodiscard]] bool latest(hal::PilotSample& out) const { return node->latest_pilot(out); }
-};
+using NodePilot = app::NodePilotInput<Node>;
 
 // Requests arming every 100 ms until the loop has armed once; never again after that, so a
 // failsafe is never left by itself (safety.hpp: only a disarm leaves it).

@@ -106,10 +106,7 @@ struct NoArmingInput {
 };
 
 // The RC receiver's last RCInput as the node mapped it (hal/pilot_input.hpp).
-struct NodePilotInput {
-  FlightNode* node;
-  [[nodiscard]] bool latest(hal::PilotSample& out) const { return node->latest_pilot(out); }
-};
+using NodePilotInput = app::NodePilotInput<FlightNode>;
 
 struct DroppingTelemetry {
   std::uint64_t dropped_records{0};

@@ -633,4 +633,13 @@ class FcNode {
   Allocator* allocator_{nullptr};
 };
 
+// A board's pilot input (hal::PilotInput) when the pilot is the RC node: its newest RCInput as the
+// node mapped it (latest_pilot(); docs/pilot.md). The Linux board, the STM32 image and its board
+// tests all take it from here.
+template <typename Node>
+struct NodePilotInput {
+  Node* node{nullptr};
+  [[nodiscard]] bool latest(hal::PilotSample& out) const { return node->latest_pilot(out); }
+};
+
 }  // namespace windhover::app

@@ -53,10 +53,7 @@ using Estimator = app::EstimatedState<ModelImu, decltype(app::FcSensorQueues::ba
 using StateInput = BasicEstimatorStateInput<Node, ModelImu, DataReadyLine, Estimator>;
 
 // The pilot input as the image takes it (flight_board.hpp NodePilotInput), on this node type.
-struct NodePilot {
-  Node* node;
-  [[nodiscard]] bool latest(hal::PilotSample& out) const { return node->latest_pilot(out); }
-};
+using NodePilot = app::NodePilotInput<Node>;
 
 struct TestBoard {
   hal::memory::ManualClock clock;
