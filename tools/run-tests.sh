@@ -15,15 +15,26 @@ cd "$(dirname "$0")/.."
 source tools/deps.sh
 windhover_install_deps tests
 
-stage() {
-  local name=$1 start=$SECONDS
-  shift
-  echo "== run-tests: $name"
-  "$@"
-  echo "== run-tests: $name took $((SECONDS - start)) s"
-}
-
 build=build/host-release
+# Each stage's wall time and the number of tests its first ctest ran, one line a stage, for
+# tools/stage-times (docs/testing.md's table of stages); each stage's output beside it.
+stages=$build/run-tests-stages.tsv
+mkdir -p "$build/run-tests-logs"
+printf '# tools/run-tests.sh started %s on %s cores\n' "$(date -u +%Y-%m-%dT%H:%MZ)" "$(nproc)" >"$stages"
+
+stage() {
+  local name=$1 start=$SECONDS took tests log
+  shift
+  log=$build/run-tests-logs/${name%% *}-$((++stage_index)).log
+  echo "== run-tests: $name"
+  "$@" 2>&1 | tee "$log"
+  took=$((SECONDS - start))
+  echo "== run-tests: $name took $took s"
+  tests=$(sed -n 's/^[0-9]*% tests passed, [0-9]* tests failed out of \([0-9]*\)$/\1/p' "$log" | head -n 1)
+  printf '%s\t%s\t%s\n' "$name" "$took" "${tests:--}" >>"$stages"
+}
+stage_index=0
+
 stage "host build" bash -c "cmake --preset host-release >/dev/null && cmake --build --preset host-release -j2"
 stage "host tests" ctest --test-dir "$build" -j2 -LE vcan --output-on-failure --timeout 900
 stage "bus tests (SocketCAN)" tools/run-bus-tests.sh "$build"
@@ -34,4 +45,5 @@ stage "sanitizer build (clang, ASan + UBSan, fuzz targets)" bash -c \
   "cmake --preset host-sanitize >/dev/null && cmake --build --preset host-sanitize"
 stage "suite under ASan + UBSan" ctest --preset host-sanitize
 stage "fuzzing" ctest --preset fuzz
+tools/stage-times --from "$stages" || echo "== run-tests: tools/stage-times could not make the table (above: why)"
 echo "== run-tests: all passed"
