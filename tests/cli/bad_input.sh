@@ -5,7 +5,8 @@
 #
 # Each row of TABLE (tab-separated; '#' starts a comment line) is one run:
 #   program   a name below (sim, fc, plant, report, compare, candump, jitter, canping, dsdl, param, pilot, replay,
-#             faultbridge, sil-flight, vcan-run, plot, param-reference) or 'sh' (ARGS is a shell command line)
+#             faultbridge, sil-flight, vcan-run, plot, param-reference, stage-times, board-figures) or 'sh' (ARGS
+#             is a shell command line)
 #   args      shell words ('-' for none); leading NAME=VALUE words set the environment
 #   exit      the expected exit status
 #   message   a fixed string the program's stderr (or stdout) must contain
@@ -43,6 +44,8 @@ declare -A bin=(
   [sil-flight]=$root/tools/sil-flight
   [vcan-run]=$root/tools/vcan-run
   [plot]=$root/tools/plot_figures.py
+  [stage-times]=$root/tools/stage-times
+  [board-figures]=$root/tools/board-figures
 )
 
 # What SocketCAN says here for an interface that does not exist.
