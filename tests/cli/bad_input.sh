@@ -6,7 +6,7 @@
 # Each row of TABLE (tab-separated; '#' starts a comment line) is one run:
 #   program   a name below (sim, fc, plant, report, compare, candump, jitter, canping, dsdl, param, pilot, replay,
 #             faultbridge, sil-flight, vcan-run, plot, param-reference, stage-times, board-figures,
-#             sil-bench, sil-bench-doc) or 'sh' (ARGS is a shell command line)
+#             sil-bench, sil-bench-doc, bench-table) or 'sh' (ARGS is a shell command line)
 #   args      shell words ('-' for none); leading NAME=VALUE words set the environment
 #   exit      the expected exit status
 #   message   a fixed string the program's stderr (or stdout) must contain
@@ -48,6 +48,7 @@ declare -A bin=(
   [board-figures]=$root/tools/board-figures
   [sil-bench]=$root/tools/sil-bench
   [sil-bench-doc]=$root/tools/sil_bench_doc.py
+  [bench-table]=$root/tools/bench-table
 )
 
 # What SocketCAN says here for an interface that does not exist.
