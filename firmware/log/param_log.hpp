@@ -13,12 +13,13 @@
 
 namespace windhover::ulog {
 
-// Returns how many the sink refused (0: all written).
-template <typename W>
-std::size_t write_parameters(W& writer, const app::ParamTable& table) {
+// Returns how many the sink refused (0: all written). Table is app::ParamTable or a node's own
+// table with the same size(), info(i) (name_view(), kind) and value(i), such as the plant's.
+template <typename W, typename Table>
+std::size_t write_parameters(W& writer, const Table& table) {
   std::size_t refused = 0;
   for (std::size_t i = 0; i < table.size(); ++i) {
-    const app::ParamInfo& p = table.info(i);
+    const auto& p = table.info(i);
     const double v = table.value(i);
     const bool ok = p.kind == app::ParamKind::kReal
                         ? writer.parameter(p.name_view(), static_cast<float>(v))

@@ -1,6 +1,6 @@
 #include "sil/can/plant_ulog.hpp"
 
-#include <cmath>
+#include "firmware/log/param_log.hpp"
 
 namespace windhover::sil {
 
@@ -149,13 +149,7 @@ std::unique_ptr<PlantUlog> PlantUlog::open(const std::string& path,
   // unless a message is malformed, which the check below reports.
   bool ok = w.begin(0);
   for (const auto& [key, value] : info) ok = w.info(key, value) && ok;
-  for (std::size_t i = 0; i < params.size(); ++i) {
-    const PlantParamInfo& p = params.info(i);
-    const double v = params.value(i);
-    ok = (p.kind == app::ParamKind::kReal ? w.parameter(p.name_view(), static_cast<float>(v))
-                                          : w.parameter(p.name_view(), static_cast<std::int32_t>(std::lround(v)))) &&
-         ok;
-  }
+  ok = ulog::write_parameters(w, params) == 0 && ok;
   FieldList step;
   for_each_plant_column(PlantRow{}, step);
   log->step_topic_ = w.add_topic("windhover_plant_step", step.fields);
