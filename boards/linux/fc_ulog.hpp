@@ -30,6 +30,7 @@
 #include "firmware/app/params.hpp"
 #include "firmware/log/param_log.hpp"
 #include "firmware/log/ulog.hpp"
+#include "hal/linux/ulog_fields.hpp"
 #include "hal/linux/ulog_file_sink.hpp"
 
 namespace windhover::fc {
@@ -52,10 +53,8 @@ class FcUlog {
     if (!sink) return nullptr;
     std::unique_ptr<FcUlog> log(new FcUlog(std::move(sink)));
     Writer& w = log->writer_;
-    bool ok = w.begin(0);
-    for (const auto& [key, value] : info) ok = w.info(key, value) && ok;
+    bool ok = ulog::write_head(w, info, params);
     ok = write_replay_info(w, loop) && ok;
-    ok = ulog::write_parameters(w, params) == 0 && ok;
     FieldList step;
     for_each_step_column(loop, 0, step);
     log->step_topic_ = w.add_topic("windhover_fc_step", step.fields);
@@ -145,17 +144,8 @@ class FcUlog {
   [[nodiscard]] const ulog::WriterCounters& writer_counters() const { return writer_.counters(); }
 
  private:
-  // Visitors of the column lists: the ULog field list ("float x_ref_m;"), and the packed row.
-  struct FieldList {
-    std::string fields{"uint64_t timestamp;"};
-    void operator()(const char* name, std::uint32_t) { add("uint32_t", name); }
-    void operator()(const char* name, std::uint8_t) { add("uint8_t", name); }
-    void operator()(const char* name, std::int16_t) { add("int16_t", name); }
-    void operator()(const char* name, float) { add("float", name); }
-    void operator()(const char* name, std::uint64_t) { add("uint64_t", name); }
-    void operator()(const char* name, bool) { add("bool", name); }
-    void add(const char* type, const char* name) { fields += std::string(type) + " " + name + ";"; }
-  };
+  // Visitors of the column lists: the ULog field list (hal/linux/ulog_fields.hpp), and the packed row.
+  using FieldList = hal::posix::UlogFieldList;
   struct Packer {
     ulog::Packer<512> packer;
     template <typename T>

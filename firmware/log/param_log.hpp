@@ -29,4 +29,13 @@ std::size_t write_parameters(W& writer, const Table& table) {
   return refused;
 }
 
+// The head of every Windhover ULog file's definitions: the header, the information messages
+// (key, value pairs) and every parameter of a table. True when all of them were written.
+template <typename W, typename Info, typename Table>
+bool write_head(W& writer, const Info& info, const Table& table) {
+  bool ok = writer.begin(0);
+  for (const auto& [key, value] : info) ok = writer.info(key, value) && ok;
+  return write_parameters(writer, table) == 0 && ok;
+}
+
 }  // namespace windhover::ulog

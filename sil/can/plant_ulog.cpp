@@ -1,6 +1,7 @@
 #include "sil/can/plant_ulog.hpp"
 
 #include "firmware/log/param_log.hpp"
+#include "hal/linux/ulog_fields.hpp"
 
 namespace windhover::sil {
 
@@ -46,19 +47,11 @@ void for_each_timing_field(std::uint64_t wait_ns, std::uint64_t step_ns, bool he
   v("held", static_cast<std::uint8_t>(held));
 }
 
-// The ULog field list of a column list ("uint64_t timestamp;double x_m;...").
-struct FieldList {
-  std::string fields{"uint64_t timestamp;"};
-  void operator()(const char* name, std::uint64_t) { add("uint64_t", name); }
-  void operator()(const char* name, std::uint32_t) { add("uint32_t", name); }
-  void operator()(const char* name, std::int32_t) { add("int32_t", name); }
-  void operator()(const char* name, std::int16_t) { add("int16_t", name); }
-  void operator()(const char* name, std::uint8_t) { add("uint8_t", name); }
-  void operator()(const char* name, bool) { add("bool", name); }
-  void operator()(const char* name, float) { add("float", name); }
-  void operator()(const char* name, double) { add("double", name); }
+// The ULog field list of a column list (hal/linux/ulog_fields.hpp), with the plant's seconds as
+// doubles.
+struct FieldList : hal::posix::UlogFieldList {
+  using UlogFieldList::operator();
   void operator()(const char* name, PlantSeconds) { add("double", name); }
-  void add(const char* type, const char* name) { fields += std::string(type) + " " + name + ";"; }
 };
 
 // The CSV's text of a column: t_s to the microsecond, the doubles with 9 significant digits
@@ -147,9 +140,7 @@ std::unique_ptr<PlantUlog> PlantUlog::open(const std::string& path,
   Writer& w = log->writer_;
   // The ring is empty and larger than the whole definitions section: nothing here is refused
   // unless a message is malformed, which the check below reports.
-  bool ok = w.begin(0);
-  for (const auto& [key, value] : info) ok = w.info(key, value) && ok;
-  ok = ulog::write_parameters(w, params) == 0 && ok;
+  bool ok = ulog::write_head(w, info, params);
   FieldList step;
   for_each_plant_column(PlantRow{}, step);
   log->step_topic_ = w.add_topic("windhover_plant_step", step.fields);

@@ -13,9 +13,7 @@ std::unique_ptr<StepUlog> StepUlog::open(const std::string& path,
   Writer& w = log->writer_;
   // The ring is empty and larger than the whole definitions section: none of these is refused
   // unless a message is malformed, which the checks below report.
-  bool ok = w.begin(0);
-  for (const auto& [key, value] : info) ok = w.info(key, value) && ok;
-  ok = ulog::write_parameters(w, params) == 0 && ok;
+  bool ok = ulog::write_head(w, info, params);
   log->topic_ = w.add_topic(kTopic, log_ulog_fields());
   ok = w.begin_data() && ok;
   if (!ok || log->topic_ < 0) {
