@@ -390,10 +390,12 @@ bool load_param_file(app::ParamTable& params, hal::posix::FileParamStorage& stor
 // "Start-up"). The rest of the start-up (the lockstep ESC rate, the start-up line) must then use
 // the rate the loop flies, and the operator must be told that the option was not taken.
 void take_stored_rate(FcOptions& o, float stored_rate_hz, const char* path) {
-  const auto rate_hz = static_cast<double>(stored_rate_hz);
-  if (rate_hz == o.rate_hz) {
+  // The table holds the rate as a float: --rate-hz 333.3 is stored as 333.299988, which is the
+  // option, not a stored value that overrides it.
+  if (stored_rate_hz == static_cast<float>(o.rate_hz)) {
     return;
   }
+  const auto rate_hz = static_cast<double>(stored_rate_hz);
   std::fprintf(stderr,
                "windhover-fc: loop.rate_hz = %g Hz stored in %s is flown, not --rate-hz %g (set loop.rate_hz over the "
                "bus, or ERASE the stored set, to change it)\n",
